@@ -1,0 +1,56 @@
+cmake_minimum_required(VERSION 3.25)
+project(laserseq VERSION 0.1.0 LANGUAGES CXX
+  DESCRIPTION "Processing-order planning for remote laser cutting and welding cells")
+
+# Options default to ON only when laserseq is the top-level project, so that a parent project that
+# adds us with add_subdirectory() does not build our tests, benchmarks and examples.
+string(COMPARE EQUAL "${CMAKE_SOURCE_DIR}" "${PROJECT_SOURCE_DIR}" LASERSEQ_TOP_LEVEL)
+option(LASERSEQ_BUILD_TESTS "Build the GoogleTest suite" ${LASERSEQ_TOP_LEVEL})
+option(LASERSEQ_BUILD_BENCHMARKS "Build the Google Benchmark kernels and end-to-end programs" ${LASERSEQ_TOP_LEVEL})
+option(LASERSEQ_BUILD_EXAMPLES "Build the example programs" ${LASERSEQ_TOP_LEVEL})
+option(LASERSEQ_BUILD_TOOL "Build the laserseq command-line tool" ${LASERSEQ_TOP_LEVEL})
+option(LASERSEQ_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+if(LASERSEQ_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")
+include(laserseqDependencies)   # every find_package of the project, in one place
+include(laserseqWarnings)
+
+laserseq_find_core_dependencies()
+
+add_library(laserseq
+  src/gtsp/tsplib.cpp
+)
+add_library(laserseq::laserseq ALIAS laserseq)
+target_compile_features(laserseq PUBLIC cxx_std_20)
+target_include_directories(laserseq PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(laserseq PUBLIC Eigen3::Eigen NLopt::nlopt)
+set_target_properties(laserseq PROPERTIES EXPORT_NAME laserseq POSITION_INDEPENDENT_CODE ON)
+laserseq_set_warnings(laserseq)
+
+if(LASERSEQ_BUILD_TOOL)
+  laserseq_find_tool_dependencies()
+  add_subdirectory(src/tool)
+endif()
+
+if(LASERSEQ_BUILD_TESTS)
+  enable_testing()
+  laserseq_find_test_dependencies()
+  add_subdirectory(tests)
+endif()
+
+if(LASERSEQ_BUILD_BENCHMARKS)
+  laserseq_find_benchmark_dependencies()
+  add_subdirectory(benchmarks)
+endif()
+
+if(LASERSEQ_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+
+include(laserseqInstall)

@@ -1,0 +1,1 @@
+laserseq_add_benchmark_program(bench_gtsplib bench_gtsplib.cpp)

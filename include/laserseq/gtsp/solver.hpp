@@ -1,0 +1,115 @@
+#pragma once
+/// @file
+/// The E-GTSP solver: a memetic algorithm (a population of tours improved by GTSP-aware local search,
+/// recombined by an ordered crossover on the cluster sequence, with restarts on stagnation).
+///
+/// The local search combines
+/// - cluster optimisation: the best node of every cluster for a fixed cluster order, exactly, by
+///   shortest paths through the cluster sequence (a layered graph, started from the smallest cluster);
+/// - 2-opt on the tour, with O(1) evaluation of reversed segments also for asymmetric costs (prefix
+///   sums of the forward and backward edge costs);
+/// - cluster insertion: remove a cluster and reinsert it at its best position with its best node;
+/// - or-opt: move a segment of 2 or 3 clusters elsewhere, in either orientation;
+/// and the population is seeded with random and nearest-neighbour tours, or the caller's warm start.
+
+#include <cstdint>
+#include <functional>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "laserseq/core/error.hpp"
+#include "laserseq/gtsp/instance.hpp"
+
+namespace laserseq::gtsp {
+
+/// What the solver reports to the progress callback.
+struct Progress {
+  std::int64_t iteration = 0;  ///< Generations completed.
+  double elapsed = 0.0;        ///< Seconds since the solver started.
+  double best_cost = 0.0;      ///< Cost of the best tour so far.
+};
+
+/// Solver options. Check them with `is_valid`; `solve` throws `Error` for invalid ones.
+struct SolverOptions {
+  /// Wall-clock limit in seconds (checked between local-search runs). Infinity for none.
+  double time_limit = 10.0;
+  /// Maximum number of generations; 0 for none. With an iteration limit and an infinite time limit
+  /// the result is fully determined by the seed; with a time limit, a slower machine may stop earlier.
+  std::int64_t iteration_limit = 0;
+  /// Stop after this many generations without a new best tour; 0 for never.
+  std::int64_t stall_limit = 0;
+  /// Seed of the solver's random-number generator.
+  std::uint64_t seed = 1;
+  /// Stop as soon as a tour of at most this cost is found (for example a known optimum).
+  double target = -std::numeric_limits<double>::infinity();
+  /// A tour to start from (one node per cluster, in visiting order); empty for none.
+  std::vector<int> warm_start;
+  /// Number of tours in the population; 0 picks one from the instance size.
+  int population_size = 0;
+  /// Generations without a new best tour after which the population is restarted around the best.
+  int restart_after = 0;  ///< 0 picks one from the instance size.
+  /// Called at every new best tour and once per generation; return false to stop the solver. Runs on
+  /// the solver's thread.
+  std::function<bool(const Progress&)> progress;
+
+  /// True when the options are usable; otherwise writes the reason to `*why` (when given).
+  [[nodiscard]] bool is_valid(std::string* why = nullptr) const;
+};
+
+/// Why the solver stopped.
+enum class StopReason { TimeLimit, IterationLimit, StallLimit, Target, Callback };
+
+/// Human-readable name of a stop reason.
+[[nodiscard]] inline const char* to_string(StopReason r) noexcept {
+  switch (r) {
+    case StopReason::TimeLimit: return "time limit";
+    case StopReason::IterationLimit: return "iteration limit";
+    case StopReason::StallLimit: return "stall limit";
+    case StopReason::Target: return "target reached";
+    case StopReason::Callback: return "stopped by callback";
+  }
+  return "unknown";
+}
+
+/// Statistics of one solver run.
+struct SolverStats {
+  std::int64_t iterations = 0;      ///< Generations completed.
+  std::int64_t local_searches = 0;  ///< Local-search runs (one per tour improved).
+  std::int64_t restarts = 0;        ///< Population restarts.
+  double time_to_best = 0.0;        ///< Seconds until the returned tour was found.
+  double time_total = 0.0;          ///< Seconds in all.
+  StopReason stop_reason = StopReason::TimeLimit;  ///< Why the run ended.
+};
+
+/// A solver result: the tour (one node per cluster, in visiting order, closed implicitly), its cost
+/// (recomputed from the instance), and statistics.
+struct Solution {
+  std::vector<int> tour;
+  double cost = std::numeric_limits<double>::infinity();
+  SolverStats stats;
+};
+
+/// Solves `inst`. Single-threaded; `inst` is only read, so several solves may share one instance.
+/// Deterministic for a given seed when stopped by an iteration or stall limit. Throws `Error` for
+/// invalid options or a warm start that is not a tour of the instance.
+template <CostFunction Cost>
+Solution solve(const Instance<Cost>& inst, const SolverOptions& options = {});
+
+inline bool SolverOptions::is_valid(std::string* why) const {
+  auto fail = [why](const char* msg) {
+    if (why) *why = msg;
+    return false;
+  };
+  if (!(time_limit > 0.0)) return fail("time_limit must be positive (infinity for none)");
+  if (iteration_limit < 0) return fail("iteration_limit must be >= 0 (0 for none)");
+  if (stall_limit < 0) return fail("stall_limit must be >= 0 (0 for none)");
+  if (population_size < 0 || population_size == 1) return fail("population_size must be 0 (auto) or >= 2");
+  if (restart_after < 0) return fail("restart_after must be >= 0 (0 for auto)");
+  if (target != target) return fail("target is NaN");
+  return true;
+}
+
+}  // namespace laserseq::gtsp
+
+#include "laserseq/gtsp/detail/memetic.hpp"

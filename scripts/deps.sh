@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# Installs the Debian packages laserseq needs (the same list as cmake/laserseqDependencies.cmake),
+# only those that are missing. Installing needs root; with everything present it needs nothing.
+set -euo pipefail
+packages=(
+  cmake g++ make pkg-config
+  libeigen3-dev libnlopt-dev libnlopt-cxx-dev libfcl-dev libccd-dev
+  libgtest-dev libbenchmark-dev nlohmann-json3-dev libcli11-dev
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  exit 0
+fi
+echo "laserseq: installing missing Debian packages: ${missing[*]}" >&2
+if [ "$(id -u)" -ne 0 ]; then
+  echo "laserseq: run this command as root (or with sudo) to install them" >&2
+  exit 1
+fi
+export DEBIAN_FRONTEND=noninteractive
+apt-get update -qq
+apt-get install -y -qq --no-install-recommends "${missing[@]}"

@@ -1,0 +1,19 @@
+#pragma once
+// The subcommands of the laserseq tool. Each registers itself (options and all) on the CLI11 app and
+// returns what runs it; a command reports invalid input by throwing laserseq::Error.
+
+#include <CLI/CLI.hpp>
+#include <functional>
+
+namespace laserseq::tool {
+
+/// A registered subcommand: its CLI11 node and its body, which returns the process exit code.
+struct Command {
+  CLI::App* app = nullptr;
+  std::function<int()> run;
+};
+
+/// `laserseq gtsp FILE`: solves a GTSPLIB instance with the built-in solver.
+Command add_gtsp_command(CLI::App& app);
+
+}  // namespace laserseq::tool

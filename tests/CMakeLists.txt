@@ -1,0 +1,36 @@
+include(GoogleTest)
+
+set(LASERSEQ_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
+    "The shared data folder (GTSPLIB instances, robot data) that tests and benchmarks read")
+
+# One GoogleTest executable per tested header; every test case is registered with CTest.
+function(laserseq_add_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE laserseq::laserseq GTest::gtest GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  target_compile_definitions(${name} PRIVATE LASERSEQ_SHARED_DATA_DIR="${LASERSEQ_SHARED_DATA_DIR}"
+                                             LASERSEQ_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  laserseq_set_warnings(${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600)
+endfunction()
+
+laserseq_add_test(test_core core/test_random.cpp)
+
+foreach(module gtsp kinematics)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
+    add_subdirectory(${module})
+  endif()
+endforeach()
+
+# The install tree works for a consumer: install into a scratch prefix, then configure, build and run
+# a tiny project that does find_package(laserseq) and links laserseq::laserseq.
+if(NOT LASERSEQ_SANITIZE)
+  add_test(NAME install_tree_consumer
+    COMMAND ${CMAKE_COMMAND}
+      -DBUILD_DIR=${PROJECT_BINARY_DIR}
+      -DCONSUMER_SOURCE=${CMAKE_CURRENT_SOURCE_DIR}/install_consumer
+      -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_consumer_work
+      -DBUILD_TYPE=$<CONFIG>
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer/run.cmake)
+  set_tests_properties(install_tree_consumer PROPERTIES TIMEOUT 600)
+endif()

@@ -1,0 +1,2 @@
+laserseq_add_test(test_gtsp_tsplib test_tsplib.cpp)
+laserseq_add_test(test_gtsp_solver test_solver.cpp)

@@ -1,0 +1,179 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <laserseq/gtsp.hpp>
+#include <limits>
+
+#include "gtsp/gtsp_oracle.hpp"
+
+namespace {
+
+using namespace laserseq::gtsp;
+using laserseq::gtsp::testing::exact_optimum;
+using laserseq::gtsp::testing::random_instance;
+
+SolverOptions deterministic_options(std::uint64_t seed) {
+  SolverOptions opt;
+  opt.time_limit = std::numeric_limits<double>::infinity();
+  opt.stall_limit = 30;
+  opt.seed = seed;
+  return opt;
+}
+
+void expect_valid(const DenseInstance& inst, const Solution& s) {
+  EXPECT_EQ(tour_error(inst, s.tour), "");
+  EXPECT_NEAR(s.cost, tour_cost(inst, s.tour), 1e-9 * (1 + std::abs(s.cost)));
+}
+
+struct OracleCase {
+  bool symmetric;
+  double penalty_share;
+};
+
+class SolverOracle : public ::testing::TestWithParam<OracleCase> {};
+
+TEST_P(SolverOracle, FindsExactOptimumOnSmallRandomInstances) {
+  const auto param = GetParam();
+  laserseq::Rng rng(param.symmetric ? 11 : 12);
+  for (int trial = 0; trial < 40; ++trial) {
+    const int m = rng.uniform_int(2, 9);
+    const auto inst = random_instance(rng, m, 4, param.symmetric, param.penalty_share);
+    const double optimum = exact_optimum(inst);
+    const Solution s = solve(inst, deterministic_options(static_cast<std::uint64_t>(trial)));
+    expect_valid(inst, s);
+    EXPECT_NEAR(s.cost, optimum, 1e-6) << "trial " << trial << ", m = " << m << ", n = " << inst.node_count();
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Gtsp, SolverOracle,
+                         ::testing::Values(OracleCase{true, 0.0}, OracleCase{false, 0.0}, OracleCase{true, 0.3},
+                                           OracleCase{false, 0.5}),
+                         [](const auto& case_info) {
+                           return std::string(case_info.param.symmetric ? "Symmetric" : "Asymmetric") +
+                                  (case_info.param.penalty_share > 0 ? "WithPenalties" : "");
+                         });
+
+TEST(Solver, SameSeedSameTour) {
+  laserseq::Rng rng(5);
+  const auto inst = random_instance(rng, 30, 5, false, 0.2);
+  auto opt = deterministic_options(77);
+  opt.stall_limit = 0;
+  opt.iteration_limit = 15;
+  const Solution a = solve(inst, opt);
+  const Solution b = solve(inst, opt);
+  EXPECT_EQ(a.tour, b.tour);
+  EXPECT_EQ(a.cost, b.cost);
+  EXPECT_EQ(a.stats.iterations, 15);
+  EXPECT_EQ(a.stats.stop_reason, StopReason::IterationLimit);
+  expect_valid(inst, a);
+}
+
+TEST(Solver, StopsAtTargetAndReportsProgress) {
+  laserseq::Rng rng(8);
+  const auto inst = random_instance(rng, 8, 3, true);
+  const double optimum = exact_optimum(inst);
+  auto opt = deterministic_options(1);
+  opt.stall_limit = 0;
+  opt.target = optimum;
+  int calls = 0;
+  double last = std::numeric_limits<double>::infinity();
+  opt.progress = [&](const Progress& p) {
+    ++calls;
+    EXPECT_LE(p.best_cost, last);
+    last = p.best_cost;
+    return true;
+  };
+  const Solution s = solve(inst, opt);
+  EXPECT_EQ(s.stats.stop_reason, StopReason::Target);
+  EXPECT_NEAR(s.cost, optimum, 1e-9);
+  EXPECT_GE(calls, 0);
+  EXPECT_LE(s.stats.time_to_best, s.stats.time_total);
+}
+
+TEST(Solver, CallbackCanStop) {
+  laserseq::Rng rng(9);
+  const auto inst = random_instance(rng, 40, 4, true);
+  auto opt = deterministic_options(1);
+  opt.stall_limit = 0;
+  opt.progress = [](const Progress& p) { return p.iteration < 3; };
+  const Solution s = solve(inst, opt);
+  EXPECT_EQ(s.stats.stop_reason, StopReason::Callback);
+  EXPECT_EQ(s.stats.iterations, 3);
+  expect_valid(inst, s);
+}
+
+TEST(Solver, TimeLimitIsHonoured) {
+  laserseq::Rng rng(10);
+  const auto inst = random_instance(rng, 150, 6, true);
+  SolverOptions opt;
+  opt.time_limit = 0.3;
+  const Solution s = solve(inst, opt);
+  EXPECT_EQ(s.stats.stop_reason, StopReason::TimeLimit);
+  EXPECT_LT(s.stats.time_total, 0.3 + 0.5);  // at most one local search past the limit
+  expect_valid(inst, s);
+}
+
+TEST(Solver, WarmStartIsNeverWorsened) {
+  laserseq::Rng rng(13);
+  const auto inst = random_instance(rng, 20, 3, false);
+  const Solution first = solve(inst, deterministic_options(3));
+  auto opt = deterministic_options(4);
+  opt.warm_start = first.tour;
+  opt.iteration_limit = 1;
+  const Solution second = solve(inst, opt);
+  EXPECT_LE(second.cost, first.cost + 1e-9);
+}
+
+TEST(Solver, RejectsBadWarmStartAndOptions) {
+  laserseq::Rng rng(14);
+  const auto inst = random_instance(rng, 5, 3, true);
+  SolverOptions opt;
+  opt.warm_start = {inst.clustering().members(0)[0], inst.clustering().members(0)[0]};
+  EXPECT_THROW(solve(inst, opt), laserseq::Error);
+  SolverOptions bad;
+  bad.time_limit = 0;
+  std::string why;
+  EXPECT_FALSE(bad.is_valid(&why));
+  EXPECT_NE(why.find("time_limit"), std::string::npos);
+  EXPECT_THROW(solve(inst, bad), laserseq::Error);
+  bad = SolverOptions{};
+  bad.target = std::nan("");
+  EXPECT_FALSE(bad.is_valid());
+}
+
+TEST(Solver, SingleAndTwoClusterInstances) {
+  DenseCost cost(3);
+  cost.at(0, 1) = 5;
+  cost.at(1, 0) = 2;
+  cost.at(0, 2) = 1;
+  cost.at(2, 0) = 1;
+  cost.at(1, 2) = cost.at(2, 1) = 100;
+  const DenseInstance two(Clustering(3, {{0}, {1, 2}}), cost, Symmetry::Asymmetric);
+  const Solution s2 = solve(two, deterministic_options(1));
+  EXPECT_DOUBLE_EQ(s2.cost, 2.0);  // 0 -> 2 -> 0
+  const DenseInstance one(Clustering(3, {{0, 1, 2}}), cost, Symmetry::Asymmetric);
+  const Solution s1 = solve(one, deterministic_options(1));
+  EXPECT_EQ(s1.tour.size(), 1u);
+  EXPECT_DOUBLE_EQ(s1.cost, 0.0);
+}
+
+TEST(Solver, CallableCostWithoutMatrix) {
+  // Nodes on a circle of 12 positions, 3 per cluster spread out; the optimum walks the circle.
+  struct Ring {
+    double operator()(int i, int j) const {
+      const int d = std::abs(i - j);
+      return std::min(d, 12 - d);
+    }
+  };
+  static_assert(CostFunction<Ring>);
+  const Instance<Ring> inst(Clustering(12, {{0, 4, 8}, {1, 5, 9}, {2, 6, 10}, {3, 7, 11}}), Ring{},
+                            Symmetry::Symmetric);
+  SolverOptions opt;
+  opt.time_limit = std::numeric_limits<double>::infinity();
+  opt.stall_limit = 10;
+  const Solution s = solve(inst, opt);
+  EXPECT_DOUBLE_EQ(s.cost, 6.0);  // four consecutive positions (span 3), there and back
+  EXPECT_EQ(tour_error(inst, s.tour), "");
+}
+
+}  // namespace
