@@ -3,10 +3,11 @@
 // median gap, median time to best, runs reaching the best known) with a summary per group.
 //
 //   bench_gtsplib [--data DIR] [--set all|small|glns45|asym|NAME,NAME,...] [--seeds K]
-//                 [--time-per-node S] [--max-time S] [--stop-at-best-known] [--jobs J]
+//                 [--time-per-node S] [--max-time S] [--stop-at-best-known] [--jobs J] [--cpu-time]
 //
 // The time limit of a run is nodes × time-per-node seconds (default 0.01, the n/100 s of the GLNS
 // comparison), capped by --max-time. Each run is single-threaded; --jobs runs that many at once.
+// --cpu-time measures the limit and the times in thread CPU time, for a machine that is not idle.
 
 #include <algorithm>
 #include <atomic>
@@ -80,6 +81,7 @@ int main(int argc, char** argv) {
   double max_time = 1e9;
   bool stop_at_best = false;
   int jobs = 1;
+  bool cpu_time = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&]() -> std::string {
@@ -96,6 +98,7 @@ int main(int argc, char** argv) {
     else if (a == "--max-time") max_time = std::stod(value());
     else if (a == "--stop-at-best-known") stop_at_best = true;
     else if (a == "--jobs") jobs = std::max(1, std::stoi(value()));
+    else if (a == "--cpu-time") cpu_time = true;
     else {
       std::fprintf(stderr, "unknown argument %s\n", a.c_str());
       return 2;
@@ -134,6 +137,7 @@ int main(int argc, char** argv) {
       laserseq::gtsp::SolverOptions opt;
       opt.time_limit = std::min(max_time, per_node * inst.node_count());
       opt.seed = static_cast<std::uint64_t>(seed + 1);
+      if (cpu_time) opt.clock = laserseq::gtsp::SolverOptions::Clock::ThreadCpu;
       if (stop_at_best) opt.target = chosen[i].best;
       const auto sol = laserseq::gtsp::solve(inst, opt);
       const std::string bad = laserseq::gtsp::tour_error(inst, sol.tour);
@@ -183,8 +187,8 @@ int main(int argc, char** argv) {
       G.gap_sum += gap_sum;
     }
   }
-  std::printf("\nsummary (time limit %.3g s per node, %d seeds%s)\n", per_node, seeds,
-              stop_at_best ? ", runs stop at the best known" : "");
+  std::printf("\nsummary (time limit %.3g s per node, %s, %d seeds%s)\n", per_node,
+              cpu_time ? "thread CPU time" : "wall time", seeds, stop_at_best ? ", runs stop at the best known" : "");
   for (const auto& [name, G] : groups) {
     std::printf("  %-11s %3d instances: mean gap %.4f %%, best known reached on %d/%d instances, in %d/%d runs\n",
                 name.c_str(), G.instances, G.gap_sum / G.runs, G.with_hit, G.instances, G.hit_runs, G.runs);

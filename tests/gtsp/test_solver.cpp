@@ -15,7 +15,7 @@ using laserseq::gtsp::testing::random_instance;
 SolverOptions deterministic_options(std::uint64_t seed) {
   SolverOptions opt;
   opt.time_limit = std::numeric_limits<double>::infinity();
-  opt.stall_limit = 30;
+  opt.stall_limit = 300;
   opt.seed = seed;
   return opt;
 }

@@ -32,8 +32,13 @@ struct Progress {
 
 /// Solver options. Check them with `is_valid`; `solve` throws `Error` for invalid ones.
 struct SolverOptions {
-  /// Wall-clock limit in seconds (checked between local-search runs). Infinity for none.
+  /// Time limit in seconds (checked between local-search runs), on `clock`. Infinity for none.
   double time_limit = 10.0;
+  /// What the time limit and the reported times measure.
+  enum class Clock {
+    Wall,       ///< elapsed real time (the default: what a cell controller waits for)
+    ThreadCpu,  ///< CPU time of the solver's thread, for benchmarks on a loaded machine (POSIX only)
+  } clock = Clock::Wall;
   /// Maximum number of generations; 0 for none. With an iteration limit and an infinite time limit
   /// the result is fully determined by the seed; with a time limit, a slower machine may stop earlier.
   std::int64_t iteration_limit = 0;

@@ -3,10 +3,12 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <numeric>
+#include <span>
 #include <utility>
 #include <vector>
 
@@ -28,7 +30,7 @@ class Memetic {
         m_(inst.cluster_count()),
         n_(inst.node_count()),
         rng_(opt.seed),
-        start_(Clock::now()) {
+        start_(now()) {
     dist_.resize(static_cast<std::size_t>(n_));
     pred_.resize(static_cast<std::size_t>(n_));
     fwd_.resize(static_cast<std::size_t>(m_) + 1);
@@ -36,19 +38,25 @@ class Memetic {
     pos_.resize(static_cast<std::size_t>(m_));
     scratch_.reserve(static_cast<std::size_t>(m_));
     mark_.resize(static_cast<std::size_t>(m_));
+    queue_.resize(static_cast<std::size_t>(m_) + 1);
+    queued_.assign(static_cast<std::size_t>(m_), 0);
+    succ_.assign(4 * static_cast<std::size_t>(n_), -1);
     pop_size_ = opt.population_size > 0 ? opt.population_size : 10 + std::min(m_, 200) / 20;
     restart_after_ = opt.restart_after > 0 ? opt.restart_after : 10 + std::min(m_, 200) / 10;
+    if (m_ > 1) build_neighbours();
+    // Segments of up to 3 clusters, and on small instances up to half the tour, where that is cheap
+    // and closes the gap to a full segment-insertion (3-opt) neighbourhood.
+    max_segment_ = m_ <= 16 ? std::max(3, m_ / 2) : 3;
   }
 
   Solution run() {
     Solution sol;
     if (m_ == 1) return single_cluster();
     if (!opt_.warm_start.empty()) {
-      Tour w{opt_.warm_start, 0.0};
+      Tour w{opt_.warm_start, 0.0, 0};
       w.cost = tour_cost(inst_, w.t);
-      consider_best(w);
-      local_search(w);
-      add_unique(population_, w);
+      consider_best(w);  // the warm start itself, in case the time runs out before it is improved
+      add_unique(population_, polished(std::move(w)));
     }
     fill_population();
     std::int64_t gen = 0;
@@ -89,16 +97,27 @@ class Memetic {
   }
 
  private:
-  using Clock = std::chrono::steady_clock;
   struct Tour {
     std::vector<int> t;
     double cost = std::numeric_limits<double>::infinity();
+    std::uint64_t hash = 0;  // of the edge set, independent of the start (and, if symmetric, direction)
   };
   static constexpr double kEps = 1e-9;
+  static constexpr int kNeighbours = 16;
 
   double c(int i, int j) const { return static_cast<double>(inst_.cost()(i, j)); }
   int cluster(int v) const { return cl_.cluster_of(v); }
-  double elapsed() const { return std::chrono::duration<double>(Clock::now() - start_).count(); }
+  double elapsed() const { return now() - start_; }
+  double now() const {
+#if defined(CLOCK_THREAD_CPUTIME_ID)
+    if (opt_.clock == SolverOptions::Clock::ThreadCpu) {
+      timespec ts{};
+      clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+      return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+    }
+#endif
+    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  }
   int next(int k) const { return k + 1 == m_ ? 0 : k + 1; }
   int prev(int k) const { return k == 0 ? m_ - 1 : k - 1; }
 
@@ -193,18 +212,88 @@ class Memetic {
 
   // ---- local search ----------------------------------------------------------------------------
 
-  void local_search(Tour& T) {
+  // Local search to a local optimum of all moves. A queue of "active" clusters (don't-look bits):
+  // a cluster leaves the queue when no move around it improves, and comes back when a move changes an
+  // edge next to it, so that after the first sweep only the neighbourhood of changes is searched again.
+  // `parents`, when given, are tours whose edges T mostly inherits: only the clusters at edges of T
+  // that neither parent has are searched at first (their other edges are local optima already).
+  void local_search(Tour& T, const Tour* p1 = nullptr, const Tour* p2 = nullptr) {
     ++stats_.local_searches;
+    if (p1) {
+      scratch_nodes_ = T.t;  // clusters whose node cluster optimisation changes are woken as well
+    }
     cluster_optimize(T);
-    bool improved = true;
-    while (improved) {
-      improved = false;
-      if (two_opt(T)) improved = true;
-      if (or_opt(T)) improved = true;
-      if (insertion(T)) improved = true;
-      if (!improved) improved = cluster_optimize(T);
+    index_positions(T.t);
+    prefix_dirty_ = true;
+    const int offset = static_cast<int>(rng_.below(static_cast<std::uint64_t>(m_)));
+    if (p1) {
+      mark_parent_edges(*p1, *p2);
+      for (int s = 0; s < m_; ++s) {
+        const int k = (s + offset) % m_;
+        const int u = T.t[static_cast<std::size_t>(k)], v = T.t[static_cast<std::size_t>(next(k))];
+        if (!parent_edge(u, v) || u != scratch_nodes_[static_cast<std::size_t>(k)] ||
+            v != scratch_nodes_[static_cast<std::size_t>(next(k))]) {
+          activate(cluster(u));
+          activate(cluster(v));
+        }
+      }
+    } else {
+      for (int k = 0; k < m_; ++k) activate(cluster(T.t[static_cast<std::size_t>((k + offset) % m_)]));
+    }
+    for (;;) {
+      while (head_ != tail_) {
+        const int C = queue_[head_];
+        head_ = head_ + 1 == queue_.size() ? 0 : head_ + 1;
+        queued_[static_cast<std::size_t>(C)] = 0;
+        if (improve_at(T, C)) activate(C);
+      }
+      scratch_nodes_ = T.t;
+      if (!cluster_optimize(T)) break;
+      index_positions(T.t);
+      prefix_dirty_ = true;
+      for (int k = 0; k < m_; ++k) {  // wake the clusters whose node, or whose neighbour's node, changed
+        if (T.t[static_cast<std::size_t>(k)] != scratch_nodes_[static_cast<std::size_t>(k)]) {
+          for (const int kk : {prev(k), k, next(k)}) activate(cluster(T.t[static_cast<std::size_t>(kk)]));
+        }
+      }
     }
     T.cost = tour_cost(inst_, T.t);  // drop rounding drift of the incremental updates
+  }
+
+  // Successors (and, if symmetric, predecessors) of every node in the two parents.
+  void mark_parent_edges(const Tour& p1, const Tour& p2) {
+    std::fill(succ_.begin(), succ_.end(), -1);
+    for (const Tour* p : {&p1, &p2}) {
+      const std::size_t slot = p == &p1 ? 0 : 2;
+      for (int k = 0; k < m_; ++k) {
+        const auto u = static_cast<std::size_t>(p->t[static_cast<std::size_t>(k)]);
+        const auto v = static_cast<std::size_t>(p->t[static_cast<std::size_t>(next(k))]);
+        succ_[4 * u + slot] = static_cast<int>(v);      // u -> v
+        succ_[4 * v + slot + 1] = static_cast<int>(u);  // v <- u
+      }
+    }
+  }
+  bool parent_edge(int u, int v) const {
+    const auto a = static_cast<std::size_t>(u);
+    if (succ_[4 * a] == v || succ_[4 * a + 2] == v) return true;
+    return inst_.symmetric() && (succ_[4 * a + 1] == v || succ_[4 * a + 3] == v);
+  }
+
+  void activate(int C) {
+    if (queued_[static_cast<std::size_t>(C)]) return;
+    queued_[static_cast<std::size_t>(C)] = 1;
+    queue_[tail_] = C;
+    tail_ = tail_ + 1 == queue_.size() ? 0 : tail_ + 1;
+  }
+  void activate_at(const std::vector<int>& t, int k) { activate(cluster(t[static_cast<std::size_t>(k % m_)])); }
+
+  // Tries every move around cluster C; applies the first improving one and wakes the clusters whose
+  // edges it changed.
+  bool improve_at(Tour& T, int C) {
+    if (two_opt_at(T, C) || insertion_at(T, C)) return true;
+    for (int len = 2; len <= max_segment_; ++len)
+      if (or_opt_at(T, C, len)) return true;
+    return false;
   }
 
   // Best node of every cluster for the fixed cluster order: shortest paths through the layered graph
@@ -261,7 +350,45 @@ class Memetic {
     return improved;
   }
 
+  // Neighbour lists: for each cluster the clusters nearest to it (least cost between any of their
+  // nodes, in either direction). Moves are only tried where they make an edge between neighbours.
+  void build_neighbours() {
+    k_ = std::min(m_ - 1, kNeighbours);
+    const double inf = std::numeric_limits<double>::infinity();
+    std::vector<double> cd(static_cast<std::size_t>(m_) * static_cast<std::size_t>(m_), inf);
+    auto at = [&](int a, int b) -> double& {
+      return cd[static_cast<std::size_t>(a) * static_cast<std::size_t>(m_) + static_cast<std::size_t>(b)];
+    };
+    for (int u = 0; u < n_; ++u) {
+      const int cu = cluster(u);
+      for (int w = 0; w < n_; ++w) {
+        const int cw = cluster(w);
+        if (cu == cw) continue;
+        const double d = c(u, w);
+        if (d < at(cu, cw)) at(cu, cw) = at(cw, cu) = d;
+      }
+    }
+    nbr_.assign(static_cast<std::size_t>(m_) * static_cast<std::size_t>(k_), 0);
+    std::vector<int> order;
+    for (int a = 0; a < m_; ++a) {
+      order.clear();
+      for (int b = 0; b < m_; ++b)
+        if (b != a) order.push_back(b);
+      std::partial_sort(order.begin(), order.begin() + k_, order.end(), [&](int x, int y) {
+        return at(a, x) < at(a, y) || (at(a, x) == at(a, y) && x < y);
+      });
+      std::copy(order.begin(), order.begin() + k_, nbr_.begin() + static_cast<std::ptrdiff_t>(a) * k_);
+    }
+  }
+  std::span<const int> neighbours(int cidx) const {
+    return {nbr_.data() + static_cast<std::size_t>(cidx) * static_cast<std::size_t>(k_), static_cast<std::size_t>(k_)};
+  }
+  void index_positions(const std::vector<int>& t) {
+    for (int k = 0; k < m_; ++k) pos_[static_cast<std::size_t>(cluster(t[static_cast<std::size_t>(k)]))] = k;
+  }
+
   void prefix_sums(const std::vector<int>& t) {
+    prefix_dirty_ = false;
     fwd_[0] = bwd_[0] = 0.0;
     for (int k = 0; k + 1 < m_; ++k) {
       const auto a = t[static_cast<std::size_t>(k)], b = t[static_cast<std::size_t>(k) + 1];
@@ -270,138 +397,151 @@ class Memetic {
     }
   }
 
-  // 2-opt: replace edges (t_i, t_i+1) and (t_j, t_j+1) with (t_i, t_j) and (t_i+1, t_j+1), reversing the
-  // segment between. For asymmetric costs the reversed segment's cost comes from the prefix sums.
-  bool two_opt(Tour& T) {
-    if (m_ < 4) return false;
-    const bool asym = !inst_.symmetric();
+  // 2-opt move on positions lo < hi: edges (t_lo, t_lo+1) and (t_hi, t_hi+1) become (t_lo, t_hi) and
+  // (t_lo+1, t_hi+1), the segment between reversed. For asymmetric costs the reversed segment's cost
+  // comes from prefix sums of the forward and backward edge costs. Applies the move if it improves.
+  bool try_two_opt(Tour& T, int x, int y) {
+    const int lo = std::min(x, y), hi = std::max(x, y);
+    if (hi - lo < 2 || (lo == 0 && hi == m_ - 1)) return false;
     auto& t = T.t;
-    bool any = false;
-    bool improved = true;
-    while (improved) {
-      improved = false;
-      if (asym) prefix_sums(t);
-      for (int i = 0; i < m_ - 2; ++i) {
-        const int a = t[static_cast<std::size_t>(i)];
-        int b = t[static_cast<std::size_t>(i) + 1];
-        double cab = c(a, b);
-        const int jmax = i == 0 ? m_ - 2 : m_ - 1;
-        for (int j = i + 2; j <= jmax; ++j) {
-          const int cj = t[static_cast<std::size_t>(j)];
-          const int d = t[static_cast<std::size_t>(next(j))];
-          double delta = c(a, cj) + c(b, d) - cab - c(cj, d);
-          if (asym) {
-            delta += (bwd_[static_cast<std::size_t>(j)] - bwd_[static_cast<std::size_t>(i) + 1]) -
-                     (fwd_[static_cast<std::size_t>(j)] - fwd_[static_cast<std::size_t>(i) + 1]);
-          }
-          if (delta < -kEps) {
-            std::reverse(t.begin() + i + 1, t.begin() + j + 1);
-            T.cost += delta;
-            improved = any = true;
-            if (asym) prefix_sums(t);
-            b = t[static_cast<std::size_t>(i) + 1];
-            cab = c(a, b);
-          }
-        }
-      }
+    const int a = t[static_cast<std::size_t>(lo)], b = t[static_cast<std::size_t>(lo) + 1];
+    const int cj = t[static_cast<std::size_t>(hi)], d = t[static_cast<std::size_t>(next(hi))];
+    double delta = c(a, cj) + c(b, d) - c(a, b) - c(cj, d);
+    if (delta >= -kEps && inst_.symmetric()) return false;
+    if (!inst_.symmetric()) {
+      if (prefix_dirty_) prefix_sums(t);
+      delta += (bwd_[static_cast<std::size_t>(hi)] - bwd_[static_cast<std::size_t>(lo) + 1]) -
+               (fwd_[static_cast<std::size_t>(hi)] - fwd_[static_cast<std::size_t>(lo) + 1]);
+      if (delta >= -kEps) return false;
     }
-    return any;
+    std::reverse(t.begin() + lo + 1, t.begin() + hi + 1);
+    T.cost += delta;
+    changed(t);
+    for (const int k : {lo, lo + 1, hi, hi + 1}) activate_at(t, k);
+    return true;
   }
 
-  // Cluster insertion: take a cluster out and put it back where it is cheapest, with its cheapest
-  // node there (putting it back in the same place with another node is node re-selection).
-  bool insertion(Tour& T) {
+  // 2-opt moves that make an edge from cluster C to a neighbouring cluster (after both of their
+  // successors, or before both of their predecessors).
+  bool two_opt_at(Tour& T, int C) {
+    if (m_ < 4) return false;
+    const int i = pos_[static_cast<std::size_t>(C)];
+    for (const int D : neighbours(C)) {
+      const int j = pos_[static_cast<std::size_t>(D)];
+      if (try_two_opt(T, i, j) || try_two_opt(T, prev(i), prev(j))) return true;
+    }
+    return false;
+  }
+
+  // Cluster insertion: take cluster C out and put it back where it is cheapest, with its cheapest node
+  // there (back in the same place with another node is node re-selection). Places tried: the old one
+  // and those next to a neighbouring cluster.
+  bool insertion_at(Tour& T, int C) {
     if (m_ < 3) return false;
     auto& t = T.t;
-    bool any = false;
-    scratch_order_.resize(static_cast<std::size_t>(m_));
-    std::iota(scratch_order_.begin(), scratch_order_.end(), 0);
-    shuffle(scratch_order_);
-    for (const int cidx : scratch_order_) {
-      int i = 0;
-      while (cluster(t[static_cast<std::size_t>(i)]) != cidx) ++i;
-      const int v = t[static_cast<std::size_t>(i)];
+    const int i = pos_[static_cast<std::size_t>(C)];
+    const int v = t[static_cast<std::size_t>(i)];
+    const int p = t[static_cast<std::size_t>(prev(i))];
+    const int q = t[static_cast<std::size_t>(next(i))];
+    const double gain = c(p, v) + c(v, q) - c(p, q);
+    double best = gain - kEps;
+    int best_k = -1;  // insert after position best_k (a position of the tour without v)
+    int best_u = -1;
+    const auto mem = cl_.members(C);
+    auto try_edge = [&](int k) {
+      if (k == i) return;  // the edge (v, q) does not exist once v is out
+      const int x = t[static_cast<std::size_t>(k)];
+      const int y = next(k) == i ? q : t[static_cast<std::size_t>(next(k))];
+      const double cxy = c(x, y);
+      for (const int u : mem) {
+        const double ins = c(x, u) + c(u, y) - cxy;
+        if (ins < best) {
+          best = ins;
+          best_k = k;
+          best_u = u;
+        }
+      }
+    };
+    try_edge(prev(i));
+    for (const int D : neighbours(C)) {
+      const int j = pos_[static_cast<std::size_t>(D)];
+      try_edge(j);
+      try_edge(prev(j));
+    }
+    if (best_k < 0) return false;
+    const int x = t[static_cast<std::size_t>(best_k)];
+    t.erase(t.begin() + i);
+    const int xpos = best_k < i ? best_k : best_k - 1;
+    t.insert(t.begin() + xpos + 1, best_u);
+    T.cost += best - gain;
+    changed(t);
+    for (const int w : {p, q, x}) activate(cluster(w));
+    activate_at(t, pos_[static_cast<std::size_t>(C)] + 1);
+    return true;
+  }
+
+  // Or-opt: move a segment of `len` consecutive clusters that starts or ends at cluster C between two
+  // other neighbours, in either orientation, keeping its nodes; places tried are next to clusters
+  // neighbouring the segment's ends.
+  bool or_opt_at(Tour& T, int C, int len) {
+    if (m_ < len + 3) return false;
+    auto& t = T.t;
+    for (const int first : {pos_[static_cast<std::size_t>(C)], (pos_[static_cast<std::size_t>(C)] - len + 1 + m_) % m_}) {
+      const int i = first;
+      const int s0 = t[static_cast<std::size_t>(i)];
+      const int sl = t[static_cast<std::size_t>((i + len - 1) % m_)];
       const int p = t[static_cast<std::size_t>(prev(i))];
-      const int q = t[static_cast<std::size_t>(next(i))];
-      const double gain = c(p, v) + c(v, q) - c(p, q);
+      const int q = t[static_cast<std::size_t>((i + len) % m_)];
+      double fin = 0.0, rin = 0.0;  // the segment's inner edges, forward and reversed
+      for (int k = 0; k + 1 < len; ++k) {
+        const int a = t[static_cast<std::size_t>((i + k) % m_)], b = t[static_cast<std::size_t>((i + k + 1) % m_)];
+        fin += c(a, b);
+        rin += c(b, a);
+      }
+      const double gain = c(p, s0) + c(sl, q) - c(p, q);
       double best = gain - kEps;
-      int best_k = -1;  // insert after position best_k (a position in the tour without v)
-      int best_u = -1;
-      const auto mem = cl_.members(cidx);
-      for (int k = 0; k < m_; ++k) {
-        if (k == i) continue;  // edge (v, q) does not exist once v is out
-        const int x = t[static_cast<std::size_t>(k)];
-        const int y = next(k) == i ? q : t[static_cast<std::size_t>(next(k))];
+      int best_k = -1;
+      bool best_rev = false;
+      auto try_edge = [&](int k) {
+        if ((k - prev(i) + m_) % m_ <= len) return;  // an edge touching the segment
+        const int x = t[static_cast<std::size_t>(k)], y = t[static_cast<std::size_t>(next(k))];
         const double cxy = c(x, y);
-        for (const int u : mem) {
-          const double ins = c(x, u) + c(u, y) - cxy;
-          if (ins < best) {
-            best = ins;
-            best_k = k;
-            best_u = u;
-          }
+        const double f = c(x, s0) + c(sl, y) - cxy;
+        if (f < best) {
+          best = f;
+          best_k = k;
+          best_rev = false;
+        }
+        const double r = c(x, sl) + c(s0, y) - cxy + (rin - fin);
+        if (r < best) {
+          best = r;
+          best_k = k;
+          best_rev = true;
+        }
+      };
+      for (const int end : {s0, sl}) {
+        for (const int D : neighbours(cluster(end))) {
+          const int j = pos_[static_cast<std::size_t>(D)];
+          try_edge(j);
+          try_edge(prev(j));
         }
       }
       if (best_k >= 0) {
-        const int x = t[static_cast<std::size_t>(best_k)];
-        t.erase(t.begin() + i);
-        const auto xpos = std::find(t.begin(), t.end(), x) - t.begin();
-        t.insert(t.begin() + xpos + 1, best_u);
+        const int x = t[static_cast<std::size_t>(best_k)], y = t[static_cast<std::size_t>(next(best_k))];
+        move_segment(t, i, len, best_k, best_rev);
         T.cost += best - gain;
-        any = true;
+        changed(t);
+        for (const int w : {p, q, x, y, s0, sl}) activate(cluster(w));
+        return true;
       }
     }
-    return any;
+    return false;
   }
 
-  // Or-opt: move a segment of 2 or 3 consecutive clusters between two other neighbours, in either
-  // orientation, keeping its nodes.
-  bool or_opt(Tour& T) {
-    bool any = false;
-    auto& t = T.t;
-    for (int len = 2; len <= 3; ++len) {
-      if (m_ < len + 3) break;
-      for (int i = 0; i < m_; ++i) {
-        const int s0 = t[static_cast<std::size_t>(i)];
-        const int sl = t[static_cast<std::size_t>((i + len - 1) % m_)];
-        const int p = t[static_cast<std::size_t>(prev(i))];
-        const int q = t[static_cast<std::size_t>((i + len) % m_)];
-        double fin = 0.0, rin = 0.0;  // the segment's inner edges, forward and reversed
-        for (int k = 0; k + 1 < len; ++k) {
-          const int a = t[static_cast<std::size_t>((i + k) % m_)], b = t[static_cast<std::size_t>((i + k + 1) % m_)];
-          fin += c(a, b);
-          rin += c(b, a);
-        }
-        const double gain = c(p, s0) + c(sl, q) - c(p, q);
-        double best = gain - kEps;
-        int best_k = -1;
-        bool best_rev = false;
-        // Edges (x, y) outside the segment: from position i+len to i-2 (cyclically).
-        for (int step = 0; step < m_ - len - 1; ++step) {
-          const int k = (i + len + step) % m_;
-          const int x = t[static_cast<std::size_t>(k)], y = t[static_cast<std::size_t>(next(k))];
-          const double cxy = c(x, y);
-          const double f = c(x, s0) + c(sl, y) - cxy;
-          if (f < best) {
-            best = f;
-            best_k = k;
-            best_rev = false;
-          }
-          const double r = c(x, sl) + c(s0, y) - cxy + (rin - fin);
-          if (r < best) {
-            best = r;
-            best_k = k;
-            best_rev = true;
-          }
-        }
-        if (best_k >= 0) {
-          move_segment(t, i, len, best_k, best_rev);
-          T.cost += best - gain;
-          any = true;
-        }
-      }
-    }
-    return any;
+  // After any change of the tour: positions are re-indexed now, prefix sums when next needed.
+  void changed(const std::vector<int>& t) {
+    index_positions(t);
+    prefix_dirty_ = true;
   }
 
   // Moves the segment t[i..i+len-1] (cyclic) to just after position k (outside the segment).
@@ -423,18 +563,35 @@ class Memetic {
 
   // ---- evolution -------------------------------------------------------------------------------
 
-  static bool has_cost(const std::vector<Tour>& pop, double cost) {
-    return std::any_of(pop.begin(), pop.end(), [cost](const Tour& p) { return std::abs(p.cost - cost) <= kEps; });
+  // A sum of mixed edge codes: the same for every rotation of a tour (and its reversal when costs
+  // are symmetric), so that copies are recognised however they are written.
+  std::uint64_t edge_hash(const std::vector<int>& t) const {
+    std::uint64_t h = 0;
+    for (int k = 0; k < m_; ++k) {
+      auto a = static_cast<std::uint64_t>(t[static_cast<std::size_t>(k)]);
+      auto b = static_cast<std::uint64_t>(t[static_cast<std::size_t>(next(k))]);
+      if (inst_.symmetric() && b < a) std::swap(a, b);
+      std::uint64_t x = (a << 32) ^ b ^ 0x9E3779B97F4A7C15ULL;
+      x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ULL;
+      x = (x ^ (x >> 27)) * 0x94D049BB133111EBULL;
+      h += x ^ (x >> 31);
+    }
+    return h;
   }
-  // Tours of equal cost are taken for copies of one another: keeping one keeps the population diverse.
+  static bool contains(const std::vector<Tour>& pop, const Tour& t) {
+    return std::any_of(pop.begin(), pop.end(),
+                       [&t](const Tour& p) { return p.hash == t.hash && std::abs(p.cost - t.cost) <= kEps; });
+  }
+  // Copies are kept out of the population: they would crowd out diversity.
   static bool add_unique(std::vector<Tour>& pop, const Tour& t) {
-    if (has_cost(pop, t.cost)) return false;
+    if (contains(pop, t)) return false;
     pop.push_back(t);
     return true;
   }
 
   Tour polished(Tour t) {
     local_search(t);
+    t.hash = edge_hash(t.t);
     consider_best(t);
     return t;
   }
@@ -514,29 +671,35 @@ class Memetic {
       const Tour& p2 = tournament();
       Tour child = crossover(p1, p2);
       if (rng_.uniform01() < 0.1) mutate(child);
-      child = polished(std::move(child));
-      if (!has_cost(population_, child.cost)) add_unique(offspring, child);
+      local_search(child, &p1, &p2);
+      child.hash = edge_hash(child.t);
+      consider_best(child);
+      if (!contains(population_, child)) add_unique(offspring, child);
     }
     for (auto& o : offspring) population_.push_back(std::move(o));
     sort_population();
     if (static_cast<int>(population_.size()) > pop_size_) population_.resize(static_cast<std::size_t>(pop_size_));
   }
 
-  // Keep the best tour; refill the population with perturbed copies of it and with fresh tours.
+  // Restarts alternate between a fresh population (the best tour is kept aside, not in it: a
+  // population that converged on a poor region escapes it) and one around the best tour (perturbed
+  // copies of it beside fresh tours, to intensify around it).
   void restart() {
     ++stats_.restarts;
     population_.clear();
-    population_.push_back(best_);
-    for (int k = 1; k < pop_size_ && !should_stop(); ++k) {
+    const bool around_best = stats_.restarts % 2 == 0;
+    if (around_best) population_.push_back(best_);
+    for (int k = static_cast<int>(population_.size()); k < pop_size_ && !should_stop(); ++k) {
       Tour t = best_;
-      if (k % 2 == 1) {
+      if (around_best && k % 3 == 1) {
         mutate(t);
         mutate(t);
       } else {
-        t = k % 4 == 0 ? random_tour() : nearest_neighbour_tour();
+        t = k % 2 == 0 ? random_tour() : nearest_neighbour_tour();
       }
       add_unique(population_, polished(std::move(t)));
     }
+    if (population_.empty()) population_.push_back(best_);
     sort_population();
   }
 
@@ -546,8 +709,11 @@ class Memetic {
   int m_;
   int n_;
   Rng rng_;
-  Clock::time_point start_;
+  double start_;  // seconds on the chosen clock
   int pop_size_ = 10;
+  int k_ = 0;  // neighbours per cluster
+  int max_segment_ = 3;  // longest segment or-opt moves
+  std::vector<int> nbr_;
   int restart_after_ = 20;
   bool stopped_ = false;
   SolverStats stats_;
@@ -559,7 +725,12 @@ class Memetic {
   std::vector<double> fwd_, bwd_;
   std::vector<int> pos_;
   std::vector<int> scratch_;
-  std::vector<int> scratch_order_;
+  std::vector<int> scratch_nodes_;
+  std::vector<int> queue_;          // ring buffer of active clusters
+  std::size_t head_ = 0, tail_ = 0;  // queue_ holds m + 1 slots, so head_ == tail_ means empty
+  std::vector<char> queued_;
+  std::vector<int> succ_;  // per node: successor, predecessor in parent 1, then in parent 2
+  bool prefix_dirty_ = true;
   std::vector<int> best_co_;
   std::vector<char> mark_;
 };
