@@ -1,0 +1,1 @@
+laserseq_add_benchmark(bench_kinematics bench_kinematics.cpp)

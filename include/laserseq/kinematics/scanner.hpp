@@ -1,0 +1,223 @@
+#pragma once
+/// @file
+/// A two-mirror (galvanometer) scanner head with a focus shifter, modelled by exact reflection.
+///
+/// Head frame H (its pose on the flange is the mounting pose): origin at the pivot of mirror 2, z along the
+/// undeflected output beam (towards the workpiece). The laser arrives along +x on the line y = −e, z = 0 and
+/// hits mirror 1 at its pivot P1 = (0, −e, 0). Mirror 1 turns about −z through P1 (at φ1 = 0 it folds the beam
+/// to +y); mirror 2 turns about −x through the origin (at φ2 = 0 it folds the beam to +z). Both rotation axes
+/// lie in their mirror surfaces. The optical deflection is twice the mechanical angle, θi = 2φi: +φ1 moves the
+/// spot towards +x, +φ2 towards +y. The focusing optics sit before the mirrors, so the focus lies at the
+/// fixed optical path length e + w + δ from P1 (w the working distance, δ the focus offset).
+///
+/// On the plane z = h this gives exactly the closed form of the data README:
+/// `y = h·tan θ2, x = (h / cos θ2 + e)·tan θ1`, and its inverse is closed too (see `solve`).
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+#include <string>
+
+#include "laserseq/core/error.hpp"
+#include "laserseq/core/types.hpp"
+#include "laserseq/kinematics/concepts.hpp"
+#include "laserseq/kinematics/detail/fast_math.hpp"
+#include "laserseq/kinematics/detail/pose_math.hpp"
+#include "laserseq/kinematics/joint_limits.hpp"
+
+namespace laserseq::kinematics {
+
+/// Geometry and limits of a two-mirror head. The defaults describe a generic remote cutting head.
+struct TwoMirrorScannerParameters {
+  /// The head frame in the flange frame. Default: head axes parallel to the flange's, mirror 2 0.2 m in
+  /// front of the flange on its axis.
+  Pose mount = Pose(Eigen::Translation3d(0.0, 0.0, 0.2));
+  double mirror_spacing = 0.040;  ///< e, m: mirror 1 pivot to mirror 2 pivot
+  double working_distance = 0.5;  ///< w, m: mirror 2 pivot to the focus at u = 0
+  /// Joint limits of (φ1, φ2, δ): mechanical angles (rad) and focus offset (m).
+  JointLimits<3> limits = default_limits();
+
+  /// ±10° mechanical on both mirrors, ±50 mm of focus shift; 600 rad/s per mirror and 600 m/s of focus
+  /// shift. The speeds are chosen so that a scanner jump is two orders of magnitude faster than a robot
+  /// move of the same spot displacement: at the defaults mirror 1 moves the spot by 2·(e + w) = 1.08 m per
+  /// rad (648 m/s), mirror 2 by 2·w = 1 m per rad (600 m/s) and the focus shifter along the beam at 600 m/s,
+  /// where each joint of a KR 120 R2500 pro moves the focus at most ≈ 5.4 m/s (a1 at 136 °/s, 2.3 m from
+  /// the axis at the home pose). These are planning figures for a cost model, not a datasheet's.
+  static JointLimits<3> default_limits() {
+    JointLimits<3> l;
+    const double range = 10.0 * std::numbers::pi / 180.0;
+    l.lower = Eigen::Vector3d(-range, -range, -0.05);
+    l.upper = Eigen::Vector3d(range, range, 0.05);
+    l.max_velocity = Eigen::Vector3d(600.0, 600.0, 600.0);
+    return l;
+  }
+
+  /// Throws laserseq::Error for a non-positive spacing or distance, a mirror range beyond ±22.5°
+  /// mechanical (where the fold geometry breaks down), a focus range that would put the focus before
+  /// mirror 2, bad limits, or a mount that is not a rigid transform.
+  void validate() const {
+    limits.validate("TwoMirrorScannerParameters limits");
+    if (!(mirror_spacing > 0) || !std::isfinite(mirror_spacing))
+      throw Error("TwoMirrorScannerParameters: mirror_spacing must be positive (value " + num(mirror_spacing) + ")");
+    if (!(working_distance > 0) || !std::isfinite(working_distance))
+      throw Error("TwoMirrorScannerParameters: working_distance must be positive (value " + num(working_distance) +
+                  ")");
+    constexpr double max_mech = std::numbers::pi / 8;
+    for (int j = 0; j < 2; ++j) {
+      if (!(limits.lower[j] > -max_mech && limits.upper[j] < max_mech))
+        throw Error("TwoMirrorScannerParameters: mirror " + std::to_string(j + 1) +
+                    " range must lie inside ±22.5° mechanical");
+    }
+    const double worst = std::max(std::abs(limits.lower[0]), std::abs(limits.upper[0]));
+    if (!(working_distance + limits.lower[2] > mirror_spacing * (1.0 / std::cos(2 * worst) - 1.0)))
+      throw Error("TwoMirrorScannerParameters: the lowest focus offset (" + num(limits.lower[2]) +
+                  " m) puts the focus before mirror 2");
+    const Eigen::Matrix3d r = mount.linear();
+    if (!mount.matrix().allFinite() || !(r.transpose() * r - Eigen::Matrix3d::Identity()).isZero(1e-9) ||
+        !(r.determinant() > 0))
+      throw Error("TwoMirrorScannerParameters: mount is not a finite rigid transform");
+  }
+
+ private:
+  static std::string num(double v) {
+    std::ostringstream s;
+    s << v;
+    return s.str();
+  }
+};
+
+/// The two-mirror head with focus shifter; joints u = (φ1, φ2, δ). Immutable: share it between threads.
+///
+/// Example:
+/// @code
+/// laserseq::kinematics::TwoMirrorScanner head;                      // generic cutting head
+/// laserseq::Pose spot = head.beam(Eigen::Vector3d(0.05, -0.02, 0.01)); // focal frame in the flange frame
+/// auto s = head.solve(head.mount().inverse() * spot.translation());    // back to (0.05, -0.02, 0.01)
+/// if (!s) std::puts(laserseq::kinematics::to_string(s.status).data());
+/// @endcode
+class TwoMirrorScanner {
+ public:
+  static constexpr int kDof = 3;  ///< φ1, φ2 (mechanical, rad), δ (m)
+  /// Scanner joints (φ1, φ2, δ).
+  using Joints = Eigen::Vector3d;
+
+  /// A head from its parameters; throws laserseq::Error if they are invalid.
+  explicit TwoMirrorScanner(const TwoMirrorScannerParameters& p = {}) : p_(p) {
+    p_.validate();
+    mount_inv_ = p_.mount.inverse(Eigen::Isometry);
+    path0_ = p_.mirror_spacing + p_.working_distance;
+  }
+
+  /// The parameters.
+  [[nodiscard]] const TwoMirrorScannerParameters& parameters() const noexcept { return p_; }
+  /// The joint limits of (φ1, φ2, δ).
+  [[nodiscard]] const JointLimits<3>& limits() const noexcept { return p_.limits; }
+  /// The head frame in the flange frame.
+  [[nodiscard]] const Pose& mount() const noexcept { return p_.mount; }
+  /// Mirror spacing e, m.
+  [[nodiscard]] double mirror_spacing() const noexcept { return p_.mirror_spacing; }
+  /// Working distance w, m.
+  [[nodiscard]] double working_distance() const noexcept { return p_.working_distance; }
+
+  /// The focal-spot frame in the head frame: origin at the focus, z along the beam, x the head x axis
+  /// projected onto the plane normal to the beam (so that u = 0 gives the head axes).
+  template <class Derived>
+  [[nodiscard]] Pose head_beam(const Eigen::MatrixBase<Derived>& u) const noexcept {
+    Vec3 h2, d2;
+    const double travelled = trace(u[0], u[1], h2, d2);  // P1 → mirror 2
+    const Vec3 f = h2 + (path0_ + u[2] - travelled) * d2;
+    // Head x projected onto the plane normal to the beam: |e_x − d_x·d| = sqrt(1 − d_x²).
+    const Vec3 x = (Vec3::UnitX() - d2.x() * d2) * (1.0 / std::sqrt(1.0 - d2.x() * d2.x()));
+    Eigen::Matrix3d r;
+    r.col(0) = x;
+    r.col(1) = d2.cross(x);
+    r.col(2) = d2;
+    return detail::make_pose(r, f);
+  }
+
+  /// The focal-spot frame in the flange frame (mount · head_beam(u)).
+  template <class Derived>
+  [[nodiscard]] Pose beam(const Eigen::MatrixBase<Derived>& u) const noexcept {
+    return p_.mount * head_beam(u);
+  }
+
+  /// Where the beam for mirror angles (φ1, φ2) crosses the plane z = h of the head frame (whatever the focus).
+  [[nodiscard]] Vec3 spot_on_plane(double phi1, double phi2, double h) const noexcept {
+    Vec3 h2, d2;
+    (void)trace(phi1, phi2, h2, d2);
+    return h2 + ((h - h2.z()) / d2.z()) * d2;
+  }
+
+  /// The focus offset that puts the focus on the plane z = h for mirror angles (φ1, φ2) (closed form).
+  [[nodiscard]] double focus_offset_for_plane(double phi1, double phi2, double h) const noexcept {
+    const double c1 = std::cos(2 * phi1), c2 = std::cos(2 * phi2);
+    return p_.mirror_spacing / c1 + h / (c1 * c2) - path0_;
+  }
+
+  /// The joints that put the focus on p (head frame), in closed form: θ2 = atan2(y, z),
+  /// θ1 = atan2(x, ρ + e) with ρ = hypot(y, z), and the path length hypot(x, ρ + e) = e + w + δ.
+  /// Reports which limit stops it when p is out of range. Never throws.
+  [[nodiscard]] ScanSolution<3> solve(const Vec3& p) const noexcept {
+    ScanSolution<3> s;
+    if (!p.allFinite()) return s;  // kInvalidInput
+    if (!(p.z() > 0)) {
+      s.status = ScanStatus::kBehindHead;
+      return s;
+    }
+    const double rho = std::sqrt(p.y() * p.y() + p.z() * p.z());
+    const double a = rho + p_.mirror_spacing;
+    double u[3] = {0.5 * std::atan2(p.x(), a), 0.5 * std::atan2(p.y(), p.z()),
+                   std::sqrt(p.x() * p.x() + a * a) - path0_};
+    constexpr ScanStatus why[3] = {ScanStatus::kMirror1OutOfRange, ScanStatus::kMirror2OutOfRange,
+                                   ScanStatus::kFocusOutOfRange};
+    for (int j = 0; j < 3; ++j) {
+      const double lo = p_.limits.lower[j], hi = p_.limits.upper[j];
+      if (u[j] < lo - kSlack || u[j] > hi + kSlack) {
+        s.status = why[j];
+        return s;
+      }
+      u[j] = u[j] < lo ? lo : (u[j] > hi ? hi : u[j]);
+    }
+    s.u = Joints(u[0], u[1], u[2]);
+    s.status = ScanStatus::kOk;
+    return s;
+  }
+
+  /// `solve` for a point given in the flange frame.
+  [[nodiscard]] ScanSolution<3> solve_flange(const Vec3& p_flange) const noexcept {
+    return solve(mount_inv_ * p_flange);
+  }
+
+ private:
+  static constexpr double kSlack = 1e-12;
+
+  // Traces the ray through both mirrors: h2 is the hit point on mirror 2, d2 the output direction; returns
+  // the path length from P1 to h2. The incoming beam meets mirror 1 on its rotation axis, at P1, whatever
+  // φ1; mirror 2 is intersected exactly.
+  double trace(double phi1, double phi2, Vec3& h2, Vec3& d2) const noexcept {
+    constexpr double r = std::numbers::sqrt2 / 2;
+    double c1, s1, c2, s2;
+    detail::fast_sincos(phi1, s1, c1);
+    detail::fast_sincos(phi2, s2, c2);
+    // Mirror normals: Rz(−φ1)·(−1, 1, 0)/√2 and Rx(−φ2)·(0, −1, 1)/√2.
+    const Vec3 n1(r * (s1 - c1), r * (s1 + c1), 0.0);
+    const Vec3 n2(0.0, r * (s2 - c2), r * (s2 + c2));
+    const Vec3 p1(0, -p_.mirror_spacing, 0);
+    const Vec3 d0 = Vec3::UnitX();
+    const Vec3 d1 = d0 - 2.0 * d0.dot(n1) * n1;  // reflection on mirror 1
+    const double t2 = -n2.dot(p1) / n2.dot(d1);  // mirror 2 passes through the origin; |d1| = 1
+    h2 = p1 + t2 * d1;
+    d2 = d1 - 2.0 * d1.dot(n2) * n2;  // reflection on mirror 2
+    return t2;
+  }
+
+  TwoMirrorScannerParameters p_;
+  Pose mount_inv_;
+  double path0_ = 0;
+};
+
+static_assert(ScannerModel<TwoMirrorScanner>);
+
+}  // namespace laserseq::kinematics

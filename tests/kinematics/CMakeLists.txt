@@ -1,0 +1,7 @@
+laserseq_add_test(test_kinematics_opw test_opw.cpp)
+laserseq_add_test(test_kinematics_chain test_serial_chain.cpp)
+laserseq_add_test(test_kinematics_numeric_ik test_numeric_ik.cpp)
+laserseq_add_test(test_kinematics_scanner test_scanner.cpp)
+laserseq_add_test(test_kinematics_system test_system.cpp)
+laserseq_add_test(test_kinematics_conformance test_conformance.cpp)
+laserseq_add_test(test_kinematics_joint_limits test_joint_limits.cpp)

@@ -1,0 +1,101 @@
+// Serial chain: Jacobian against finite differences, construction errors.
+
+#include <gtest/gtest.h>
+
+#include <laserseq/core/random.hpp>
+#include <laserseq/kinematics/robots.hpp>
+#include <laserseq/kinematics/serial_chain.hpp>
+#include <limits>
+#include <numbers>
+
+namespace {
+
+namespace lk = laserseq::kinematics;
+using laserseq::Pose;
+using laserseq::Rng;
+using laserseq::Vec3;
+
+template <int N>
+Eigen::Matrix<double, 6, N> finite_difference_jacobian(const lk::SerialChain<N>& c,
+                                                       const Eigen::Matrix<double, N, 1>& q) {
+  Eigen::Matrix<double, 6, N> j;
+  const double h = 1e-6;
+  for (int i = 0; i < N; ++i) {
+    Eigen::Matrix<double, N, 1> a = q, b = q;
+    a[i] += h;
+    b[i] -= h;
+    const Pose pa = c.forward(a), pb = c.forward(b);
+    j.template block<3, 1>(0, i) = (pa.translation() - pb.translation()) / (2 * h);
+    const Eigen::AngleAxisd w(pa.linear() * pb.linear().transpose());
+    j.template block<3, 1>(3, i) = w.angle() * w.axis() / (2 * h);
+  }
+  return j;
+}
+
+// A 7-joint chain with two prismatic joints and skewed axes and origins.
+lk::SerialChain<7> mixed_chain() {
+  std::array<lk::ChainJoint, 7> j;
+  Rng rng(5);
+  for (int i = 0; i < 7; ++i) {
+    auto& jt = j[static_cast<std::size_t>(i)];
+    jt.origin = Pose::Identity();
+    jt.origin.translation() = Vec3(rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3), rng.uniform(0, 0.5));
+    jt.origin.linear() =
+        Eigen::AngleAxisd(rng.uniform(-1, 1), Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), 1).normalized())
+            .toRotationMatrix();
+    jt.axis = Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
+    jt.type = (i == 1 || i == 4) ? lk::JointType::kPrismatic : lk::JointType::kRevolute;
+  }
+  Pose tip = Pose::Identity();
+  tip.translation() = Vec3(0.1, 0.0, 0.2);
+  return lk::SerialChain<7>(j, tip, lk::JointLimits<7>::symmetric(std::numbers::pi, 1.0));
+}
+
+TEST(SerialChain, JacobianMatchesFiniteDifferencesOnTheKr120) {
+  const auto chain = lk::kr120r2500pro_chain();
+  Rng rng(11);
+  for (int k = 0; k < 500; ++k) {
+    Eigen::Matrix<double, 6, 1> q;
+    for (int i = 0; i < 6; ++i) q[i] = rng.uniform(chain.limits().lower[i], chain.limits().upper[i]);
+    const auto j = chain.jacobian(q);
+    ASSERT_LT((j - finite_difference_jacobian(chain, q)).cwiseAbs().maxCoeff(), 1e-7) << q.transpose();
+  }
+}
+
+TEST(SerialChain, JacobianMatchesFiniteDifferencesWithPrismaticJoints) {
+  const auto chain = mixed_chain();
+  EXPECT_FALSE(chain.revolute(1));
+  EXPECT_TRUE(chain.revolute(2));
+  Rng rng(12);
+  for (int k = 0; k < 500; ++k) {
+    Eigen::Matrix<double, 7, 1> q;
+    for (int i = 0; i < 7; ++i) q[i] = rng.uniform(-3, 3);
+    Pose p;
+    lk::SerialChain<7>::Jacobian j;
+    chain.forward_jacobian(q, p, j);
+    ASSERT_TRUE(p.isApprox(chain.forward(q), 1e-15));
+    ASSERT_LT((j - finite_difference_jacobian(chain, q)).cwiseAbs().maxCoeff(), 1e-7);
+  }
+}
+
+TEST(SerialChain, PrismaticJointTranslatesAlongItsAxis) {
+  std::array<lk::ChainJoint, 1> j{{{Pose::Identity(), Vec3(0, 0, 2), lk::JointType::kPrismatic}}};
+  const lk::SerialChain<1> c(j, Pose::Identity(), lk::JointLimits<1>::symmetric(1.0, 1.0));
+  EXPECT_LT((c.forward(Eigen::Matrix<double, 1, 1>(0.3)).translation() - Vec3(0, 0, 0.3)).norm(), 1e-15);
+}
+
+TEST(SerialChain, InvalidDescriptionsAreRejected) {
+  std::array<lk::ChainJoint, 1> j{{{Pose::Identity(), Vec3::Zero(), lk::JointType::kRevolute}}};
+  const auto l = lk::JointLimits<1>::symmetric(1.0, 1.0);
+  EXPECT_THROW(lk::SerialChain<1>(j, Pose::Identity(), l), laserseq::Error);
+  j[0].axis = Vec3::UnitZ();
+  j[0].origin.linear() = 2.0 * Eigen::Matrix3d::Identity();
+  EXPECT_THROW(lk::SerialChain<1>(j, Pose::Identity(), l), laserseq::Error);
+  j[0].origin = Pose::Identity();
+  auto bad = l;
+  bad.lower[0] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(lk::SerialChain<1>(j, Pose::Identity(), bad), laserseq::Error);
+  EXPECT_NO_THROW(lk::SerialChain<1>(j, Pose::Identity(), l));
+}
+
+}  // namespace
