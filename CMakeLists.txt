@@ -23,6 +23,12 @@ laserseq_find_core_dependencies()
 
 add_library(laserseq
   src/gtsp/tsplib.cpp
+  src/geometry/workpiece.cpp
+  src/io/json_util.cpp
+  src/io/contours_file.cpp
+  src/io/cell_file.cpp
+  src/io/plan_file.cpp
+  src/io/svg.cpp
 )
 add_library(laserseq::laserseq ALIAS laserseq)
 target_compile_features(laserseq PUBLIC cxx_std_20)
@@ -30,6 +36,7 @@ target_include_directories(laserseq PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(laserseq PUBLIC Eigen3::Eigen NLopt::nlopt)
+target_link_libraries(laserseq PRIVATE nlohmann_json::nlohmann_json)
 set_target_properties(laserseq PROPERTIES EXPORT_NAME laserseq POSITION_INDEPENDENT_CODE ON)
 laserseq_set_warnings(laserseq)
 

@@ -5,11 +5,11 @@
 macro(laserseq_find_core_dependencies)
   find_package(Eigen3 3.4 REQUIRED NO_MODULE)      # libeigen3-dev
   find_package(NLopt 2.7 REQUIRED)                 # libnlopt-dev, libnlopt-cxx-dev
+  find_package(nlohmann_json 3.11 REQUIRED)        # nlohmann-json3-dev (file I/O, linked privately)
 endmacro()
 
 # The command-line tool only.
 macro(laserseq_find_tool_dependencies)
-  find_package(nlohmann_json 3.11 REQUIRED)        # nlohmann-json3-dev
   find_package(CLI11 2.1 REQUIRED)                 # libcli11-dev
 endmacro()
 

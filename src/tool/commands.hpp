@@ -16,4 +16,10 @@ struct Command {
 /// `laserseq gtsp FILE`: solves a GTSPLIB instance with the built-in solver.
 Command add_gtsp_command(CLI::App& app);
 
+/// `laserseq draw --contours FILE --svg OUT`: draws a workpiece's contours seen from above.
+Command add_draw_command(CLI::App& app);
+
+/// `laserseq make-workpiece NAME --out DIR`: writes a built-in example workpiece (contours and cell).
+Command add_workpiece_command(CLI::App& app);
+
 }  // namespace laserseq::tool

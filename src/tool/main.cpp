@@ -11,7 +11,9 @@
 int main(int argc, char** argv) {
   CLI::App app{"laserseq: processing-order planning for remote laser cutting and welding cells"};
   app.require_subcommand(1);
-  const std::vector<laserseq::tool::Command> commands{laserseq::tool::add_gtsp_command(app)};
+  const std::vector<laserseq::tool::Command> commands{laserseq::tool::add_gtsp_command(app),
+                                                      laserseq::tool::add_draw_command(app),
+                                                      laserseq::tool::add_workpiece_command(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,112 @@
+#pragma once
+/// @file
+/// Cell files (`"format": "laserseq/cell"`, version 1): the robot, the scanner head on its flange, the
+/// workpiece pose and the collision geometry. `CellDescription` is plain data in SI units (m, rad, s); it
+/// does not depend on the kinematics module (see io/cell_system.hpp for building the models from it).
+
+#include <array>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "laserseq/core/types.hpp"
+#include "laserseq/io/common.hpp"
+
+namespace laserseq::io {
+
+/// Position, speed and optional acceleration limits of n joints (rad, rad/s, rad/s²; m for the focus).
+struct JointLimitsDescription {
+  std::vector<double> lower;             ///< lowest position of each joint
+  std::vector<double> upper;             ///< highest position of each joint
+  std::vector<double> max_velocity;      ///< speed limit of each joint
+  std::vector<double> max_acceleration;  ///< acceleration limit of each joint, or empty when unknown
+};
+
+/// The seven lengths (m) and the joint conventions of an ortho-parallel robot; see kinematics::OpwParameters.
+struct OpwDescription {
+  double a1 = 0;                                  ///< shoulder offset, m
+  double a2 = 0;                                  ///< elbow offset, m
+  double b = 0;                                   ///< lateral offset, m
+  double c1 = 0;                                  ///< height of axis 2, m
+  double c2 = 0;                                  ///< upper arm, m
+  double c3 = 0;                                  ///< forearm, m
+  double c4 = 0;                                  ///< wrist centre to flange, m
+  std::array<double, 6> offsets{};                ///< joint zero offsets, rad
+  std::array<double, 6> signs{1, 1, 1, 1, 1, 1};  ///< joint directions, ±1
+};
+
+/// The robot of a cell.
+struct RobotDescription {
+  std::string kind = "opw";                      ///< robot model kind; "opw" is the only one so far
+  std::string model;                             ///< a named parameter set, e.g. "KUKA KR 120 R2500 pro"
+  std::optional<OpwDescription> opw;             ///< explicit parameters (instead of `model`)
+  Pose base = Pose::Identity();                  ///< world_T_base
+  std::optional<JointLimitsDescription> limits;  ///< 6 joints; when absent, the named model's own limits
+};
+
+/// The two-mirror scanner head (see kinematics::TwoMirrorScannerParameters). The defaults are the generic
+/// head of the kinematics module.
+struct ScannerDescription {
+  std::string kind = "two_mirror";                         ///< scanner model kind; "two_mirror" is the only one so far
+  Pose mount = Pose(Eigen::Translation3d(0.0, 0.0, 0.2));  ///< flange_T_head
+  double mirror_spacing = 0.040;                           ///< e, m
+  double working_distance = 0.5;                           ///< w, m
+  /// φ1, φ2 (mechanical, rad) and δ (m): ±10°, ±50 mm, 600 rad/s and 600 m/s.
+  JointLimitsDescription limits{{-0.17453292519943295, -0.17453292519943295, -0.05},
+                                {0.17453292519943295, 0.17453292519943295, 0.05},
+                                {600.0, 600.0, 600.0},
+                                {}};
+};
+
+/// A collision object: a primitive or a mesh, placed in its parent's frame.
+struct CollisionObject {
+  /// The geometry.
+  enum class Shape {
+    kBox,       ///< `size` (full side lengths), centred on the pose
+    kSphere,    ///< `radius`
+    kCylinder,  ///< `radius` and `length` along the pose's z axis, centred on the pose
+    kMesh,      ///< the STL file `path`, its coordinates in `mesh_unit`
+  };
+  std::string name;                           ///< optional, for messages
+  Shape shape = Shape::kBox;                  ///< which geometry
+  Pose pose = Pose::Identity();               ///< parent_T_object
+  Vec3 size = Vec3::Zero();                   ///< box sides, m
+  double radius = 0;                          ///< sphere or cylinder radius, m
+  double length = 0;                          ///< cylinder length, m
+  std::string path;                           ///< mesh file as written (relative to the cell file's folder)
+  LengthUnit mesh_unit = LengthUnit::kMetre;  ///< unit of the mesh's coordinates
+};
+
+/// The workpiece: where it is and what it is made of.
+struct WorkpieceDescription {
+  Pose pose = Pose::Identity();            ///< world_T_workpiece: contours are given in the workpiece frame
+  std::string contours;                    ///< optional contour file, as written (relative to the cell file)
+  std::vector<CollisionObject> collision;  ///< in the workpiece frame
+};
+
+/// A whole cell, SI units. Plain data; validated by read_cell and format_cell.
+struct CellDescription {
+  std::string name;                        ///< optional
+  RobotDescription robot;                  ///< the robot and its base
+  ScannerDescription scanner;              ///< the head on the flange
+  WorkpieceDescription workpiece;          ///< pose, contour file, collision geometry
+  std::vector<CollisionObject> obstacles;  ///< fixed cell geometry (table, fence), in the world frame
+};
+
+/// The cell of a cell file. Throws laserseq::Error naming the file and JSON path for malformed JSON, a wrong
+/// format or version, a missing or mistyped field, or a value out of range (lower > upper, a non-positive
+/// speed or length, a sign other than ±1, a pose that is not a rotation); unknown fields as in common.hpp.
+CellDescription read_cell(const std::filesystem::path& file, Warnings* warnings = nullptr);
+
+/// read_cell from text; `source` names it in messages.
+CellDescription parse_cell(std::string_view text, std::string_view source = "<cell>", Warnings* warnings = nullptr);
+
+/// The text of a cell file. Throws laserseq::Error for a description that read_cell would reject.
+std::string format_cell(const CellDescription& cell, const WriteOptions& options = {});
+
+/// Writes format_cell to `file`; throws laserseq::Error when it cannot be written.
+void write_cell(const std::filesystem::path& file, const CellDescription& cell, const WriteOptions& options = {});
+
+}  // namespace laserseq::io

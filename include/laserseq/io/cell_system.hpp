@@ -1,0 +1,151 @@
+#pragma once
+/// @file
+/// From a cell description to the kinematic models: the OPW robot, the two-mirror scanner and the 9-DOF
+/// remote laser system (kinematics module), and back from those models to a description.
+///
+/// Example:
+/// @code
+/// const laserseq::io::CellDescription cell = laserseq::io::read_cell("examples/plateaus38/cell.json");
+/// const laserseq::io::CellSystem sys = laserseq::io::make_system(cell);
+/// const laserseq::Pose world_T_workpiece = cell.workpiece.pose;
+/// @endcode
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "laserseq/core/error.hpp"
+#include "laserseq/geometry/contour.hpp"
+#include "laserseq/io/cell_file.hpp"
+#include "laserseq/kinematics.hpp"
+
+namespace laserseq::io {
+
+/// The remote laser system of a cell: an OPW robot carrying a two-mirror scanner, 9 joints.
+using CellSystem = kinematics::RemoteLaserSystem<kinematics::OpwModel, kinematics::TwoMirrorScanner>;
+
+/// The name of the default robot's parameter set.
+inline constexpr const char* kDefaultRobotModel = "KUKA KR 120 R2500 pro";
+
+/// The description of N joints' limits.
+template <int N>
+JointLimitsDescription describe_limits(const kinematics::JointLimits<N>& l) {
+  JointLimitsDescription d;
+  for (int j = 0; j < N; ++j) {
+    d.lower.push_back(l.lower[j]);
+    d.upper.push_back(l.upper[j]);
+    d.max_velocity.push_back(l.max_velocity[j]);
+    if (l.has_acceleration()) d.max_acceleration.push_back(l.max_acceleration[j]);
+  }
+  return d;
+}
+
+/// N joints' limits from their description; throws laserseq::Error naming `where` for a wrong joint count
+/// or invalid limits.
+template <int N>
+kinematics::JointLimits<N> joint_limits(const JointLimitsDescription& d, const std::string& where) {
+  const auto n = static_cast<std::size_t>(N);
+  if (d.lower.size() != n || d.upper.size() != n || d.max_velocity.size() != n ||
+      !(d.max_acceleration.empty() || d.max_acceleration.size() == n))
+    throw Error(where + ": expected limits of " + std::to_string(N) + " joints");
+  kinematics::JointLimits<N> l;
+  for (std::size_t j = 0; j < n; ++j) {
+    const auto i = static_cast<Eigen::Index>(j);
+    l.lower[i] = d.lower[j];
+    l.upper[i] = d.upper[j];
+    l.max_velocity[i] = d.max_velocity[j];
+  }
+  for (std::size_t j = 0; j < d.max_acceleration.size(); ++j)
+    l.max_acceleration[static_cast<Eigen::Index>(j)] = d.max_acceleration[j];
+  l.validate(where);
+  return l;
+}
+
+/// The OPW parameters of a cell's robot: its explicit parameters, or the named set. Throws laserseq::Error
+/// for a kind other than "opw" or an unknown name (the message lists the known ones).
+inline kinematics::OpwParameters opw_parameters(const CellDescription& cell) {
+  const RobotDescription& r = cell.robot;
+  if (r.kind != "opw") throw Error("cell robot.kind: \"" + r.kind + "\" cannot be built; only \"opw\" can");
+  if (r.opw) {
+    kinematics::OpwParameters p;
+    p.a1 = r.opw->a1;
+    p.a2 = r.opw->a2;
+    p.b = r.opw->b;
+    p.c1 = r.opw->c1;
+    p.c2 = r.opw->c2;
+    p.c3 = r.opw->c3;
+    p.c4 = r.opw->c4;
+    p.offsets = r.opw->offsets;
+    p.signs = r.opw->signs;
+    p.validate();
+    return p;
+  }
+  std::string known;
+  for (const auto& s : kinematics::opw_parameter_sets()) {
+    if (s.name == r.model) return s.parameters;
+    if (!known.empty()) known += ", ";
+    known += '"';
+    known += s.name;
+    known += '"';
+  }
+  throw Error("cell robot.model: unknown parameter set \"" + r.model + "\" (known: " + known + ")");
+}
+
+/// The robot's joint limits: as described, or the named model's own (only the KR 120 R2500 pro has them).
+inline kinematics::JointLimits<6> robot_limits(const CellDescription& cell) {
+  if (cell.robot.limits) return joint_limits<6>(*cell.robot.limits, "cell robot.joint_limits");
+  if (!cell.robot.opw && cell.robot.model == kDefaultRobotModel) return kinematics::kr120r2500pro_limits();
+  throw Error("cell robot.joint_limits: required for \"" +
+              (cell.robot.opw ? std::string("explicit parameters") : cell.robot.model) +
+              "\" (laserseq knows the limits of the " + kDefaultRobotModel + " only)");
+}
+
+/// The cell's robot as an OPW model with its limits.
+inline kinematics::OpwModel make_robot(const CellDescription& cell) {
+  return kinematics::OpwModel(opw_parameters(cell), robot_limits(cell));
+}
+
+/// The cell's scanner head. Throws laserseq::Error for a kind other than "two_mirror" or invalid parameters.
+inline kinematics::TwoMirrorScanner make_scanner(const CellDescription& cell) {
+  const ScannerDescription& s = cell.scanner;
+  if (s.kind != "two_mirror")
+    throw Error("cell scanner.kind: \"" + s.kind + "\" cannot be built; only \"two_mirror\" can");
+  kinematics::TwoMirrorScannerParameters p;
+  p.mount = s.mount;
+  p.mirror_spacing = s.mirror_spacing;
+  p.working_distance = s.working_distance;
+  p.limits = joint_limits<3>(s.limits, "cell scanner limits");
+  return kinematics::TwoMirrorScanner(p);
+}
+
+/// The cell's 9-DOF system, the robot on its base pose.
+inline CellSystem make_system(const CellDescription& cell) {
+  return CellSystem(make_robot(cell), make_scanner(cell), cell.robot.base);
+}
+
+/// The reference cell without a workpiece: the KR 120 R2500 pro (model name, limits written out) at the
+/// world origin, carrying the default scanner head.
+inline CellDescription default_cell() {
+  CellDescription c;
+  c.name = "KR 120 R2500 pro with a two-mirror scanner";
+  c.robot.kind = "opw";
+  c.robot.model = kDefaultRobotModel;
+  c.robot.limits = describe_limits(kinematics::kr120r2500pro_limits());
+  const kinematics::TwoMirrorScannerParameters p;
+  c.scanner.mount = p.mount;
+  c.scanner.mirror_spacing = p.mirror_spacing;
+  c.scanner.working_distance = p.working_distance;
+  c.scanner.limits = describe_limits(p.limits);
+  return c;
+}
+
+/// The contours in the world frame (they are given in the workpiece frame).
+inline std::vector<geometry::Contour> contours_in_world(const CellDescription& cell,
+                                                        const std::vector<geometry::Contour>& contours) {
+  std::vector<geometry::Contour> out;
+  out.reserve(contours.size());
+  for (const auto& c : contours) out.push_back(c.transformed(cell.workpiece.pose));
+  return out;
+}
+
+}  // namespace laserseq::io

@@ -1,0 +1,33 @@
+#pragma once
+/// @file
+/// Contour files (`"format": "laserseq/contours"`, version 1): the contours of a workpiece with their
+/// process data, in the workpiece frame. See docs/file-formats.md.
+
+#include <filesystem>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "laserseq/geometry/contour.hpp"
+#include "laserseq/io/common.hpp"
+
+namespace laserseq::io {
+
+/// The contours of a contour file. Throws laserseq::Error naming the file and JSON path for malformed JSON,
+/// a wrong format or version, a missing or mistyped field, an out-of-range value, a duplicate id or bad
+/// geometry (see geometry::Contour); unknown fields as described in common.hpp.
+std::vector<geometry::Contour> read_contours(const std::filesystem::path& file, Warnings* warnings = nullptr);
+
+/// read_contours from text; `source` names it in messages.
+std::vector<geometry::Contour> parse_contours(std::string_view text, std::string_view source = "<contours>",
+                                              Warnings* warnings = nullptr);
+
+/// The text of a contour file for `contours`. Process data shared by every contour is written once at the
+/// top; a single normal is written for a planar contour. Throws laserseq::Error for duplicate ids.
+std::string format_contours(const std::vector<geometry::Contour>& contours, const WriteOptions& options = {});
+
+/// Writes format_contours to `file`; throws laserseq::Error when it cannot be written.
+void write_contours(const std::filesystem::path& file, const std::vector<geometry::Contour>& contours,
+                    const WriteOptions& options = {});
+
+}  // namespace laserseq::io

@@ -1,0 +1,350 @@
+// Cell files. The reader validates every number where it stands, so that a message names its JSON path;
+// the writer validates the description by reading its own output back.
+#include "laserseq/io/cell_file.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <utility>
+
+#include "cell_json.hpp"
+#include "json_util.hpp"
+#include "laserseq/core/error.hpp"
+
+namespace laserseq::io {
+
+using detail::Context;
+using detail::Json;
+using detail::Node;
+using detail::OJson;
+
+namespace detail {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+double positive(const Node& n, double value, const char* what) {
+  if (!(value > 0)) n.fail(std::string(what) + " must be positive (value " + describe(n.json()) + ")");
+  return value;
+}
+
+// Limits of `joints` joints. `angular[j]`: joint j is an angle (degrees in the file) or a length (unit).
+JointLimitsDescription read_limits(const Node& n, const std::vector<bool>& angular, const char* lo_key,
+                                   const char* hi_key, const char* v_key, const char* a_key) {
+  const std::size_t count = angular.size();
+  const Node lo = n.at(lo_key), hi = n.at(hi_key), v = n.at(v_key);
+  lo.expect_size(count);
+  hi.expect_size(count);
+  v.expect_size(count);
+  JointLimitsDescription l;
+  const double k = n.context().metres_per_unit;
+  for (std::size_t j = 0; j < count; ++j) {
+    const double s = angular[j] ? kDeg : k;
+    l.lower.push_back(lo[j].number() * s);
+    l.upper.push_back(hi[j].number() * s);
+    l.max_velocity.push_back(positive(v[j], v[j].number() * s, "a speed limit"));
+    if (l.lower[j] > l.upper[j])
+      lo[j].fail("lower limit " + describe(lo[j].json()) + " exceeds upper limit " + describe(hi[j].json()) + " (" +
+                 hi.path() + "[" + std::to_string(j) + "])");
+  }
+  if (const auto a = n.find(a_key)) {
+    a->expect_size(count);
+    for (std::size_t j = 0; j < count; ++j)
+      l.max_acceleration.push_back(
+          positive((*a)[j], (*a)[j].number() * (angular[j] ? kDeg : k), "an acceleration limit"));
+  }
+  return l;
+}
+
+CollisionObject read_object(const Node& n) {
+  n.expect_fields({"name", "type", "pose", "size", "radius", "length", "path", "unit"});
+  CollisionObject o;
+  if (const auto name = n.find("name")) o.name = name->string();
+  if (const auto p = n.find("pose")) o.pose = read_pose(*p);
+  const Node type = n.at("type");
+  const std::string t = type.string();
+  auto reject = [&](std::initializer_list<const char*> keys) {
+    for (const char* k : keys)
+      if (const auto f = n.find(k)) f->fail("not a field of a " + t);
+  };
+  if (t == "box") {
+    o.shape = CollisionObject::Shape::kBox;
+    const Node s = n.at("size");
+    o.size = s.vec3(n.context().metres_per_unit);
+    for (std::size_t i = 0; i < 3; ++i) positive(s[i], o.size[static_cast<Eigen::Index>(i)], "a box side");
+    reject({"radius", "length", "path", "unit"});
+  } else if (t == "sphere" || t == "cylinder") {
+    o.shape = t == "sphere" ? CollisionObject::Shape::kSphere : CollisionObject::Shape::kCylinder;
+    const Node r = n.at("radius");
+    o.radius = positive(r, r.length(), "the radius");
+    if (t == "cylinder") {
+      const Node l = n.at("length");
+      o.length = positive(l, l.length(), "the length");
+      reject({"size", "path", "unit"});
+    } else {
+      reject({"size", "length", "path", "unit"});
+    }
+  } else if (t == "mesh") {
+    o.shape = CollisionObject::Shape::kMesh;
+    const Node p = n.at("path");
+    o.path = p.string();
+    if (o.path.empty()) p.fail("must not be empty");
+    const Node u = n.at("unit");
+    const std::string us = u.string();
+    if (us == "m") {
+      o.mesh_unit = LengthUnit::kMetre;
+    } else if (us == "mm") {
+      o.mesh_unit = LengthUnit::kMillimetre;
+    } else {
+      u.fail("expected \"m\" or \"mm\", got " + describe(u.json()));
+    }
+    reject({"size", "radius", "length"});
+  } else {
+    type.fail("expected \"box\", \"sphere\", \"cylinder\" or \"mesh\", got " + describe(type.json()));
+  }
+  return o;
+}
+
+std::vector<CollisionObject> read_objects(const Node& list) {
+  std::vector<CollisionObject> v;
+  for (std::size_t i = 0; i < list.size(); ++i) v.push_back(read_object(list[i]));
+  return v;
+}
+
+RobotDescription read_robot(const Node& n) {
+  n.expect_fields({"kind", "model", "parameters", "base", "joint_limits"});
+  RobotDescription r;
+  const Node kind = n.at("kind");
+  r.kind = kind.string();
+  if (r.kind != "opw") kind.fail("expected \"opw\" (the only robot kind so far), got " + describe(kind.json()));
+  const auto model = n.find("model");
+  const auto params = n.find("parameters");
+  if (model && params) params->fail("give either \"model\" or \"parameters\", not both");
+  if (!model && !params) n.fail("missing required field: \"model\" (a parameter-set name) or \"parameters\"");
+  if (model) {
+    r.model = model->string();
+    if (r.model.empty()) model->fail("must not be empty");
+  }
+  if (params) {
+    params->expect_fields({"a1", "a2", "b", "c1", "c2", "c3", "c4", "offsets_deg", "signs"});
+    OpwDescription p;
+    p.a1 = params->at("a1").length();
+    p.a2 = params->at("a2").length();
+    p.b = params->at("b").length();
+    p.c1 = params->at("c1").length();
+    p.c2 = positive(params->at("c2"), params->at("c2").length(), "c2");
+    p.c3 = params->at("c3").length();
+    p.c4 = params->at("c4").length();
+    if (p.c4 < 0) params->at("c4").fail("must be >= 0 (value " + describe(params->at("c4").json()) + ")");
+    if (!(std::hypot(p.a2, p.c3) > 0)) params->at("c3").fail("a2 and c3 must not both be 0");
+    const auto off = params->at("offsets_deg").numbers(6, kDeg);
+    const Node signs = params->at("signs");
+    const auto sg = signs.numbers(6);
+    for (std::size_t j = 0; j < 6; ++j) {
+      p.offsets[j] = off[j];
+      if (sg[j] != 1.0 && sg[j] != -1.0) signs[j].fail("expected 1 or -1, got " + describe(signs[j].json()));
+      p.signs[j] = sg[j];
+    }
+    r.opw = p;
+  }
+  r.base = read_pose(n.at("base"));
+  if (const auto l = n.find("joint_limits")) {
+    l->expect_fields({"lower_deg", "upper_deg", "speed_deg_s", "acceleration_deg_s2"});
+    r.limits =
+        read_limits(*l, std::vector<bool>(6, true), "lower_deg", "upper_deg", "speed_deg_s", "acceleration_deg_s2");
+  }
+  return r;
+}
+
+ScannerDescription read_scanner(const Node& n) {
+  n.expect_fields({"kind", "mount", "mirror_spacing", "working_distance", "mirrors", "focus"});
+  ScannerDescription s;
+  const Node kind = n.at("kind");
+  s.kind = kind.string();
+  if (s.kind != "two_mirror")
+    kind.fail("expected \"two_mirror\" (the only scanner kind so far), got " + describe(kind.json()));
+  s.mount = read_pose(n.at("mount"));
+  s.mirror_spacing = positive(n.at("mirror_spacing"), n.at("mirror_spacing").length(), "mirror_spacing");
+  s.working_distance = positive(n.at("working_distance"), n.at("working_distance").length(), "working_distance");
+  const Node m = n.at("mirrors");
+  m.expect_fields({"lower_deg", "upper_deg", "speed_deg_s", "acceleration_deg_s2"});
+  const JointLimitsDescription ml =
+      read_limits(m, {true, true}, "lower_deg", "upper_deg", "speed_deg_s", "acceleration_deg_s2");
+  const Node f = n.at("focus");
+  f.expect_fields({"lower", "upper", "speed", "acceleration"});
+  JointLimitsDescription fl;
+  fl.lower = {f.at("lower").length()};
+  fl.upper = {f.at("upper").length()};
+  fl.max_velocity = {positive(f.at("speed"), f.at("speed").length(), "the focus speed")};
+  if (fl.lower[0] > fl.upper[0])
+    f.at("lower").fail("lower limit " + describe(f.at("lower").json()) + " exceeds upper limit " +
+                       describe(f.at("upper").json()));
+  if (const auto a = f.find("acceleration"))
+    fl.max_acceleration = {positive(*a, a->length(), "the focus acceleration")};
+  if (ml.max_acceleration.empty() != fl.max_acceleration.empty())
+    n.fail("give accelerations for both the mirrors and the focus, or for neither");
+  s.limits = ml;
+  s.limits.lower.push_back(fl.lower[0]);
+  s.limits.upper.push_back(fl.upper[0]);
+  s.limits.max_velocity.push_back(fl.max_velocity[0]);
+  if (!fl.max_acceleration.empty()) s.limits.max_acceleration.push_back(fl.max_acceleration[0]);
+  return s;
+}
+
+OJson limits_json(const JointLimitsDescription& l, const std::vector<bool>& angular, const WriteOptions& o,
+                  const char* lo_key, const char* hi_key, const char* v_key, const char* a_key) {
+  OJson j = OJson::object();
+  auto conv = [&](const std::vector<double>& v) {
+    OJson a = OJson::array();
+    for (std::size_t i = 0; i < v.size(); ++i) a.push_back(angular[i] ? out_angle(v[i], o) : out_length(v[i], o));
+    return a;
+  };
+  j[lo_key] = conv(l.lower);
+  j[hi_key] = conv(l.upper);
+  j[v_key] = conv(l.max_velocity);
+  if (!l.max_acceleration.empty()) j[a_key] = conv(l.max_acceleration);
+  return j;
+}
+
+OJson object_json(const CollisionObject& c, const WriteOptions& o) {
+  OJson j = OJson::object();
+  if (!c.name.empty()) j["name"] = c.name;
+  switch (c.shape) {
+    case CollisionObject::Shape::kBox:
+      j["type"] = "box";
+      j["size"] = {out_length(c.size.x(), o), out_length(c.size.y(), o), out_length(c.size.z(), o)};
+      break;
+    case CollisionObject::Shape::kSphere:
+      j["type"] = "sphere";
+      j["radius"] = out_length(c.radius, o);
+      break;
+    case CollisionObject::Shape::kCylinder:
+      j["type"] = "cylinder";
+      j["radius"] = out_length(c.radius, o);
+      j["length"] = out_length(c.length, o);
+      break;
+    case CollisionObject::Shape::kMesh:
+      j["type"] = "mesh";
+      j["path"] = c.path;
+      j["unit"] = unit_name(c.mesh_unit);
+      break;
+  }
+  j["pose"] = pose_json(c.pose, o);
+  return j;
+}
+
+OJson objects_json(const std::vector<CollisionObject>& v, const WriteOptions& o) {
+  OJson a = OJson::array();
+  for (const auto& c : v) a.push_back(object_json(c, o));
+  return a;
+}
+
+}  // namespace
+
+CellDescription read_cell_node(const Node& root) {
+  check_header(root, "laserseq/cell");
+  root.expect_fields({"format", "version", "unit", "name", "robot", "scanner", "workpiece", "obstacles"});
+  read_unit(root);
+  CellDescription c;
+  if (const auto name = root.find("name")) c.name = name->string();
+  c.robot = read_robot(root.at("robot"));
+  c.scanner = read_scanner(root.at("scanner"));
+  const Node w = root.at("workpiece");
+  w.expect_fields({"pose", "contours", "collision"});
+  c.workpiece.pose = read_pose(w.at("pose"));
+  if (const auto f = w.find("contours")) c.workpiece.contours = f->string();
+  if (const auto col = w.find("collision")) c.workpiece.collision = read_objects(*col);
+  if (const auto obs = root.find("obstacles")) c.obstacles = read_objects(*obs);
+  return c;
+}
+
+OJson cell_json(const CellDescription& c, const WriteOptions& o) {
+  OJson j = OJson::object();
+  j["format"] = "laserseq/cell";
+  j["version"] = 1;
+  j["unit"] = unit_name(o.unit);
+  if (!c.name.empty()) j["name"] = c.name;
+  OJson r = OJson::object();
+  r["kind"] = c.robot.kind;
+  if (c.robot.opw) {
+    const OpwDescription& p = *c.robot.opw;
+    OJson pj = OJson::object();
+    pj["a1"] = out_length(p.a1, o);
+    pj["a2"] = out_length(p.a2, o);
+    pj["b"] = out_length(p.b, o);
+    pj["c1"] = out_length(p.c1, o);
+    pj["c2"] = out_length(p.c2, o);
+    pj["c3"] = out_length(p.c3, o);
+    pj["c4"] = out_length(p.c4, o);
+    pj["offsets_deg"] = out_angles(std::vector<double>(p.offsets.begin(), p.offsets.end()), o);
+    pj["signs"] = OJson(std::vector<double>(p.signs.begin(), p.signs.end()));
+    r["parameters"] = std::move(pj);
+  } else {
+    r["model"] = c.robot.model;
+  }
+  r["base"] = pose_json(c.robot.base, o);
+  if (c.robot.limits)
+    r["joint_limits"] = limits_json(*c.robot.limits, std::vector<bool>(6, true), o, "lower_deg", "upper_deg",
+                                    "speed_deg_s", "acceleration_deg_s2");
+  j["robot"] = std::move(r);
+
+  OJson s = OJson::object();
+  const ScannerDescription& sc = c.scanner;
+  s["kind"] = sc.kind;
+  s["mount"] = pose_json(sc.mount, o);
+  s["mirror_spacing"] = out_length(sc.mirror_spacing, o);
+  s["working_distance"] = out_length(sc.working_distance, o);
+  const auto& l = sc.limits;
+  if (l.lower.size() != 3 || l.upper.size() != 3 || l.max_velocity.size() != 3 ||
+      !(l.max_acceleration.empty() || l.max_acceleration.size() == 3))
+    throw Error("format_cell: the scanner limits need 3 joints (φ1, φ2, δ)");
+  auto first2 = [](const std::vector<double>& v) { return std::vector<double>(v.begin(), v.begin() + 2); };
+  JointLimitsDescription ml{first2(l.lower), first2(l.upper), first2(l.max_velocity),
+                            l.max_acceleration.empty() ? std::vector<double>{} : first2(l.max_acceleration)};
+  s["mirrors"] = limits_json(ml, {true, true}, o, "lower_deg", "upper_deg", "speed_deg_s", "acceleration_deg_s2");
+  OJson f = OJson::object();
+  f["lower"] = out_length(l.lower[2], o);
+  f["upper"] = out_length(l.upper[2], o);
+  f["speed"] = out_length(l.max_velocity[2], o);
+  if (!l.max_acceleration.empty()) f["acceleration"] = out_length(l.max_acceleration[2], o);
+  s["focus"] = std::move(f);
+  j["scanner"] = std::move(s);
+
+  OJson w = OJson::object();
+  w["pose"] = pose_json(c.workpiece.pose, o);
+  if (!c.workpiece.contours.empty()) w["contours"] = c.workpiece.contours;
+  if (!c.workpiece.collision.empty()) w["collision"] = objects_json(c.workpiece.collision, o);
+  j["workpiece"] = std::move(w);
+  if (!c.obstacles.empty()) j["obstacles"] = objects_json(c.obstacles, o);
+  return j;
+}
+
+void validate_cell(const CellDescription& c, const std::string& where) {
+  // Everything read_cell checks, by reading back what would be written (exactly, in metres).
+  const OJson j = cell_json(c, WriteOptions{LengthUnit::kMetre, -1});
+  const Json plain = Json::parse(j.dump());
+  Context ctx{where, nullptr, 1.0};
+  (void)read_cell_node(Node(plain, "", ctx));
+}
+
+}  // namespace detail
+
+CellDescription parse_cell(std::string_view text, std::string_view source, Warnings* warnings) {
+  Context ctx{std::string(source), warnings, 1.0};
+  const Json doc = detail::parse_document(text, ctx);
+  return detail::read_cell_node(Node(doc, "", ctx));
+}
+
+CellDescription read_cell(const std::filesystem::path& file, Warnings* warnings) {
+  return parse_cell(detail::read_text_file(file), file.string(), warnings);
+}
+
+std::string format_cell(const CellDescription& cell, const WriteOptions& options) {
+  detail::validate_cell(cell, "format_cell");
+  return detail::pretty(detail::cell_json(cell, options));
+}
+
+void write_cell(const std::filesystem::path& file, const CellDescription& cell, const WriteOptions& options) {
+  detail::write_text_file(file, format_cell(cell, options));
+}
+
+}  // namespace laserseq::io

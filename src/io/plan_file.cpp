@@ -1,0 +1,295 @@
+// Plan files. Configurations are written a1…a6, φ1, φ2 in degrees and δ in the file's unit, like every
+// other angle and length in laserseq's files; trajectories are rows [t, q…].
+#include "laserseq/io/plan_file.hpp"
+
+#include <cinttypes>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <numbers>
+#include <utility>
+
+#include "cell_json.hpp"
+#include "json_util.hpp"
+#include "laserseq/core/error.hpp"
+
+namespace laserseq::io {
+
+using detail::Context;
+using detail::Json;
+using detail::Node;
+using detail::OJson;
+
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// q from `count` numbers of `n` starting at `first`.
+PlanConfig read_q(const Node& n, std::size_t first) {
+  PlanConfig q;
+  for (std::size_t j = 0; j < 9; ++j) {
+    const double v = n[first + j].number();
+    q[static_cast<Eigen::Index>(j)] = j < 8 ? v * kDeg : v * n.context().metres_per_unit;
+  }
+  return q;
+}
+
+PlanConfig read_config(const Node& n) {
+  n.expect_size(9);
+  return read_q(n, 0);
+}
+
+std::vector<TrajectoryPoint> read_trajectory(const Node& n) {
+  std::vector<TrajectoryPoint> v(n.size());
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    const Node row = n[i];
+    if (row.size() != 10) row.fail("expected a row [t, q1, …, q9] of 10 numbers, got " + std::to_string(row.size()));
+    v[i].t = row[0].number();
+    if (v[i].t < 0) row[0].fail("time must be >= 0 (value " + detail::describe(row[0].json()) + ")");
+    if (i > 0 && v[i].t < v[i - 1].t) row[0].fail("times must not decrease (previous row has a later time)");
+    v[i].q = read_q(row, 1);
+  }
+  return v;
+}
+
+double nonnegative(const Node& n) {
+  const double v = n.number();
+  if (v < 0) n.fail("must be >= 0 (value " + detail::describe(n.json()) + ")");
+  return v;
+}
+
+void read_file_ref(const Node& n, std::string& path, std::string& digest) {
+  n.expect_fields({"path", "digest"});
+  const Node p = n.at("path");
+  path = p.string();
+  if (path.empty()) p.fail("must not be empty");
+  if (const auto d = n.find("digest")) digest = d->string();
+}
+
+PlanDescription read_plan_node(const Node& root) {
+  detail::check_header(root, "laserseq/plan");
+  root.expect_fields({"format", "version", "unit", "cell", "cell_file", "contours_file", "sequence", "intertask",
+                      "metrics", "solver"});
+  detail::read_unit(root);
+  PlanDescription p;
+  const auto cell = root.find("cell");
+  const auto cell_file = root.find("cell_file");
+  if (cell && cell_file) cell_file->fail("give either \"cell\" (embedded) or \"cell_file\", not both");
+  if (!cell && !cell_file) root.fail("missing required field: \"cell\" (embedded) or \"cell_file\" (path and digest)");
+  if (cell) {
+    Context inner = root.context();  // the embedded cell declares its own unit
+    p.cell.cell = detail::read_cell_node(Node(cell->json(), cell->path(), inner));
+  } else {
+    read_file_ref(*cell_file, p.cell.path, p.cell.digest);
+  }
+  if (const auto cf = root.find("contours_file")) read_file_ref(*cf, p.contours_path, p.contours_digest);
+
+  const Node seq = root.at("sequence");
+  for (std::size_t i = 0; i < seq.size(); ++i) {
+    const Node t = seq[i];
+    t.expect_fields({"contour", "direction", "entry_sigma", "entry", "exit", "trajectory"});
+    PlanTask task;
+    task.contour = t.at("contour").string();
+    if (task.contour.empty()) t.at("contour").fail("must not be empty");
+    const Node dir = t.at("direction");
+    const std::string d = dir.string();
+    if (d == "forward") {
+      task.direction = geometry::Direction::kForward;
+    } else if (d == "reverse") {
+      task.direction = geometry::Direction::kReverse;
+    } else {
+      dir.fail("expected \"forward\" or \"reverse\", got " + detail::describe(dir.json()));
+    }
+    const Node s = t.at("entry_sigma");
+    task.entry_sigma = s.number();
+    if (!(task.entry_sigma >= 0 && task.entry_sigma <= 1))
+      s.fail("must lie in [0, 1] (value " + detail::describe(s.json()) + ")");
+    task.entry = read_config(t.at("entry"));
+    task.exit = read_config(t.at("exit"));
+    if (const auto tr = t.find("trajectory")) task.trajectory = read_trajectory(*tr);
+    p.sequence.push_back(std::move(task));
+  }
+
+  if (const auto moves = root.find("intertask")) {
+    if (moves->size() != 0 && moves->size() + 1 != p.sequence.size())
+      moves->fail("expected " + std::to_string(p.sequence.empty() ? 0 : p.sequence.size() - 1) +
+                  " moves (one between each two consecutive tasks), got " + std::to_string(moves->size()));
+    for (std::size_t i = 0; i < moves->size(); ++i) {
+      const Node m = (*moves)[i];
+      m.expect_fields({"from", "to", "time", "trajectory"});
+      IntertaskMove mv;
+      mv.from = m.at("from").string();
+      mv.to = m.at("to").string();
+      if (mv.from != p.sequence[i].contour)
+        m.at("from").fail("expected \"" + p.sequence[i].contour + "\", the contour of sequence[" + std::to_string(i) +
+                          "]");
+      if (mv.to != p.sequence[i + 1].contour)
+        m.at("to").fail("expected \"" + p.sequence[i + 1].contour + "\", the contour of sequence[" +
+                        std::to_string(i + 1) + "]");
+      mv.time = nonnegative(m.at("time"));
+      if (const auto tr = m.find("trajectory")) mv.trajectory = read_trajectory(*tr);
+      p.intertask.push_back(std::move(mv));
+    }
+  }
+
+  if (const auto m = root.find("metrics")) {
+    m->expect_fields({"process_time", "intertask_time", "reconfiguration_time", "intertask_share", "flange_travel",
+                      "intertask_flange_travel", "cycle_time", "extra"});
+    auto metric = [&](const char* key, bool length) {
+      const auto v = m->find(key);
+      if (!v) return kNaN;
+      return nonnegative(*v) * (length ? root.context().metres_per_unit : 1.0);
+    };
+    p.metrics.process_time = metric("process_time", false);
+    p.metrics.intertask_time = metric("intertask_time", false);
+    p.metrics.reconfiguration_time = metric("reconfiguration_time", false);
+    p.metrics.intertask_share = metric("intertask_share", false);
+    p.metrics.flange_travel = metric("flange_travel", true);
+    p.metrics.intertask_flange_travel = metric("intertask_flange_travel", true);
+    p.metrics.cycle_time = metric("cycle_time", false);
+    if (const auto ex = m->find("extra")) {
+      if (!ex->json().is_object()) ex->fail("expected an object of named numbers, got " + detail::describe(ex->json()));
+      for (auto it = ex->json().begin(); it != ex->json().end(); ++it)
+        p.metrics.extra[it.key()] = Node(it.value(), ex->path() + "." + it.key(), root.context()).number();
+    }
+  }
+  if (const auto s = root.find("solver")) {
+    s->expect_fields({"name", "seed", "stats"});
+    if (const auto n = s->find("name")) p.solver.name = n->string();
+    if (const auto sd = s->find("seed")) {
+      if (!sd->json().is_number_unsigned()) sd->fail("expected an integer >= 0, got " + detail::describe(sd->json()));
+      p.solver.seed = sd->json().get<std::uint64_t>();
+    }
+    if (const auto st = s->find("stats")) {
+      if (!st->json().is_object()) st->fail("expected an object of named numbers, got " + detail::describe(st->json()));
+      for (auto it = st->json().begin(); it != st->json().end(); ++it)
+        p.solver.stats[it.key()] = Node(it.value(), st->path() + "." + it.key(), root.context()).number();
+    }
+  }
+  return p;
+}
+
+OJson q_json(const PlanConfig& q, const WriteOptions& o) {
+  OJson a = OJson::array();
+  for (Eigen::Index j = 0; j < 9; ++j) a.push_back(j < 8 ? detail::out_angle(q[j], o) : detail::out_length(q[j], o));
+  return a;
+}
+
+OJson trajectory_json(const std::vector<TrajectoryPoint>& v, const WriteOptions& o) {
+  OJson a = OJson::array();
+  for (const auto& p : v) {
+    OJson row = q_json(p.q, o);
+    row.insert(row.begin(), detail::out_number(p.t, o.decimals < 0 ? -1 : o.decimals + 3));
+    a.push_back(std::move(row));
+  }
+  return a;
+}
+
+}  // namespace
+
+PlanDescription parse_plan(std::string_view text, std::string_view source, Warnings* warnings) {
+  Context ctx{std::string(source), warnings, 1.0};
+  const Json doc = detail::parse_document(text, ctx);
+  return read_plan_node(Node(doc, "", ctx));
+}
+
+PlanDescription read_plan(const std::filesystem::path& file, Warnings* warnings) {
+  return parse_plan(detail::read_text_file(file), file.string(), warnings);
+}
+
+std::string format_plan(const PlanDescription& p, const WriteOptions& o) {
+  OJson j = OJson::object();
+  j["format"] = "laserseq/plan";
+  j["version"] = 1;
+  j["unit"] = unit_name(o.unit);
+  if (p.cell.cell) {
+    detail::validate_cell(*p.cell.cell, "format_plan: cell");
+    j["cell"] = detail::cell_json(*p.cell.cell, o);
+  } else if (!p.cell.path.empty()) {
+    OJson f = OJson::object();
+    f["path"] = p.cell.path;
+    if (!p.cell.digest.empty()) f["digest"] = p.cell.digest;
+    j["cell_file"] = std::move(f);
+  } else {
+    throw Error("format_plan: the plan records no cell (embed it or give the cell file's path)");
+  }
+  if (!p.contours_path.empty()) {
+    OJson f = OJson::object();
+    f["path"] = p.contours_path;
+    if (!p.contours_digest.empty()) f["digest"] = p.contours_digest;
+    j["contours_file"] = std::move(f);
+  }
+  OJson seq = OJson::array();
+  for (const auto& t : p.sequence) {
+    OJson e = OJson::object();
+    e["contour"] = t.contour;
+    e["direction"] = t.direction == geometry::Direction::kForward ? "forward" : "reverse";
+    e["entry_sigma"] = t.entry_sigma;
+    e["entry"] = q_json(t.entry, o);
+    e["exit"] = q_json(t.exit, o);
+    if (!t.trajectory.empty()) e["trajectory"] = trajectory_json(t.trajectory, o);
+    seq.push_back(std::move(e));
+  }
+  j["sequence"] = std::move(seq);
+  OJson moves = OJson::array();
+  for (const auto& m : p.intertask) {
+    OJson e = OJson::object();
+    e["from"] = m.from;
+    e["to"] = m.to;
+    e["time"] = m.time;
+    if (!m.trajectory.empty()) e["trajectory"] = trajectory_json(m.trajectory, o);
+    moves.push_back(std::move(e));
+  }
+  j["intertask"] = std::move(moves);
+  OJson met = OJson::object();
+  auto put = [&](const char* key, double v, bool length) {
+    if (std::isfinite(v)) met[key] = length ? detail::out_length(v, o) : v;
+  };
+  put("process_time", p.metrics.process_time, false);
+  put("intertask_time", p.metrics.intertask_time, false);
+  put("reconfiguration_time", p.metrics.reconfiguration_time, false);
+  put("intertask_share", p.metrics.intertask_share, false);
+  put("flange_travel", p.metrics.flange_travel, true);
+  put("intertask_flange_travel", p.metrics.intertask_flange_travel, true);
+  put("cycle_time", p.metrics.cycle_time, false);
+  if (!p.metrics.extra.empty()) {
+    OJson ex = OJson::object();
+    for (const auto& [k, v] : p.metrics.extra)
+      if (std::isfinite(v)) ex[k] = v;
+    met["extra"] = std::move(ex);
+  }
+  j["metrics"] = std::move(met);
+  OJson s = OJson::object();
+  if (!p.solver.name.empty()) s["name"] = p.solver.name;
+  s["seed"] = p.solver.seed;
+  if (!p.solver.stats.empty()) {
+    OJson st = OJson::object();
+    for (const auto& [k, v] : p.solver.stats)
+      if (std::isfinite(v)) st[k] = v;
+    s["stats"] = std::move(st);
+  }
+  j["solver"] = std::move(s);
+  const std::string text = detail::pretty(j);
+  // Whatever the reader would reject is rejected here too, so that a plan written can be read.
+  (void)parse_plan(text, "format_plan");
+  return text;
+}
+
+void write_plan(const std::filesystem::path& file, const PlanDescription& plan, const WriteOptions& options) {
+  detail::write_text_file(file, format_plan(plan, options));
+}
+
+std::string file_digest(const std::filesystem::path& file) {
+  const std::string bytes = detail::read_text_file(file);
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  for (char c : bytes) {
+    h ^= static_cast<unsigned char>(c);
+    h *= 0x100000001b3ULL;
+  }
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "fnv1a64:%016" PRIx64, h);
+  return buf;
+}
+
+}  // namespace laserseq::io

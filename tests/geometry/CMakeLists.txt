@@ -1,0 +1,3 @@
+laserseq_add_test(test_geometry_contour test_contour.cpp)
+laserseq_add_test(test_geometry_process test_process.cpp)
+laserseq_add_test(test_geometry_workpiece test_workpiece.cpp)

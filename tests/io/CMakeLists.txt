@@ -1,0 +1,5 @@
+laserseq_add_test(test_io_contours_file test_contours_file.cpp)
+laserseq_add_test(test_io_cell_file test_cell_file.cpp)
+laserseq_add_test(test_io_plan_file test_plan_file.cpp)
+laserseq_add_test(test_io_svg test_svg.cpp)
+laserseq_add_test(test_io_examples test_examples.cpp)

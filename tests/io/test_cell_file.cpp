@@ -1,0 +1,248 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <laserseq/core/random.hpp>
+#include <laserseq/io/cell_file.hpp>
+#include <laserseq/io/cell_system.hpp>
+#include <numbers>
+#include <string>
+
+namespace {
+
+using laserseq::Pose;
+using laserseq::Vec3;
+using laserseq::io::CellDescription;
+using laserseq::io::CollisionObject;
+using laserseq::io::LengthUnit;
+
+Pose pose(double x, double y, double z, double roll, double pitch, double yaw) {
+  Pose p = Pose::Identity();
+  p.linear() = (Eigen::AngleAxisd(yaw, Vec3::UnitZ()) * Eigen::AngleAxisd(pitch, Vec3::UnitY()) *
+                Eigen::AngleAxisd(roll, Vec3::UnitX()))
+                   .toRotationMatrix();
+  p.translation() = Vec3(x, y, z);
+  return p;
+}
+
+void expect_near(const std::vector<double>& a, const std::vector<double>& b, double tol) {
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) EXPECT_NEAR(a[i], b[i], tol * (1 + std::abs(a[i])));
+}
+
+void expect_same_objects(const std::vector<CollisionObject>& a, const std::vector<CollisionObject>& b, double tol) {
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].name, b[i].name);
+    EXPECT_EQ(a[i].shape, b[i].shape);
+    EXPECT_TRUE(a[i].pose.isApprox(b[i].pose, tol)) << i;
+    EXPECT_LE((a[i].size - b[i].size).norm(), tol);
+    EXPECT_NEAR(a[i].radius, b[i].radius, tol);
+    EXPECT_NEAR(a[i].length, b[i].length, tol);
+    EXPECT_EQ(a[i].path, b[i].path);
+    EXPECT_EQ(a[i].mesh_unit, b[i].mesh_unit);
+  }
+}
+
+void expect_same(const CellDescription& a, const CellDescription& b, double tol) {
+  EXPECT_EQ(a.name, b.name);
+  EXPECT_EQ(a.robot.kind, b.robot.kind);
+  EXPECT_EQ(a.robot.model, b.robot.model);
+  ASSERT_EQ(a.robot.opw.has_value(), b.robot.opw.has_value());
+  if (a.robot.opw) {
+    EXPECT_NEAR(a.robot.opw->a2, b.robot.opw->a2, tol);
+    EXPECT_NEAR(a.robot.opw->c3, b.robot.opw->c3, tol);
+    for (std::size_t j = 0; j < 6; ++j) {
+      EXPECT_NEAR(a.robot.opw->offsets[j], b.robot.opw->offsets[j], tol);
+      EXPECT_EQ(a.robot.opw->signs[j], b.robot.opw->signs[j]);
+    }
+  }
+  EXPECT_TRUE(a.robot.base.isApprox(b.robot.base, tol));
+  ASSERT_EQ(a.robot.limits.has_value(), b.robot.limits.has_value());
+  if (a.robot.limits) {
+    expect_near(a.robot.limits->lower, b.robot.limits->lower, tol);
+    expect_near(a.robot.limits->upper, b.robot.limits->upper, tol);
+    expect_near(a.robot.limits->max_velocity, b.robot.limits->max_velocity, tol);
+    expect_near(a.robot.limits->max_acceleration, b.robot.limits->max_acceleration, tol);
+  }
+  EXPECT_TRUE(a.scanner.mount.isApprox(b.scanner.mount, tol));
+  EXPECT_NEAR(a.scanner.mirror_spacing, b.scanner.mirror_spacing, tol);
+  EXPECT_NEAR(a.scanner.working_distance, b.scanner.working_distance, tol);
+  expect_near(a.scanner.limits.lower, b.scanner.limits.lower, tol);
+  expect_near(a.scanner.limits.upper, b.scanner.limits.upper, tol);
+  expect_near(a.scanner.limits.max_velocity, b.scanner.limits.max_velocity, tol);
+  expect_near(a.scanner.limits.max_acceleration, b.scanner.limits.max_acceleration, tol);
+  EXPECT_TRUE(a.workpiece.pose.isApprox(b.workpiece.pose, tol));
+  EXPECT_EQ(a.workpiece.contours, b.workpiece.contours);
+  expect_same_objects(a.workpiece.collision, b.workpiece.collision, tol);
+  expect_same_objects(a.obstacles, b.obstacles, tol);
+}
+
+// A cell that uses every feature of the format.
+CellDescription full_cell() {
+  CellDescription c = laserseq::io::default_cell();
+  c.name = "test cell";
+  c.robot.base = pose(0.1, -0.2, 0.05, 0, 0, 0.3);
+  c.robot.limits->max_acceleration = {2.7, 2.3, 6.4, 17.4, 9.0, 8.6};
+  c.scanner.mount = pose(0, 0.01, 0.25, 0.0, 0.1, std::numbers::pi / 2);
+  c.scanner.limits.max_acceleration = {1e5, 1e5, 1e4};
+  c.workpiece.pose = pose(1.8, -0.7, 0.3, 0.01, -0.02, std::numbers::pi / 2);
+  c.workpiece.contours = "contours.json";
+  CollisionObject box;
+  box.name = "plate";
+  box.size = Vec3(0.4, 0.3, 0.02);
+  box.pose = pose(0.2, 0.15, -0.01, 0.3, 0.2, 0.1);
+  CollisionObject sphere;
+  sphere.shape = CollisionObject::Shape::kSphere;
+  sphere.radius = 0.05;
+  CollisionObject cyl;
+  cyl.shape = CollisionObject::Shape::kCylinder;
+  cyl.radius = 0.02;
+  cyl.length = 0.3;
+  cyl.pose = pose(1, 2, 3, 0, std::numbers::pi / 2, 0.4);  // gimbal lock: written as a quaternion
+  CollisionObject mesh;
+  mesh.shape = CollisionObject::Shape::kMesh;
+  mesh.path = "meshes/fixture.stl";
+  mesh.mesh_unit = LengthUnit::kMillimetre;
+  c.workpiece.collision = {box, sphere, cyl};
+  c.obstacles = {mesh};
+  return c;
+}
+
+TEST(CellFile, RoundTripsInBothUnits) {
+  for (const CellDescription& c : {laserseq::io::default_cell(), full_cell()}) {
+    for (LengthUnit u : {LengthUnit::kMetre, LengthUnit::kMillimetre}) {
+      const std::string text = laserseq::io::format_cell(c, {u, -1});
+      expect_same(c, laserseq::io::parse_cell(text), 1e-12);
+    }
+  }
+  CellDescription explicit_opw = full_cell();
+  explicit_opw.robot.model.clear();
+  explicit_opw.robot.opw = laserseq::io::OpwDescription{
+      0.35, 0.041, 0, 0.675, 1.15, 1.0, 0.215, {0, -std::numbers::pi / 2, 0, 0, 0, 0}, {-1, 1, 1, -1, 1, -1}};
+  const std::string text = laserseq::io::format_cell(explicit_opw, {LengthUnit::kMillimetre, -1});
+  EXPECT_NE(text.find("\"quaternion_wxyz\""), std::string::npos);
+  expect_same(explicit_opw, laserseq::io::parse_cell(text), 1e-12);
+  const auto file = std::filesystem::temp_directory_path() / "laserseq_test_cell.json";
+  laserseq::io::write_cell(file, explicit_opw);
+  expect_same(explicit_opw, laserseq::io::read_cell(file), 1e-12);
+  std::filesystem::remove(file);
+}
+
+TEST(CellFile, BuildsTheKinematicModels) {
+  const CellDescription c = full_cell();
+  const laserseq::io::CellSystem sys = laserseq::io::make_system(c);
+  const auto reference = laserseq::kinematics::kuka_kr120r2500pro();
+  const laserseq::kinematics::TwoMirrorScanner head;
+  laserseq::Rng rng(3);
+  for (int k = 0; k < 50; ++k) {
+    laserseq::io::CellSystem::Config q;
+    for (int j = 0; j < 9; ++j) q[j] = rng.uniform(-0.1, 0.1);
+    const Pose expect = c.robot.base * reference.forward(q.head<6>()) * c.scanner.mount * head.mount().inverse() *
+                        head.beam(q.tail<3>().eval());
+    EXPECT_TRUE(sys.forward(q).isApprox(expect, 1e-12));
+  }
+  EXPECT_TRUE(sys.limits().has_acceleration());
+  EXPECT_NEAR(sys.limits().max_acceleration[8], 1e4, 1e-9);
+  // Explicit parameters give the same robot as the named set.
+  CellDescription e = c;
+  e.robot.model.clear();
+  e.robot.opw = laserseq::io::OpwDescription{
+      0.35, 0.041, 0, 0.675, 1.15, 1.0, 0.215, {0, -std::numbers::pi / 2, 0, 0, 0, 0}, {-1, 1, 1, -1, 1, -1}};
+  const auto robot = laserseq::io::make_robot(e);
+  const Eigen::Matrix<double, 6, 1> q6 = (Eigen::Matrix<double, 6, 1>() << 0.1, -1.2, 1.3, 0.4, 0.5, 0.6).finished();
+  EXPECT_TRUE(robot.forward(q6).isApprox(reference.forward(q6), 1e-12));
+  // A model laserseq does not know, and a known one without limits.
+  CellDescription unknown = c;
+  unknown.robot.model = "KUKA KR 1000 titan";
+  try {
+    (void)laserseq::io::make_system(unknown);
+    ADD_FAILURE();
+  } catch (const laserseq::Error& err) {
+    EXPECT_NE(std::string(err.what()).find("known: \"KUKA KR 120 R2500 pro\""), std::string::npos) << err.what();
+  }
+  CellDescription no_limits = c;
+  no_limits.robot.model = "ABB IRB 2400-10";
+  no_limits.robot.limits.reset();
+  EXPECT_THROW((void)laserseq::io::make_robot(no_limits), laserseq::Error);
+  no_limits.robot.model = laserseq::io::kDefaultRobotModel;
+  EXPECT_NO_THROW((void)laserseq::io::make_robot(no_limits));
+}
+
+std::string base_text() { return laserseq::io::format_cell(full_cell(), {LengthUnit::kMillimetre, 3}); }
+
+// base_text with the first occurrence of `from` (which must exist) replaced by `to`.
+std::string edited(const std::string& from, const std::string& to) {
+  std::string s = base_text();
+  const auto at = s.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return at == std::string::npos ? s : s.replace(at, from.size(), to);
+}
+
+void expect_error(const std::string& text, const std::string& fragment) {
+  try {
+    (void)laserseq::io::parse_cell(text, "cell.json");
+    ADD_FAILURE() << "no error, expected " << fragment;
+  } catch (const laserseq::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("cell.json: " + fragment), std::string::npos) << e.what();
+  }
+}
+
+TEST(CellFile, MalformedFilesNameTheJsonPath) {
+  expect_error(edited("\"kind\": \"opw\"", "\"kind\": \"scara\""), "robot.kind: expected \"opw\"");
+  expect_error(edited("\"model\": \"KUKA KR 120 R2500 pro\",", ""), "robot: missing required field: \"model\"");
+  expect_error(edited("\"lower_deg\": [-185.0, -140.0", "\"lower_deg\": [-185.0, 10.0"),
+               "robot.joint_limits.lower_deg[1]: lower limit 10.0 exceeds upper limit -5.0");
+  expect_error(edited("\"speed_deg_s\": [136.0", "\"speed_deg_s\": [-136.0"),
+               "robot.joint_limits.speed_deg_s[0]: a speed limit must be positive");
+  expect_error(edited("\"upper_deg\": [185.0, -5.0, 155.0, 350.0, 125.0, 350.0]", "\"upper_deg\": [185.0]"),
+               "robot.joint_limits.upper_deg: expected 6 values, got 1");
+  expect_error(edited("\"base\": {", "\"bass\": {"), "robot.bass: unknown field");
+  expect_error(edited("\"mirror_spacing\": 40.0", "\"mirror_spacing\": 0"),
+               "scanner.mirror_spacing: mirror_spacing must be positive");
+  expect_error(edited("\"lower\": -50.0", "\"lower\": 60.0"),
+               "scanner.focus.lower: lower limit 60.0 exceeds upper limit 50.0");
+  expect_error(edited("\"kind\": \"two_mirror\"", "\"kind\": \"polygon\""), "scanner.kind: expected \"two_mirror\"");
+  expect_error(edited("\"size\": [400.0, 300.0, 20.0]", "\"size\": [400.0, 300.0, -20.0]"),
+               "workpiece.collision[0].size[2]: a box side must be positive");
+  expect_error(edited("\"type\": \"sphere\"", "\"type\": \"cone\""), "workpiece.collision[1].type: expected \"box\"");
+  expect_error(edited("\"radius\": 50.0", "\"radius\": 50.0, \"length\": 3"),
+               "workpiece.collision[1].length: not a field of a sphere");
+  expect_error(
+      edited("\"meshes/fixture.stl\",\n      \"unit\": \"mm\"", "\"meshes/fixture.stl\",\n      \"unit\": \"cm\""),
+      "obstacles[0].unit: expected \"m\" or \"mm\"");
+  expect_error(edited("\"quaternion_wxyz\": [", "\"quaternion_wxyz\": [2, "),
+               "workpiece.collision[2].pose.quaternion_wxyz: expected 4 values");
+  expect_error(edited("\"workpiece\": {\n    \"pose\"", "\"workpiece\": {\n    \"where\""),
+               "workpiece.where: unknown field");
+  const std::string no_pose = edited("\"position\": [1800.0, -700.0, 300.0],", "");
+  expect_error(no_pose, "workpiece.pose.position: missing required field");
+  expect_error(edited("laserseq/cell", "laserseq/plan"), "format: expected \"laserseq/cell\"");
+  // Signs and explicit parameters.
+  CellDescription e = full_cell();
+  e.robot.model.clear();
+  e.robot.opw = laserseq::io::OpwDescription{0.35, 0.041, 0, 0.675, 1.15, 1.0, 0.215, {}, {-1, 1, 1, -1, 1, -1}};
+  std::string text = laserseq::io::format_cell(e, {LengthUnit::kMillimetre, 3});
+  text.replace(text.find("\"signs\": [-1.0, 1.0, 1.0"), 24, "\"signs\": [-1.0, 1.0, 2.0");
+  expect_error(text, "robot.parameters.signs[2]: expected 1 or -1");
+}
+
+TEST(CellFile, UnknownFieldsAsWarnings) {
+  laserseq::io::Warnings w;
+  const auto c =
+      laserseq::io::parse_cell(edited("\"mirror_spacing\"", "\"colour\": \"grey\", \"mirror_spacing\""), "c.json", &w);
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_NE(w[0].find("c.json: scanner.colour: unknown field"), std::string::npos) << w[0];
+  EXPECT_NEAR(c.scanner.mirror_spacing, 0.04, 1e-15);
+}
+
+TEST(CellFile, FormatRejectsWhatReadWouldReject) {
+  CellDescription c = laserseq::io::default_cell();
+  c.robot.limits->lower[2] = 5;  // above its upper limit
+  EXPECT_THROW((void)laserseq::io::format_cell(c), laserseq::Error);
+  c = laserseq::io::default_cell();
+  c.scanner.limits.lower.pop_back();
+  EXPECT_THROW((void)laserseq::io::format_cell(c), laserseq::Error);
+}
+
+}  // namespace

@@ -1,0 +1,193 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <laserseq/core/random.hpp>
+#include <laserseq/io/cell_system.hpp>
+#include <laserseq/io/plan_file.hpp>
+#include <string>
+
+namespace {
+
+using laserseq::io::LengthUnit;
+using laserseq::io::PlanConfig;
+using laserseq::io::PlanDescription;
+
+PlanConfig random_q(laserseq::Rng& rng) {
+  PlanConfig q;
+  for (int j = 0; j < 8; ++j) q[j] = rng.uniform(-3, 3);
+  q[8] = rng.uniform(-0.05, 0.05);
+  return q;
+}
+
+PlanDescription sample_plan(bool embed_cell) {
+  laserseq::Rng rng(11);
+  PlanDescription p;
+  const char* ids[3] = {"c01", "o02", "c03"};
+  for (int k = 0; k < 3; ++k) {
+    laserseq::io::PlanTask t;
+    t.contour = ids[k];
+    t.direction = k == 1 ? laserseq::geometry::Direction::kReverse : laserseq::geometry::Direction::kForward;
+    t.entry_sigma = k == 1 ? 1.0 : rng.uniform01();
+    t.entry = random_q(rng);
+    t.exit = random_q(rng);
+    for (int s = 0; s < (k == 2 ? 0 : 4); ++s) t.trajectory.push_back({0.1 * s + (s == 2 ? 0.0 : 0.01), random_q(rng)});
+    p.sequence.push_back(t);
+  }
+  p.intertask = {{"c01", "o02", 0.35, {}}, {"o02", "c03", 0.8, {{0, random_q(rng)}, {0.8, random_q(rng)}}}};
+  p.metrics.process_time = 12.5;
+  p.metrics.intertask_time = 1.15;
+  p.metrics.reconfiguration_time = 3.0;
+  p.metrics.intertask_share = 1.15 / 3.0;
+  p.metrics.flange_travel = 4.2;
+  p.metrics.intertask_flange_travel = 1.1;
+  p.metrics.cycle_time = 13.65;
+  p.metrics.extra["lower_bound"] = 1.0;
+  p.solver.name = "memetic";
+  p.solver.seed = 18446744073709551615ULL;
+  p.solver.stats = {{"time_total", 2.5}, {"iterations", 1234}};
+  if (embed_cell) {
+    p.cell.cell = laserseq::io::default_cell();
+  } else {
+    p.cell.path = "cell.json";
+    p.cell.digest = "fnv1a64:0123456789abcdef";
+    p.contours_path = "contours.json";
+    p.contours_digest = "fnv1a64:fedcba9876543210";
+  }
+  return p;
+}
+
+void expect_q(const PlanConfig& a, const PlanConfig& b) {
+  for (int j = 0; j < 9; ++j) EXPECT_NEAR(a[j], b[j], 1e-13) << j;
+}
+
+void expect_same(const PlanDescription& a, const PlanDescription& b) {
+  ASSERT_EQ(a.sequence.size(), b.sequence.size());
+  for (std::size_t k = 0; k < a.sequence.size(); ++k) {
+    const auto &x = a.sequence[k], &y = b.sequence[k];
+    EXPECT_EQ(x.contour, y.contour);
+    EXPECT_EQ(x.direction, y.direction);
+    EXPECT_EQ(x.entry_sigma, y.entry_sigma);
+    expect_q(x.entry, y.entry);
+    expect_q(x.exit, y.exit);
+    ASSERT_EQ(x.trajectory.size(), y.trajectory.size());
+    for (std::size_t i = 0; i < x.trajectory.size(); ++i) {
+      EXPECT_EQ(x.trajectory[i].t, y.trajectory[i].t);
+      expect_q(x.trajectory[i].q, y.trajectory[i].q);
+    }
+  }
+  ASSERT_EQ(a.intertask.size(), b.intertask.size());
+  for (std::size_t k = 0; k < a.intertask.size(); ++k) {
+    EXPECT_EQ(a.intertask[k].from, b.intertask[k].from);
+    EXPECT_EQ(a.intertask[k].to, b.intertask[k].to);
+    EXPECT_EQ(a.intertask[k].time, b.intertask[k].time);
+    ASSERT_EQ(a.intertask[k].trajectory.size(), b.intertask[k].trajectory.size());
+  }
+  auto same = [](double u, double v) {
+    return (std::isnan(u) && std::isnan(v)) || std::abs(u - v) <= 1e-15 * (1 + std::abs(u));
+  };
+  EXPECT_TRUE(same(a.metrics.process_time, b.metrics.process_time));
+  EXPECT_TRUE(same(a.metrics.intertask_time, b.metrics.intertask_time));
+  EXPECT_TRUE(same(a.metrics.reconfiguration_time, b.metrics.reconfiguration_time));
+  EXPECT_TRUE(same(a.metrics.intertask_share, b.metrics.intertask_share));
+  EXPECT_TRUE(same(a.metrics.flange_travel, b.metrics.flange_travel));
+  EXPECT_TRUE(same(a.metrics.intertask_flange_travel, b.metrics.intertask_flange_travel));
+  EXPECT_TRUE(same(a.metrics.cycle_time, b.metrics.cycle_time));
+  EXPECT_EQ(a.metrics.extra, b.metrics.extra);
+  EXPECT_EQ(a.solver.name, b.solver.name);
+  EXPECT_EQ(a.solver.seed, b.solver.seed);
+  EXPECT_EQ(a.solver.stats, b.solver.stats);
+  EXPECT_EQ(a.cell.cell.has_value(), b.cell.cell.has_value());
+  if (a.cell.cell) {
+    EXPECT_TRUE(a.cell.cell->workpiece.pose.isApprox(b.cell.cell->workpiece.pose));
+    EXPECT_EQ(a.cell.cell->robot.model, b.cell.cell->robot.model);
+  }
+  EXPECT_EQ(a.cell.path, b.cell.path);
+  EXPECT_EQ(a.cell.digest, b.cell.digest);
+  EXPECT_EQ(a.contours_path, b.contours_path);
+  EXPECT_EQ(a.contours_digest, b.contours_digest);
+}
+
+TEST(PlanFile, RoundTrips) {
+  for (bool embed : {true, false}) {
+    PlanDescription p = sample_plan(embed);
+    if (!embed) p.metrics.flange_travel = PlanDescription{}.metrics.flange_travel;  // NaN: not computed
+    for (LengthUnit u : {LengthUnit::kMetre, LengthUnit::kMillimetre}) {
+      const std::string text = laserseq::io::format_plan(p, {u, -1});
+      expect_same(p, laserseq::io::parse_plan(text));
+    }
+  }
+  const auto file = std::filesystem::temp_directory_path() / "laserseq_test_plan.json";
+  laserseq::io::write_plan(file, sample_plan(true));
+  expect_same(sample_plan(true), laserseq::io::read_plan(file));
+  std::filesystem::remove(file);
+}
+
+TEST(PlanFile, ConfigurationsAreDegreesAndFileUnits) {
+  PlanDescription p = sample_plan(false);
+  p.sequence[0].entry << 3.141592653589793, 0, 0, 0, 0, 0, 0, 0, 0.01;
+  const std::string text = laserseq::io::format_plan(p, {LengthUnit::kMillimetre, 6});
+  EXPECT_NE(text.find("\"entry\": [180.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 10.0]"), std::string::npos) << text;
+}
+
+std::string base_text() { return laserseq::io::format_plan(sample_plan(false), {LengthUnit::kMillimetre, 3}); }
+
+std::string edited(const std::string& from, const std::string& to) {
+  std::string s = base_text();
+  const auto at = s.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return at == std::string::npos ? s : s.replace(at, from.size(), to);
+}
+
+void expect_error(const std::string& text, const std::string& fragment) {
+  try {
+    (void)laserseq::io::parse_plan(text, "plan.json");
+    ADD_FAILURE() << "no error, expected " << fragment;
+  } catch (const laserseq::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("plan.json: " + fragment), std::string::npos) << e.what();
+  }
+}
+
+TEST(PlanFile, MalformedFilesNameTheJsonPath) {
+  expect_error(edited("\"direction\": \"reverse\"", "\"direction\": \"sideways\""),
+               "sequence[1].direction: expected \"forward\"");
+  expect_error(edited("\"entry_sigma\": 1.0", "\"entry_sigma\": 1.5"), "sequence[1].entry_sigma: must lie in [0, 1]");
+  expect_error(edited("\"entry\": [", "\"entry\": [1, "), "sequence[0].entry: expected 9 values, got 10");
+  expect_error(edited("\"from\": \"o02\"", "\"from\": \"c01\""), "intertask[1].from: expected \"o02\"");
+  expect_error(edited("\"time\": 0.35", "\"time\": -0.35"), "intertask[0].time: must be >= 0");
+  expect_error(edited("[0.2, ", "[0.05, "), "sequence[0].trajectory[2][0]: times must not decrease");
+  expect_error(
+      edited("\"cell_file\": {\n    \"path\": \"cell.json\",\n    \"digest\": \"fnv1a64:0123456789abcdef\"\n  },\n",
+             ""),
+      "missing required field: \"cell\"");
+  expect_error(edited("\"cycle_time\"", "\"cycle_tim\""), "metrics.cycle_tim: unknown field");
+  expect_error(edited("\"process_time\": 12.5", "\"process_time\": \"long\""),
+               "metrics.process_time: expected a number");
+  expect_error(edited("laserseq/plan", "laserseq/contours"), "format: expected \"laserseq/plan\"");
+  // An embedded cell is checked like a cell file, with the path inside the plan.
+  std::string embedded = laserseq::io::format_plan(sample_plan(true), {LengthUnit::kMillimetre, 3});
+  embedded.replace(embedded.find("\"mirror_spacing\": 40.0"), 22, "\"mirror_spacing\": -4.0");
+  expect_error(embedded, "cell.scanner.mirror_spacing: mirror_spacing must be positive");
+}
+
+TEST(PlanFile, FormatRejectsInconsistentPlans) {
+  PlanDescription p = sample_plan(true);
+  p.intertask.pop_back();
+  EXPECT_THROW((void)laserseq::io::format_plan(p), laserseq::Error);
+  p = sample_plan(true);
+  p.cell.cell.reset();
+  EXPECT_THROW((void)laserseq::io::format_plan(p), laserseq::Error);
+}
+
+TEST(PlanFile, DigestFollowsTheBytes) {
+  const auto file = std::filesystem::temp_directory_path() / "laserseq_test_digest.txt";
+  { std::ofstream(file) << "a"; }
+  EXPECT_EQ(laserseq::io::file_digest(file), "fnv1a64:af63dc4c8601ec8c");  // FNV-1a 64 of "a"
+  { std::ofstream(file) << "b"; }
+  EXPECT_NE(laserseq::io::file_digest(file), "fnv1a64:af63dc4c8601ec8c");
+  std::filesystem::remove(file);
+  EXPECT_THROW((void)laserseq::io::file_digest(file), laserseq::Error);
+}
+
+}  // namespace
