@@ -16,6 +16,7 @@ if(LASERSEQ_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES
 endif()
 
 list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")
+include(GNUInstallDirs)         # before any target names CMAKE_INSTALL_INCLUDEDIR
 include(laserseqDependencies)   # every find_package of the project, in one place
 include(laserseqWarnings)
 
