@@ -8,6 +8,8 @@
 #include <numbers>
 #include <string>
 
+#include "io/io_test_util.hpp"
+
 namespace {
 
 using laserseq::Pose;
@@ -171,21 +173,15 @@ TEST(CellFile, BuildsTheKinematicModels) {
 
 std::string base_text() { return laserseq::io::format_cell(full_cell(), {LengthUnit::kMillimetre, 3}); }
 
-// base_text with the first occurrence of `from` (which must exist) replaced by `to`.
+// base_text with the one occurrence of `from` replaced by `to`.
 std::string edited(const std::string& from, const std::string& to) {
-  std::string s = base_text();
-  const auto at = s.find(from);
-  EXPECT_NE(at, std::string::npos) << from;
-  return at == std::string::npos ? s : s.replace(at, from.size(), to);
+  return laserseq::io::testing::edited(base_text(), from, to);
 }
 
 void expect_error(const std::string& text, const std::string& fragment) {
-  try {
-    (void)laserseq::io::parse_cell(text, "cell.json");
-    ADD_FAILURE() << "no error, expected " << fragment;
-  } catch (const laserseq::Error& e) {
-    EXPECT_NE(std::string(e.what()).find("cell.json: " + fragment), std::string::npos) << e.what();
-  }
+  laserseq::io::testing::expect_parse_error(
+      [](const std::string& t, const std::string& s) { return laserseq::io::parse_cell(t, s); }, text, "cell.json",
+      "cell.json: " + fragment);
 }
 
 TEST(CellFile, MalformedFilesNameTheJsonPath) {

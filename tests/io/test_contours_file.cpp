@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "io/io_test_util.hpp"
+
 namespace {
 
 using laserseq::Vec3;
@@ -25,35 +27,10 @@ const std::string kBase = R"({
 
 // kBase with the one occurrence of `from` replaced by `to`.
 std::string edited(const std::string& from, const std::string& to) {
-  const auto at = kBase.find(from);
-  EXPECT_NE(at, std::string::npos) << from;
-  EXPECT_EQ(kBase.find(from, at + 1), std::string::npos) << "ambiguous edit " << from;
-  std::string s = kBase;
-  return s.replace(at, from.size(), to);
+  return laserseq::io::testing::edited(kBase, from, to);
 }
 
-void expect_same(const std::vector<Contour>& a, const std::vector<Contour>& b, double tol) {
-  ASSERT_EQ(a.size(), b.size());
-  for (std::size_t k = 0; k < a.size(); ++k) {
-    EXPECT_EQ(a[k].id(), b[k].id());
-    EXPECT_EQ(a[k].closed(), b[k].closed());
-    ASSERT_EQ(a[k].size(), b[k].size()) << a[k].id();
-    for (std::size_t i = 0; i < a[k].size(); ++i) {
-      EXPECT_LE((a[k].point(i) - b[k].point(i)).norm(), tol) << a[k].id() << " " << i;
-      EXPECT_LE((a[k].normal(i) - b[k].normal(i)).norm(), 1e-15) << a[k].id() << " " << i;
-    }
-    const auto &p = a[k].process(), &q = b[k].process();
-    EXPECT_NEAR(p.speed, q.speed, 1e-15);
-    EXPECT_EQ(p.incidence.shape, q.incidence.shape);
-    EXPECT_NEAR(p.incidence.travel_min, q.incidence.travel_min, 1e-15);
-    EXPECT_NEAR(p.incidence.travel_max, q.incidence.travel_max, 1e-15);
-    EXPECT_NEAR(p.incidence.work_min, q.incidence.work_min, 1e-15);
-    EXPECT_NEAR(p.incidence.work_max, q.incidence.work_max, 1e-15);
-    EXPECT_NEAR(p.incidence.cone, q.incidence.cone, 1e-15);
-    EXPECT_NEAR(p.rotation_min, q.rotation_min, 1e-15);
-    EXPECT_NEAR(p.rotation_max, q.rotation_max, 1e-15);
-  }
-}
+using laserseq::io::testing::expect_same_contours;
 
 TEST(ContoursFile, ReadsAndConvertsUnits) {
   const auto c = laserseq::io::parse_contours(kBase);
@@ -75,7 +52,7 @@ TEST(ContoursFile, ReadsAndConvertsUnits) {
   // mm → m → mm gives back the numbers.
   for (LengthUnit u : {LengthUnit::kMetre, LengthUnit::kMillimetre}) {
     const auto again = laserseq::io::parse_contours(laserseq::io::format_contours(c, {u, -1}));
-    expect_same(c, again, 1e-15);
+    expect_same_contours(c, again, 1e-15);
   }
 }
 
@@ -95,29 +72,24 @@ TEST(ContoursFile, RoundTripsEveryProcessForm) {
                        {Vec3(0, 0, 1), Vec3(0.1, 0, 1), Vec3(0, 0.2, 1)}));
   for (LengthUnit u : {LengthUnit::kMetre, LengthUnit::kMillimetre}) {
     const std::string text = laserseq::io::format_contours(cs, {u, -1});
-    expect_same(cs, laserseq::io::parse_contours(text), u == LengthUnit::kMetre ? 0.0 : 1e-15);
+    expect_same_contours(cs, laserseq::io::parse_contours(text), u == LengthUnit::kMetre ? 0.0 : 1e-15);
   }
   // Shared process data is written once at the top.
   const auto sheet = laserseq::geometry::make_sheet_workpiece().contours;
   const std::string text = laserseq::io::format_contours(sheet);
   EXPECT_EQ(text.find("\"process\""), text.rfind("\"process\""));
-  expect_same(sheet, laserseq::io::parse_contours(text), 1e-15);
+  expect_same_contours(sheet, laserseq::io::parse_contours(text), 1e-15);
   // Through a file, rounded to µm.
   const auto file = std::filesystem::temp_directory_path() / "laserseq_test_contours.json";
   laserseq::io::write_contours(file, sheet, {LengthUnit::kMillimetre, 3});
-  expect_same(sheet, laserseq::io::read_contours(file), 0.9e-6);
+  expect_same_contours(sheet, laserseq::io::read_contours(file), 0.9e-6);
   std::filesystem::remove(file);
 }
 
 void expect_error(const std::string& text, const std::string& fragment) {
-  try {
-    (void)laserseq::io::parse_contours(text, "part.json");
-    ADD_FAILURE() << "no error, expected " << fragment;
-  } catch (const laserseq::Error& e) {
-    const std::string what = e.what();
-    EXPECT_EQ(what.rfind("part.json:", 0), 0u) << what;
-    EXPECT_NE(what.find(fragment), std::string::npos) << what;
-  }
+  laserseq::io::testing::expect_parse_error(
+      [](const std::string& t, const std::string& s) { return laserseq::io::parse_contours(t, s); }, text, "part.json",
+      fragment);
 }
 
 TEST(ContoursFile, MalformedFilesNameTheJsonPath) {

@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "io/io_test_util.hpp"
+
 namespace {
 
 using laserseq::Pose;
@@ -18,26 +20,15 @@ using laserseq::geometry::Contour;
 
 const std::string kExamples = std::string(LASERSEQ_SOURCE_DIR) + "/examples/";
 
-void expect_same_geometry(const std::vector<Contour>& shipped, const std::vector<Contour>& generated) {
-  ASSERT_EQ(shipped.size(), generated.size());
-  for (std::size_t k = 0; k < shipped.size(); ++k) {
-    EXPECT_EQ(shipped[k].id(), generated[k].id());
-    EXPECT_EQ(shipped[k].closed(), generated[k].closed());
-    ASSERT_EQ(shipped[k].size(), generated[k].size()) << shipped[k].id();
-    for (std::size_t i = 0; i < shipped[k].size(); ++i) {
-      EXPECT_LE((shipped[k].point(i) - generated[k].point(i)).norm(), 1e-9) << shipped[k].id() << " " << i;
-      EXPECT_LE((shipped[k].normal(i) - generated[k].normal(i)).norm(), 1e-8) << shipped[k].id() << " " << i;
-    }
-    EXPECT_NEAR(shipped[k].process().speed, generated[k].process().speed, 1e-15);
-  }
-}
+using laserseq::io::testing::expect_same_contours;
 
 TEST(Examples, ShippedContoursAreTheGeneratorsOutput) {
   // Regenerate with: laserseq make-workpiece plateaus38 --out examples/plateaus38 (and sheet).
-  expect_same_geometry(laserseq::io::read_contours(kExamples + "plateaus38/contours.json"),
-                       laserseq::geometry::make_plateaus_workpiece().contours);
-  expect_same_geometry(laserseq::io::read_contours(kExamples + "sheet/contours.json"),
-                       laserseq::geometry::make_sheet_workpiece().contours);
+  // The shipped files hold rounded numbers: points within 1e-9, normals within 1e-8.
+  expect_same_contours(laserseq::io::read_contours(kExamples + "plateaus38/contours.json"),
+                       laserseq::geometry::make_plateaus_workpiece().contours, 1e-9, 1e-8);
+  expect_same_contours(laserseq::io::read_contours(kExamples + "sheet/contours.json"),
+                       laserseq::geometry::make_sheet_workpiece().contours, 1e-9, 1e-8);
 }
 
 TEST(Examples, ShippedCellsReadAndBuild) {

@@ -8,6 +8,8 @@
 #include <laserseq/io/plan_file.hpp>
 #include <string>
 
+#include "io/io_test_util.hpp"
+
 namespace {
 
 using laserseq::io::LengthUnit;
@@ -133,30 +135,35 @@ TEST(PlanFile, ConfigurationsAreDegreesAndFileUnits) {
 
 std::string base_text() { return laserseq::io::format_plan(sample_plan(false), {LengthUnit::kMillimetre, 3}); }
 
+// base_text with the one occurrence of `from` replaced by `to`.
 std::string edited(const std::string& from, const std::string& to) {
-  std::string s = base_text();
-  const auto at = s.find(from);
-  EXPECT_NE(at, std::string::npos) << from;
-  return at == std::string::npos ? s : s.replace(at, from.size(), to);
+  return laserseq::io::testing::edited(base_text(), from, to);
+}
+
+// base_text with the one occurrence of `from` in sequence[0] replaced by `to`, for text that every task repeats.
+std::string edited_in_first_task(const std::string& from, const std::string& to) {
+  const std::string s = base_text();
+  const auto second = s.find("\"contour\": \"o02\"");
+  EXPECT_NE(second, std::string::npos);
+  EXPECT_EQ(s.find("\"contour\": \"o02\"", second + 1), std::string::npos);
+  if (second == std::string::npos) return s;
+  return laserseq::io::testing::edited(s.substr(0, second), from, to) + s.substr(second);
 }
 
 void expect_error(const std::string& text, const std::string& fragment) {
-  try {
-    (void)laserseq::io::parse_plan(text, "plan.json");
-    ADD_FAILURE() << "no error, expected " << fragment;
-  } catch (const laserseq::Error& e) {
-    EXPECT_NE(std::string(e.what()).find("plan.json: " + fragment), std::string::npos) << e.what();
-  }
+  laserseq::io::testing::expect_parse_error(
+      [](const std::string& t, const std::string& s) { return laserseq::io::parse_plan(t, s); }, text, "plan.json",
+      "plan.json: " + fragment);
 }
 
 TEST(PlanFile, MalformedFilesNameTheJsonPath) {
   expect_error(edited("\"direction\": \"reverse\"", "\"direction\": \"sideways\""),
                "sequence[1].direction: expected \"forward\"");
   expect_error(edited("\"entry_sigma\": 1.0", "\"entry_sigma\": 1.5"), "sequence[1].entry_sigma: must lie in [0, 1]");
-  expect_error(edited("\"entry\": [", "\"entry\": [1, "), "sequence[0].entry: expected 9 values, got 10");
+  expect_error(edited_in_first_task("\"entry\": [", "\"entry\": [1, "), "sequence[0].entry: expected 9 values, got 10");
   expect_error(edited("\"from\": \"o02\"", "\"from\": \"c01\""), "intertask[1].from: expected \"o02\"");
   expect_error(edited("\"time\": 0.35", "\"time\": -0.35"), "intertask[0].time: must be >= 0");
-  expect_error(edited("[0.2, ", "[0.05, "), "sequence[0].trajectory[2][0]: times must not decrease");
+  expect_error(edited_in_first_task("[0.2, ", "[0.05, "), "sequence[0].trajectory[2][0]: times must not decrease");
   expect_error(
       edited("\"cell_file\": {\n    \"path\": \"cell.json\",\n    \"digest\": \"fnv1a64:0123456789abcdef\"\n  },\n",
              ""),
