@@ -35,13 +35,12 @@ struct Known {
   std::string status;
 };
 
-const char* const kGlns45[] = {"31pr152",  "32u159",   "35ftv170", "35si175",   "36brg180",  "39rat195",  "40d198",
-                               "40kroa200", "40krob200", "41gr202", "45ts225",   "45tsp225",  "46gr229",   "46pr226",
-                               "53gil262", "53pr264",  "56a280",   "60pr299",   "64lin318",  "65rbg323",  "72rbg358",
-                               "80rd400",  "81rbg403", "84fl417",  "87gr431",   "88pr439",   "89pcb442",  "89rbg443",
-                               "99d493",   "107ali535", "107att532", "107si535", "113pa561", "115rat575", "115u574",
-                               "131p654",  "132d657",  "134gr666", "145u724",   "157rat783", "200dsj1000", "201pr1002",
-                               "207si1032", "212u1060", "217vm1084"};
+const char* const kGlns45[] = {
+    "31pr152",  "32u159",   "35ftv170",  "35si175",   "36brg180",   "39rat195",  "40d198",    "40kroa200", "40krob200",
+    "41gr202",  "45ts225",  "45tsp225",  "46gr229",   "46pr226",    "53gil262",  "53pr264",   "56a280",    "60pr299",
+    "64lin318", "65rbg323", "72rbg358",  "80rd400",   "81rbg403",   "84fl417",   "87gr431",   "88pr439",   "89pcb442",
+    "89rbg443", "99d493",   "107ali535", "107att532", "107si535",   "113pa561",  "115rat575", "115u574",   "131p654",
+    "132d657",  "134gr666", "145u724",   "157rat783", "200dsj1000", "201pr1002", "207si1032", "212u1060",  "217vm1084"};
 
 std::vector<Known> read_known(const std::filesystem::path& tsv) {
   std::ifstream in(tsv);
@@ -91,14 +90,22 @@ int main(int argc, char** argv) {
       }
       return argv[++i];
     };
-    if (a == "--data") data = value();
-    else if (a == "--set") selection = value();
-    else if (a == "--seeds") seeds = std::stoi(value());
-    else if (a == "--time-per-node") per_node = std::stod(value());
-    else if (a == "--max-time") max_time = std::stod(value());
-    else if (a == "--stop-at-best-known") stop_at_best = true;
-    else if (a == "--jobs") jobs = std::max(1, std::stoi(value()));
-    else if (a == "--cpu-time") cpu_time = true;
+    if (a == "--data")
+      data = value();
+    else if (a == "--set")
+      selection = value();
+    else if (a == "--seeds")
+      seeds = std::stoi(value());
+    else if (a == "--time-per-node")
+      per_node = std::stod(value());
+    else if (a == "--max-time")
+      max_time = std::stod(value());
+    else if (a == "--stop-at-best-known")
+      stop_at_best = true;
+    else if (a == "--jobs")
+      jobs = std::max(1, std::stoi(value()));
+    else if (a == "--cpu-time")
+      cpu_time = true;
     else {
       std::fprintf(stderr, "unknown argument %s\n", a.c_str());
       return 2;

@@ -42,9 +42,9 @@ int main() {
       }
       clusters.push_back(members);
     }
-  const laserseq::gtsp::Instance<AxisTime> inst(
-      laserseq::gtsp::Clustering(static_cast<int>(spots.size()), clusters), AxisTime{&spots, 1.0, 0.5},
-      laserseq::gtsp::Symmetry::Symmetric, "gantry");
+  const laserseq::gtsp::Instance<AxisTime> inst(laserseq::gtsp::Clustering(static_cast<int>(spots.size()), clusters),
+                                                AxisTime{&spots, 1.0, 0.5}, laserseq::gtsp::Symmetry::Symmetric,
+                                                "gantry");
 
   laserseq::gtsp::SolverOptions opt;
   opt.time_limit = 1.0;

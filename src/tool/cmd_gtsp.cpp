@@ -35,13 +35,13 @@ int run_gtsp(const GtspArgs& a) {
   if (!a.warm_start.empty()) opt.warm_start = gtsp::read_tour(a.warm_start);
   if (a.verbose) {
     opt.progress = [](const gtsp::Progress& p) {
-      std::fprintf(stderr, "  generation %6lld  %8.3f s  best %.10g\n", static_cast<long long>(p.iteration),
-                   p.elapsed, p.best_cost);
+      std::fprintf(stderr, "  generation %6lld  %8.3f s  best %.10g\n", static_cast<long long>(p.iteration), p.elapsed,
+                   p.best_cost);
       return true;
     };
   }
-  std::printf("instance   %s: %d nodes, %d sets, %s\n", inst.name().c_str(), inst.node_count(),
-              inst.cluster_count(), inst.symmetric() ? "symmetric" : "asymmetric");
+  std::printf("instance   %s: %d nodes, %d sets, %s\n", inst.name().c_str(), inst.node_count(), inst.cluster_count(),
+              inst.symmetric() ? "symmetric" : "asymmetric");
   const gtsp::Solution s = gtsp::solve(inst, opt);
   std::printf("value      %.10g\n", s.cost);
   if (std::isfinite(a.optimum)) {

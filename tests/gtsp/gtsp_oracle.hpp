@@ -4,11 +4,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
-#include <vector>
-
 #include <laserseq/core/random.hpp>
 #include <laserseq/gtsp/instance.hpp>
+#include <limits>
+#include <vector>
 
 namespace laserseq::gtsp::testing {
 

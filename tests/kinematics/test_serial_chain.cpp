@@ -5,6 +5,7 @@
 #include <laserseq/core/random.hpp>
 #include <laserseq/kinematics/robots.hpp>
 #include <laserseq/kinematics/serial_chain.hpp>
+#include <laserseq/testing/jacobian.hpp>
 #include <limits>
 #include <numbers>
 
@@ -15,22 +16,7 @@ using laserseq::Pose;
 using laserseq::Rng;
 using laserseq::Vec3;
 
-template <int N>
-Eigen::Matrix<double, 6, N> finite_difference_jacobian(const lk::SerialChain<N>& c,
-                                                       const Eigen::Matrix<double, N, 1>& q) {
-  Eigen::Matrix<double, 6, N> j;
-  const double h = 1e-6;
-  for (int i = 0; i < N; ++i) {
-    Eigen::Matrix<double, N, 1> a = q, b = q;
-    a[i] += h;
-    b[i] -= h;
-    const Pose pa = c.forward(a), pb = c.forward(b);
-    j.template block<3, 1>(0, i) = (pa.translation() - pb.translation()) / (2 * h);
-    const Eigen::AngleAxisd w(pa.linear() * pb.linear().transpose());
-    j.template block<3, 1>(3, i) = w.angle() * w.axis() / (2 * h);
-  }
-  return j;
-}
+using laserseq::testing::finite_difference_jacobian;
 
 // A 7-joint chain with two prismatic joints and skewed axes and origins.
 lk::SerialChain<7> mixed_chain() {

@@ -33,13 +33,13 @@ class Clustering {
       if (clusters[c].empty()) throw Error("E-GTSP instance: cluster " + std::to_string(c + 1) + " is empty");
       for (const int v : clusters[c]) {
         if (v < 0 || v >= node_count) {
-          throw Error("E-GTSP instance: cluster " + std::to_string(c + 1) + " names node " +
-                      std::to_string(v + 1) + ", outside 1.." + std::to_string(node_count));
+          throw Error("E-GTSP instance: cluster " + std::to_string(c + 1) + " names node " + std::to_string(v + 1) +
+                      ", outside 1.." + std::to_string(node_count));
         }
         int& owner = cluster_of_[static_cast<std::size_t>(v)];
         if (owner >= 0) {
-          throw Error("E-GTSP instance: node " + std::to_string(v + 1) + " is in cluster " +
-                      std::to_string(owner + 1) + " and in cluster " + std::to_string(c + 1));
+          throw Error("E-GTSP instance: node " + std::to_string(v + 1) + " is in cluster " + std::to_string(owner + 1) +
+                      " and in cluster " + std::to_string(c + 1));
         }
         owner = static_cast<int>(c);
         members_.push_back(v);
@@ -61,8 +61,9 @@ class Clustering {
   [[nodiscard]] int cluster_of(int v) const noexcept { return cluster_of_[static_cast<std::size_t>(v)]; }
   /// The nodes of cluster c, in the order they were given.
   [[nodiscard]] std::span<const int> members(int c) const noexcept {
-    return {members_.data() + offsets_[static_cast<std::size_t>(c)],
-            static_cast<std::size_t>(offsets_[static_cast<std::size_t>(c) + 1] - offsets_[static_cast<std::size_t>(c)])};
+    return {
+        members_.data() + offsets_[static_cast<std::size_t>(c)],
+        static_cast<std::size_t>(offsets_[static_cast<std::size_t>(c) + 1] - offsets_[static_cast<std::size_t>(c)])};
   }
   /// Number of nodes in cluster c.
   [[nodiscard]] int size(int c) const noexcept {
@@ -167,7 +168,8 @@ std::string tour_error(const Instance<Cost>& inst, std::span<const int> tour) {
   std::vector<char> seen(static_cast<std::size_t>(m), 0);
   for (std::size_t k = 0; k < tour.size(); ++k) {
     const int v = tour[k];
-    if (v < 0 || v >= inst.node_count()) return "tour position " + std::to_string(k + 1) + ": no node " + std::to_string(v + 1);
+    if (v < 0 || v >= inst.node_count())
+      return "tour position " + std::to_string(k + 1) + ": no node " + std::to_string(v + 1);
     const int c = inst.clustering().cluster_of(v);
     if (seen[static_cast<std::size_t>(c)]) {
       return "tour position " + std::to_string(k + 1) + ": node " + std::to_string(v + 1) + " visits cluster " +

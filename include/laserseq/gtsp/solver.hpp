@@ -68,22 +68,27 @@ enum class StopReason { TimeLimit, IterationLimit, StallLimit, Target, Callback 
 /// Human-readable name of a stop reason.
 [[nodiscard]] inline const char* to_string(StopReason r) noexcept {
   switch (r) {
-    case StopReason::TimeLimit: return "time limit";
-    case StopReason::IterationLimit: return "iteration limit";
-    case StopReason::StallLimit: return "stall limit";
-    case StopReason::Target: return "target reached";
-    case StopReason::Callback: return "stopped by callback";
+    case StopReason::TimeLimit:
+      return "time limit";
+    case StopReason::IterationLimit:
+      return "iteration limit";
+    case StopReason::StallLimit:
+      return "stall limit";
+    case StopReason::Target:
+      return "target reached";
+    case StopReason::Callback:
+      return "stopped by callback";
   }
   return "unknown";
 }
 
 /// Statistics of one solver run.
 struct SolverStats {
-  std::int64_t iterations = 0;      ///< Generations completed.
-  std::int64_t local_searches = 0;  ///< Local-search runs (one per tour improved).
-  std::int64_t restarts = 0;        ///< Population restarts.
-  double time_to_best = 0.0;        ///< Seconds until the returned tour was found.
-  double time_total = 0.0;          ///< Seconds in all.
+  std::int64_t iterations = 0;                     ///< Generations completed.
+  std::int64_t local_searches = 0;                 ///< Local-search runs (one per tour improved).
+  std::int64_t restarts = 0;                       ///< Population restarts.
+  double time_to_best = 0.0;                       ///< Seconds until the returned tour was found.
+  double time_total = 0.0;                         ///< Seconds in all.
   StopReason stop_reason = StopReason::TimeLimit;  ///< Why the run ended.
 };
 

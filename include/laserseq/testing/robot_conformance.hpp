@@ -32,6 +32,7 @@
 
 #include "laserseq/core/random.hpp"
 #include "laserseq/kinematics/concepts.hpp"
+#include "laserseq/testing/jacobian.hpp"
 
 namespace laserseq::testing {
 
@@ -77,21 +78,7 @@ class RobotConformance : public ::testing::Test {
   static double angle_between(const Pose& a, const Pose& b) {
     return Eigen::AngleAxisd(a.linear().transpose() * b.linear()).angle();
   }
-  // Central-difference Jacobian of the forward kinematics (linear; angular), for any model.
-  Eigen::Matrix<double, 6, N> numeric_jacobian(const Joints& q) const {
-    Eigen::Matrix<double, 6, N> jac;
-    const double h = 1e-6;
-    for (int j = 0; j < N; ++j) {
-      Joints a = q, b = q;
-      a[j] += h;
-      b[j] -= h;
-      const Pose pa = model_.forward(a), pb = model_.forward(b);
-      jac.template block<3, 1>(0, j) = (pa.translation() - pb.translation()) / (2 * h);
-      const Eigen::AngleAxisd aa(pa.linear() * pb.linear().transpose());
-      jac.template block<3, 1>(3, j) = aa.angle() * aa.axis() / (2 * h);
-    }
-    return jac;
-  }
+  Eigen::Matrix<double, 6, N> numeric_jacobian(const Joints& q) const { return finite_difference_jacobian(model_, q); }
   static bool revolute(const Model& m, int j) {
     if constexpr (requires { m.revolute(j); }) return m.revolute(j);
     return true;

@@ -3,9 +3,9 @@
 
 #include <algorithm>
 #include <chrono>
-#include <ctime>
 #include <cmath>
 #include <cstdint>
+#include <ctime>
 #include <limits>
 #include <numeric>
 #include <span>
@@ -131,8 +131,10 @@ class Memetic {
   // limit by more than one local search.
   bool should_stop() {
     if (stopped_) return true;
-    if (best_.cost <= opt_.target + kEps) stop(StopReason::Target);
-    else if (elapsed() >= opt_.time_limit) stop(StopReason::TimeLimit);
+    if (best_.cost <= opt_.target + kEps)
+      stop(StopReason::Target);
+    else if (elapsed() >= opt_.time_limit)
+      stop(StopReason::TimeLimit);
     return stopped_;
   }
   bool report() {
@@ -301,7 +303,8 @@ class Memetic {
   bool cluster_optimize(Tour& T) {
     int s = 0;
     for (int k = 1; k < m_; ++k)
-      if (cl_.size(cluster(T.t[static_cast<std::size_t>(k)])) < cl_.size(cluster(T.t[static_cast<std::size_t>(s)]))) s = k;
+      if (cl_.size(cluster(T.t[static_cast<std::size_t>(k)])) < cl_.size(cluster(T.t[static_cast<std::size_t>(s)])))
+        s = k;
     auto seq = [&](int k) { return cluster(T.t[static_cast<std::size_t>((s + k) % m_)]); };
     double best = T.cost - kEps;
     bool improved = false;
@@ -374,9 +377,8 @@ class Memetic {
       order.clear();
       for (int b = 0; b < m_; ++b)
         if (b != a) order.push_back(b);
-      std::partial_sort(order.begin(), order.begin() + k_, order.end(), [&](int x, int y) {
-        return at(a, x) < at(a, y) || (at(a, x) == at(a, y) && x < y);
-      });
+      std::partial_sort(order.begin(), order.begin() + k_, order.end(),
+                        [&](int x, int y) { return at(a, x) < at(a, y) || (at(a, x) == at(a, y) && x < y); });
       std::copy(order.begin(), order.begin() + k_, nbr_.begin() + static_cast<std::ptrdiff_t>(a) * k_);
     }
   }
@@ -486,7 +488,8 @@ class Memetic {
   bool or_opt_at(Tour& T, int C, int len) {
     if (m_ < len + 3) return false;
     auto& t = T.t;
-    for (const int first : {pos_[static_cast<std::size_t>(C)], (pos_[static_cast<std::size_t>(C)] - len + 1 + m_) % m_}) {
+    for (const int first :
+         {pos_[static_cast<std::size_t>(C)], (pos_[static_cast<std::size_t>(C)] - len + 1 + m_) % m_}) {
       const int i = first;
       const int s0 = t[static_cast<std::size_t>(i)];
       const int sl = t[static_cast<std::size_t>((i + len - 1) % m_)];
@@ -608,7 +611,8 @@ class Memetic {
   }
 
   void sort_population() {
-    std::stable_sort(population_.begin(), population_.end(), [](const Tour& a, const Tour& b) { return a.cost < b.cost; });
+    std::stable_sort(population_.begin(), population_.end(),
+                     [](const Tour& a, const Tour& b) { return a.cost < b.cost; });
   }
 
   const Tour& tournament() {
@@ -711,7 +715,7 @@ class Memetic {
   Rng rng_;
   double start_;  // seconds on the chosen clock
   int pop_size_ = 10;
-  int k_ = 0;  // neighbours per cluster
+  int k_ = 0;            // neighbours per cluster
   int max_segment_ = 3;  // longest segment or-opt moves
   std::vector<int> nbr_;
   int restart_after_ = 20;
@@ -726,7 +730,7 @@ class Memetic {
   std::vector<int> pos_;
   std::vector<int> scratch_;
   std::vector<int> scratch_nodes_;
-  std::vector<int> queue_;          // ring buffer of active clusters
+  std::vector<int> queue_;           // ring buffer of active clusters
   std::size_t head_ = 0, tail_ = 0;  // queue_ holds m + 1 slots, so head_ == tail_ means empty
   std::vector<char> queued_;
   std::vector<int> succ_;  // per node: successor, predecessor in parent 1, then in parent 2
