@@ -1,0 +1,59 @@
+#pragma once
+/// @file
+/// Extension points of the sampling module: `RedundancySampler` and `ValidityChecker`.
+
+#include <concepts>
+
+#include "laserseq/sampling/redundancy.hpp"
+
+namespace laserseq::sampling {
+
+/// A source of redundancy samples q_PS within given limits.
+///
+/// Contract:
+/// - `s.next(limits)` returns the next `RedundancySample`; it should lie inside `limits` (the configuration
+///   sampler counts and skips samples that do not, as "outside limits").
+/// - The whole sequence is fixed by how the sampler was constructed (its seed): the same seed gives the
+///   same samples.
+/// - `next` runs once per draw in the hot loop: no allocation, no virtual call. A sampler holds state
+///   (generator, index), so it is *not* thread-safe: give each thread its own, seeded with
+///   `laserseq::Rng::split(seed, thread_or_task)`.
+/// Most samplers generate points of [0, 1)^6 and let `RedundancyLimits::map_unit` place them.
+///
+/// Example:
+/// @code
+/// struct Perpendicular {   // always α = β = 0, Z_R and scanner joints random
+///   laserseq::Rng rng{1};
+///   laserseq::sampling::RedundancySample next(const laserseq::sampling::RedundancyLimits& l) noexcept {
+///     auto s = l.map_unit({0.5, 0.5, rng.uniform01(), rng.uniform01(), rng.uniform01(), rng.uniform01()});
+///     s.travel = s.work = 0.0;
+///     return s;
+///   }
+/// };
+/// static_assert(laserseq::sampling::RedundancySampler<Perpendicular>);
+/// @endcode
+template <class S>
+concept RedundancySampler = requires(S& s, const RedundancyLimits& limits) {
+  { s.next(limits) } -> std::same_as<RedundancySample>;
+};
+
+/// A check on a whole configuration (joint limits, collision, beam line of sight, a user rule).
+///
+/// Contract: `f(q)` is `const`, returns true when q is acceptable, never throws, and is safe to call from
+/// several threads at once on one shared checker (keep per-thread scratch out of it, or make it
+/// `thread_local`/mutable-free). An optional `std::string_view name() const` names it in rejection reports.
+///
+/// Example:
+/// @code
+/// struct WristNotFlipped {
+///   bool operator()(const Eigen::Matrix<double, 9, 1>& q) const noexcept { return q[4] > 0.0; }
+///   std::string_view name() const noexcept { return "wrist not flipped"; }
+/// };
+/// static_assert(laserseq::sampling::ValidityChecker<WristNotFlipped, Eigen::Matrix<double, 9, 1>>);
+/// @endcode
+template <class F, class Config>
+concept ValidityChecker = requires(const F& f, const Config& q) {
+  { f(q) } -> std::convertible_to<bool>;
+};
+
+}  // namespace laserseq::sampling

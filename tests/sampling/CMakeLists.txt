@@ -1,0 +1,4 @@
+laserseq_add_test(test_sampling_redundancy test_redundancy.cpp)
+laserseq_add_test(test_sampling_samplers test_samplers.cpp)
+laserseq_add_test(test_sampling_filters test_filters.cpp)
+laserseq_add_test(test_sampling_configuration test_configuration_sampler.cpp)
