@@ -64,6 +64,8 @@ struct Gantry {
 };
 
 using Robots = ::testing::Types<Kr120Opw, Tx40Opw, Kr120Numeric, Gantry, TurntableFactory>;
+// The 6-joint models with a closed-form (complete) inverse.
+using CompleteRobots = ::testing::Types<Kr120Opw, Tx40Opw, Gantry>;
 
 struct DefaultHead {
   static lk::TwoMirrorScanner make() { return lk::TwoMirrorScanner{}; }
@@ -89,5 +91,6 @@ using Scanners = ::testing::Types<DefaultHead, TiltedWideHead>;
 // GoogleTest pastes the suite name into hidden identifiers: instantiate inside the suites' namespace.
 namespace laserseq::testing {
 INSTANTIATE_TYPED_TEST_SUITE_P(Library, RobotConformance, Robots);
+INSTANTIATE_TYPED_TEST_SUITE_P(Library, CompleteInverseConformance, CompleteRobots);
 INSTANTIATE_TYPED_TEST_SUITE_P(Library, ScannerConformance, Scanners);
 }  // namespace laserseq::testing

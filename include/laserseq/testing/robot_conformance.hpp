@@ -1,12 +1,16 @@
 #pragma once
 /// @file
-/// A typed GoogleTest suite that checks a `RobotModel` against the concept's contract. Header-only; the
-/// including test links GTest.
+/// Typed GoogleTest suites that check a `RobotModel` against the concept's contract. Header-only; the
+/// including test links GTest. `RobotConformance` applies to every model (joints count as revolute, for
+/// the ±2π-copy check, unless the model says otherwise through `bool revolute(int j) const`);
+/// `CompleteInverseConformance` adds the check of a complete inverse (the original configuration is
+/// among the solutions) for non-redundant models that promise one.
 ///
 /// The type parameter is a *factory*: a struct with `static Model make()`, and optionally
 /// - `static constexpr int kSamples` (random configurations per test, default 1000),
-/// - `static constexpr bool kCompleteInverse` (the original configuration must be among the solutions,
-///   default true; set false for a numeric IK that cannot promise completeness),
+/// - `static constexpr bool kCompleteInverse` (a pose made by forward() must get a solution, default
+///   true; set false for a numeric IK that cannot promise completeness, and do not instantiate
+///   `CompleteInverseConformance` for it),
 /// - `static constexpr double kPositionTolerance` (m, default 1e-9), `kAngleTolerance` (rad, default 1e-9),
 /// - `static constexpr std::uint64_t kSeed` (default 1).
 ///
@@ -19,6 +23,7 @@
 /// // GoogleTest pastes the suite's name into hidden names: instantiate it inside its namespace.
 /// namespace laserseq::testing {
 /// INSTANTIATE_TYPED_TEST_SUITE_P(MyRobot, RobotConformance, ::testing::Types<MyRobotFactory>);
+/// INSTANTIATE_TYPED_TEST_SUITE_P(MyRobot, CompleteInverseConformance, ::testing::Types<MyRobotFactory>);
 /// }
 /// @endcode
 
@@ -83,9 +88,6 @@ class RobotConformance : public ::testing::Test {
     if constexpr (requires { m.revolute(j); }) return m.revolute(j);
     return true;
   }
-  static constexpr bool knows_joint_types() {
-    return requires(const Model& m) { m.revolute(0); };
-  }
 
   Model model_;
   Rng rng_;
@@ -136,28 +138,7 @@ TYPED_TEST_P(RobotConformance, EverySolutionIsInLimitsAndReproducesThePose) {
   }
 }
 
-TYPED_TEST_P(RobotConformance, OriginalConfigurationIsAmongTheSolutions) {
-  if (!this->complete()) GTEST_SKIP() << "the factory says this model's inverse is not complete";
-  if (TestFixture::N != 6) GTEST_SKIP() << "a redundant robot has a continuum of solutions";
-  typename TestFixture::Solutions sols;
-  int checked = 0;
-  for (int i = 0; i < this->samples(); ++i) {
-    const auto q = this->random_q();
-    // Near a singularity the original is not recoverable to tolerance (the solution set is a continuum).
-    const Eigen::JacobiSVD<Eigen::Matrix<double, 6, TestFixture::N>> svd(this->numeric_jacobian(q));
-    if (svd.singularValues().minCoeff() < 1e-3) continue;
-    ++checked;
-    sols.clear();
-    this->model_.inverse(this->model_.forward(q), sols);
-    double best = std::numeric_limits<double>::infinity();
-    for (const auto& s : sols) best = std::min(best, (s - q).template lpNorm<Eigen::Infinity>());
-    ASSERT_LE(best, 1e-7) << "q = " << q.transpose() << ", " << sols.size() << " solutions";
-  }
-  EXPECT_GT(checked, this->samples() / 2);
-}
-
 TYPED_TEST_P(RobotConformance, CopiesOfWideJointsArePresent) {
-  if (!this->knows_joint_types()) GTEST_SKIP() << "the model does not say which joints are revolute";
   typename TestFixture::Solutions sols;
   const auto& l = this->model_.limits();
   const double two_pi = 2 * std::numbers::pi;
@@ -202,8 +183,40 @@ TYPED_TEST_P(RobotConformance, UnreachableAndInvalidPosesGiveNoSolution) {
 }
 
 REGISTER_TYPED_TEST_SUITE_P(RobotConformance, LimitsAreValid, ForwardIsFiniteRigidAndDeterministic,
-                            EverySolutionIsInLimitsAndReproducesThePose, OriginalConfigurationIsAmongTheSolutions,
-                            CopiesOfWideJointsArePresent, InverseAppendsWithoutClearing,
-                            UnreachableAndInvalidPosesGiveNoSolution);
+                            EverySolutionIsInLimitsAndReproducesThePose, CopiesOfWideJointsArePresent,
+                            InverseAppendsWithoutClearing, UnreachableAndInvalidPosesGiveNoSolution);
+
+/// The second suite, for a non-redundant (6-joint) model whose inverse claims to be complete: the
+/// original configuration is among the solutions. Instantiate it beside `RobotConformance` for such
+/// models only.
+template <class Factory>
+class CompleteInverseConformance : public RobotConformance<Factory> {
+  static_assert(RobotConformance<Factory>::N == 6,
+                "CompleteInverseConformance is for non-redundant robots: a redundant one has a continuum of solutions");
+  static_assert(RobotConformance<Factory>::complete(),
+                "the factory sets kCompleteInverse = false: run only RobotConformance on this model");
+};
+
+TYPED_TEST_SUITE_P(CompleteInverseConformance);
+
+TYPED_TEST_P(CompleteInverseConformance, OriginalConfigurationIsAmongTheSolutions) {
+  typename TestFixture::Solutions sols;
+  int checked = 0;
+  for (int i = 0; i < this->samples(); ++i) {
+    const auto q = this->random_q();
+    // Near a singularity the original is not recoverable to tolerance (the solution set is a continuum).
+    const Eigen::JacobiSVD<Eigen::Matrix<double, 6, TestFixture::N>> svd(this->numeric_jacobian(q));
+    if (svd.singularValues().minCoeff() < 1e-3) continue;
+    ++checked;
+    sols.clear();
+    this->model_.inverse(this->model_.forward(q), sols);
+    double best = std::numeric_limits<double>::infinity();
+    for (const auto& s : sols) best = std::min(best, (s - q).template lpNorm<Eigen::Infinity>());
+    ASSERT_LE(best, 1e-7) << "q = " << q.transpose() << ", " << sols.size() << " solutions";
+  }
+  EXPECT_GT(checked, this->samples() / 2);
+}
+
+REGISTER_TYPED_TEST_SUITE_P(CompleteInverseConformance, OriginalConfigurationIsAmongTheSolutions);
 
 }  // namespace laserseq::testing
