@@ -178,13 +178,18 @@ std::string numbered(char prefix, int k) {
   return buf;
 }
 
+// Both generators lay shapes on a rectangle of at least 0.3 m × 0.2 m.
+void check_footprint(const char* who, const char* what, double x, double y) {
+  if (!(x >= 0.3 && y >= 0.2 && std::isfinite(x) && std::isfinite(y)))
+    throw Error(std::string(who) + ": " + what + " must be at least 0.3 m × 0.2 m");
+}
+
 }  // namespace
 
 Workpiece make_plateaus_workpiece(const PlateausOptions& o) {
   if (o.closed_count < 0 || o.open_count < 0 || o.closed_count + o.open_count == 0)
     throw Error("make_plateaus_workpiece: contour counts must be >= 0 and not both 0");
-  if (!(o.footprint_x >= 0.3 && o.footprint_y >= 0.2 && std::isfinite(o.footprint_x) && std::isfinite(o.footprint_y)))
-    throw Error("make_plateaus_workpiece: the footprint must be at least 0.3 m × 0.2 m");
+  check_footprint("make_plateaus_workpiece", "the footprint", o.footprint_x, o.footprint_y);
   if (!(o.max_tilt >= 0 && o.max_tilt <= kPi / 3))
     throw Error("make_plateaus_workpiece: max_tilt must lie in [0°, 60°]");
   if (!(o.min_size > 0 && o.min_size <= o.max_size && o.max_size <= std::min(o.footprint_x / 3, o.footprint_y / 2)))
@@ -296,8 +301,7 @@ Workpiece make_plateaus_workpiece(const PlateausOptions& o) {
 }
 
 Workpiece make_sheet_workpiece(const SheetOptions& o) {
-  if (!(o.size_x >= 0.3 && o.size_y >= 0.2 && std::isfinite(o.size_x) && std::isfinite(o.size_y)))
-    throw Error("make_sheet_workpiece: the sheet must be at least 0.3 m × 0.2 m");
+  check_footprint("make_sheet_workpiece", "the sheet", o.size_x, o.size_y);
   o.process.validate("make_sheet_workpiece: process");
   Workpiece w;
   w.name = "sheet";

@@ -167,7 +167,8 @@ class Memetic {
   Tour random_tour() {
     Tour r;
     r.t.resize(static_cast<std::size_t>(m_));
-    std::vector<int> order(static_cast<std::size_t>(m_));
+    auto& order = scratch_;
+    order.resize(static_cast<std::size_t>(m_));
     std::iota(order.begin(), order.end(), 0);
     shuffle(order);
     for (int k = 0; k < m_; ++k) {
