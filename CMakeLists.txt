@@ -41,6 +41,14 @@ target_link_libraries(laserseq PRIVATE nlohmann_json::nlohmann_json)
 set_target_properties(laserseq PROPERTIES EXPORT_NAME laserseq POSITION_INDEPENDENT_CODE ON)
 laserseq_set_warnings(laserseq)
 
+# Modules with a compiled part of their own (and, for collision, a dependency of its own) add their
+# targets from src/<module>/CMakeLists.txt.
+foreach(module collision sequencing)
+  if(EXISTS ${PROJECT_SOURCE_DIR}/src/${module}/CMakeLists.txt)
+    add_subdirectory(src/${module})
+  endif()
+endforeach()
+
 if(LASERSEQ_BUILD_TOOL)
   laserseq_find_tool_dependencies()
   add_subdirectory(src/tool)

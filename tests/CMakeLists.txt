@@ -16,7 +16,7 @@ endfunction()
 
 laserseq_add_test(test_core core/test_random.cpp)
 
-foreach(module gtsp kinematics geometry io sampling tool)
+foreach(module gtsp kinematics geometry io sampling collision cost connectivity sequencing tool)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

@@ -69,8 +69,8 @@ void read_file_ref(const Node& n, std::string& path, std::string& digest) {
 
 PlanDescription read_plan_node(const Node& root) {
   detail::check_header(root, "laserseq/plan");
-  root.expect_fields({"format", "version", "unit", "cell", "cell_file", "contours_file", "sequence", "intertask",
-                      "metrics", "solver"});
+  root.expect_fields({"format", "version", "unit", "cell", "cell_file", "contours_file", "sequence", "skipped",
+                      "intertask", "metrics", "solver"});
   detail::read_unit(root);
   PlanDescription p;
   const auto cell = root.find("cell");
@@ -109,6 +109,18 @@ PlanDescription read_plan_node(const Node& root) {
     task.exit = read_config(t.at("exit"));
     if (const auto tr = t.find("trajectory")) task.trajectory = read_trajectory(*tr);
     p.sequence.push_back(std::move(task));
+  }
+
+  if (const auto sk = root.find("skipped")) {
+    for (std::size_t i = 0; i < sk->size(); ++i) {
+      const Node e = (*sk)[i];
+      e.expect_fields({"contour", "reason"});
+      SkippedContour c;
+      c.contour = e.at("contour").string();
+      if (c.contour.empty()) e.at("contour").fail("must not be empty");
+      if (const auto r = e.find("reason")) c.reason = r->string();
+      p.skipped.push_back(std::move(c));
+    }
   }
 
   if (const auto moves = root.find("intertask")) {
@@ -232,6 +244,11 @@ std::string format_plan(const PlanDescription& p, const WriteOptions& o) {
     seq.push_back(std::move(e));
   }
   j["sequence"] = std::move(seq);
+  if (!p.skipped.empty()) {
+    OJson sk = OJson::array();
+    for (const auto& c : p.skipped) sk.push_back(OJson{{"contour", c.contour}, {"reason", c.reason}});
+    j["skipped"] = std::move(sk);
+  }
   OJson moves = OJson::array();
   for (const auto& m : p.intertask) {
     OJson e = OJson::object();

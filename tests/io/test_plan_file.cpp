@@ -57,6 +57,7 @@ PlanDescription sample_plan(bool embed_cell) {
     p.contours_path = "contours.json";
     p.contours_digest = "fnv1a64:fedcba9876543210";
   }
+  p.skipped.push_back({"blocked", "no configuration at layer 3 (sigma 0.12): collision"});
   return p;
 }
 
@@ -78,6 +79,11 @@ void expect_same(const PlanDescription& a, const PlanDescription& b) {
       EXPECT_EQ(x.trajectory[i].t, y.trajectory[i].t);
       expect_q(x.trajectory[i].q, y.trajectory[i].q);
     }
+  }
+  ASSERT_EQ(a.skipped.size(), b.skipped.size());
+  for (std::size_t k = 0; k < a.skipped.size(); ++k) {
+    EXPECT_EQ(a.skipped[k].contour, b.skipped[k].contour);
+    EXPECT_EQ(a.skipped[k].reason, b.skipped[k].reason);
   }
   ASSERT_EQ(a.intertask.size(), b.intertask.size());
   for (std::size_t k = 0; k < a.intertask.size(); ++k) {

@@ -76,9 +76,16 @@ struct PlanCellReference {
   std::string digest;                   ///< file_digest of that file
 };
 
+/// A contour the plan leaves out (the planner was asked to skip unreachable contours), and why.
+struct SkippedContour {
+  std::string contour;  ///< contour id
+  std::string reason;   ///< why it could not be planned
+};
+
 /// A whole plan, SI units. Plain data.
 struct PlanDescription {
   std::vector<PlanTask> sequence;        ///< tasks in processing order
+  std::vector<SkippedContour> skipped;   ///< contours left out, with the reason (empty for a complete plan)
   std::vector<IntertaskMove> intertask;  ///< moves between consecutive tasks (sequence.size() − 1 of them)
   PlanMetrics metrics;                   ///< figures of merit
   SolverRecord solver;                   ///< solver statistics
