@@ -8,5 +8,6 @@
 #include "laserseq/io/cell_system.hpp"
 #include "laserseq/io/common.hpp"
 #include "laserseq/io/contours_file.hpp"
+#include "laserseq/io/example_cell.hpp"
 #include "laserseq/io/plan_file.hpp"
 #include "laserseq/io/svg.hpp"

@@ -9,6 +9,7 @@
 #include <laserseq/io.hpp>
 #include <numbers>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "io/io_test_util.hpp"
@@ -39,6 +40,28 @@ TEST(Examples, ShippedCellsReadAndBuild) {
     EXPECT_FALSE(cell.workpiece.collision.empty());
     const auto sys = laserseq::io::make_system(cell);
     EXPECT_TRUE(sys.robot().limits().upper.isApprox(laserseq::kinematics::kr120r2500pro_limits().upper, 1e-9));
+  }
+}
+
+TEST(Examples, ShippedCellsAreTheExampleCells) {
+  // The cell files are io::example_cell of the generated workpieces, rounded: same poses and geometry.
+  const std::pair<const char*, laserseq::geometry::Workpiece> cases[] = {
+      {"plateaus38", laserseq::geometry::make_plateaus_workpiece()},
+      {"sheet", laserseq::geometry::make_sheet_workpiece()}};
+  for (const auto& [name, w] : cases) {
+    auto wp = w;
+    wp.name = name;
+    const auto shipped = laserseq::io::read_cell(kExamples + name + "/cell.json");
+    const auto made = laserseq::io::example_cell(wp);
+    EXPECT_TRUE(shipped.workpiece.pose.isApprox(made.workpiece.pose, 1e-9)) << name;
+    ASSERT_EQ(shipped.workpiece.collision.size(), made.workpiece.collision.size()) << name;
+    for (std::size_t i = 0; i < made.workpiece.collision.size(); ++i) {
+      EXPECT_EQ(shipped.workpiece.collision[i].name, made.workpiece.collision[i].name);
+      EXPECT_TRUE(shipped.workpiece.collision[i].pose.isApprox(made.workpiece.collision[i].pose, 1e-6));
+      EXPECT_TRUE(shipped.workpiece.collision[i].size.isApprox(made.workpiece.collision[i].size, 1e-6));
+    }
+    ASSERT_EQ(shipped.obstacles.size(), made.obstacles.size()) << name;
+    EXPECT_EQ(shipped.name, made.name);
   }
 }
 

@@ -1,0 +1,19 @@
+#pragma once
+/// @file
+/// The cells of the built-in example workpieces (examples/plateaus38, examples/sheet): the default robot
+/// and head, and the workpiece on a table in front of the robot, with its collision geometry.
+
+#include "laserseq/geometry/workpiece.hpp"
+#include "laserseq/io/cell_file.hpp"
+
+namespace laserseq::io {
+
+/// The example cell of a workpiece made by geometry::make_plateaus_workpiece or make_sheet_workpiece: the
+/// default robot at the world origin facing +x; the workpiece on a table 0.3 m high, its long side across
+/// the robot (workpiece x along world y), from 1.0 m in front of axis 1 and centred on it; a 20 mm plate
+/// under each plateau (2 mm for a flat sheet), a base block under a plateau workpiece, and the table as an
+/// obstacle. At that distance the KR 120 R2500 pro reaches every point of plateaus38 with the head 0.7 m
+/// above it at ±6° (tests/io/test_examples.cpp). The contour file is named "contours.json".
+CellDescription example_cell(const geometry::Workpiece& workpiece);
+
+}  // namespace laserseq::io
