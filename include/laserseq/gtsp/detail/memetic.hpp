@@ -315,12 +315,19 @@ class Memetic {
         pred_[static_cast<std::size_t>(v)] = u;
       }
       for (int k = 2; k < m_; ++k) {
+        // Costs are non-negative, so scanning the previous layer by increasing distance can stop as soon
+        // as a distance alone reaches the best found: exact, and most of the layer is skipped when the
+        // distances spread more than the costs (the same minimum and, on ties, the same predecessor).
         const auto prev_layer = cl_.members(seq(k - 1));
+        layer_.clear();
+        for (const int w : prev_layer) layer_.emplace_back(dist_[static_cast<std::size_t>(w)], w);
+        std::sort(layer_.begin(), layer_.end());
         for (const int v : cl_.members(seq(k))) {
           double dv = std::numeric_limits<double>::infinity();
           int pv = -1;
-          for (const int w : prev_layer) {
-            const double d = dist_[static_cast<std::size_t>(w)] + c(w, v);
+          for (const auto& [dw, w] : layer_) {
+            if (dw >= dv) break;
+            const double d = dw + c(w, v);
             if (d < dv) {
               dv = d;
               pv = w;
@@ -727,6 +734,7 @@ class Memetic {
   // Scratch, reused across local searches.
   std::vector<double> dist_;
   std::vector<int> pred_;
+  std::vector<std::pair<double, int>> layer_;  // cluster optimisation: a layer's (distance, node), sorted
   std::vector<double> fwd_, bwd_;
   std::vector<int> pos_;
   std::vector<int> scratch_;
