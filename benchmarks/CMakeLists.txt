@@ -17,7 +17,7 @@ function(laserseq_add_benchmark_program name)
   laserseq_set_warnings(${name})
 endfunction()
 
-foreach(module gtsp kinematics sampling collision connectivity sequencing)
+foreach(module gtsp kinematics sampling cost collision connectivity sequencing)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

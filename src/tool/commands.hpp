@@ -22,4 +22,8 @@ Command add_draw_command(CLI::App& app);
 /// `laserseq make-workpiece NAME --out DIR`: writes a built-in example workpiece (contours and cell).
 Command add_workpiece_command(CLI::App& app);
 
+/// `laserseq check PLAN [--contours FILE] [--cell FILE]`: re-verifies a plan; exit 0 ok, 1 violations, 2 bad input.
+Command add_check_command(CLI::App& app);
+
+
 }  // namespace laserseq::tool

@@ -13,7 +13,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   const std::vector<laserseq::tool::Command> commands{laserseq::tool::add_gtsp_command(app),
                                                       laserseq::tool::add_draw_command(app),
-                                                      laserseq::tool::add_workpiece_command(app)};
+                                                      laserseq::tool::add_workpiece_command(app),
+                                                      laserseq::tool::add_check_command(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

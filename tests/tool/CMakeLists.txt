@@ -24,3 +24,46 @@ laserseq_add_cli_test(cli_gtsp_missing_file nonzero "does not exist|not exist"
   gtsp ${work}/no-such-file.gtsp)
 laserseq_add_cli_test(cli_gtsp_bad_option nonzero "time-limit|Could not convert|argument"
   gtsp ${example} --time-limit abc)
+
+# laserseq check: the plan checker's fixture (check_fixture.hpp) written as files by a setup test, then
+# checked through the tool.
+add_executable(check_fixture_writer check_fixture_writer.cpp)
+target_link_libraries(check_fixture_writer PRIVATE laserseq::laserseq)
+target_include_directories(check_fixture_writer PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+laserseq_set_warnings(check_fixture_writer)
+set(checkdir ${work}/check)
+add_test(NAME cli_check_fixture COMMAND check_fixture_writer ${checkdir})
+set_tests_properties(cli_check_fixture PROPERTIES FIXTURES_SETUP check_files TIMEOUT 120)
+
+function(laserseq_add_check_test name rc regex)
+  laserseq_add_cli_test(${name} ${rc} "${regex}" check ${ARGN})
+  set_tests_properties(${name} PROPERTIES FIXTURES_REQUIRED check_files)
+endfunction()
+# The recorded cell and contour files, found relative to the plan.
+laserseq_add_check_test(cli_check_valid_plan 0 "plan OK.*4 processed, 1 skipped.*blocked: no collision-free"
+  ${checkdir}/plan.json)
+# The embedded cell; the contours given.
+laserseq_add_check_test(cli_check_embedded_cell 0 "cell +embedded in the plan.*plan OK"
+  ${checkdir}/plan_embedded.json --contours ${checkdir}/contours.json)
+# A changed cell file is a warning (the check itself uses the file as it is now).
+laserseq_add_check_test(cli_check_stale_digest 0 "plan OK.*warning: .*cell\\.json has changed since the plan was made"
+  ${checkdir}/plan_stale_digest.json)
+laserseq_add_check_test(cli_check_off_contour 1
+  "plan FAILED.*\\[off contour\\] task 1 \\(contour \"rect\"\\), sample 20: the focus is [0-9.e-]+ m from the contour"
+  ${checkdir}/plan_off_contour.json)
+laserseq_add_check_test(cli_check_missing_contour 1 "\\[missing contour\\] contour \"line\" is neither processed nor skipped"
+  ${checkdir}/plan_missing_contour.json)
+# A tighter tolerance than the fixture's accuracy allows nothing, one far looser forgives the 2 mm.
+laserseq_add_check_test(cli_check_loose_tolerance 0 "plan OK"
+  ${checkdir}/plan_off_contour.json --position-tolerance 0.01 --max-gap 0.01 --time-tolerance 0.5)
+# Input that cannot be checked exits with 2: a missing file, no contour file known, a file of the wrong kind.
+laserseq_add_check_test(cli_check_missing_file 2 "no-such-plan\\.json: the plan file does not exist"
+  ${checkdir}/no-such-plan.json)
+laserseq_add_check_test(cli_check_missing_cell 2 "no-such-cell\\.json: the cell file does not exist"
+  ${checkdir}/plan.json --cell ${checkdir}/no-such-cell.json)
+laserseq_add_check_test(cli_check_no_contours 2 "records no contour file.*--contours"
+  ${checkdir}/plan_embedded.json)
+laserseq_add_check_test(cli_check_wrong_file_kind 2 "laserseq: error: .*contours\\.json.*format"
+  ${checkdir}/plan.json --cell ${checkdir}/contours.json)
+laserseq_add_check_test(cli_check_bad_option 2 "max_gap must be finite and > 0"
+  ${checkdir}/plan.json --max-gap 0)

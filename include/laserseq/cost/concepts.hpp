@@ -1,0 +1,66 @@
+#pragma once
+/// @file
+/// Extension point of the cost module: `CostMetric`, the reconfiguration metric between two configurations,
+/// and `is_symmetric`, how a metric says whether m(a, b) == m(b, a).
+
+#include <concepts>
+
+namespace laserseq::cost {
+
+/// A reconfiguration metric: `m(a, b)` is the cost (typically a time, s) of moving from configuration a to
+/// configuration b.
+///
+/// Contract:
+/// - `m(a, b)` is `const`, returns a `double` and does not throw (mark it `noexcept`); it is called for
+///   every pair of sampled configurations when the E-GTSP is built, so it should be cheap: inline, no
+///   allocation, no virtual call.
+/// - Pure and thread-safe: the same arguments give the same value, from any number of threads at once on
+///   one shared metric (no mutable scratch inside).
+/// - Non-negative and finite for finite arguments, and `m(a, a) == 0`.
+/// - Symmetric or not: a metric that promises `m(a, b) == m(b, a)` says so with a `static constexpr bool
+///   kSymmetric = true` member, or with a `bool symmetric() const` query when that depends on its parameters
+///   (see `is_symmetric`). The sequencing module builds a symmetric E-GTSP for a symmetric metric; a metric
+///   that says nothing is treated as asymmetric, which is always correct, only slower.
+/// - The triangle inequality is not required (a penalised metric may break it), but the metric
+///   conformance suite (laserseq/testing/metric_conformance.hpp) can check it for metrics that promise it.
+///
+/// Example (a metric that charges axis-1 motion double):
+/// @code
+/// struct AxisOneHeavy {
+///   static constexpr bool kSymmetric = true;
+///   laserseq::cost::PerJointTime<9> time;
+///   double operator()(const Eigen::Matrix<double, 9, 1>& a, const Eigen::Matrix<double, 9, 1>& b) const noexcept {
+///     return time(a, b) + std::abs(b[0] - a[0]) / time.max_velocity()[0];
+///   }
+/// };
+/// static_assert(laserseq::cost::CostMetric<AxisOneHeavy, Eigen::Matrix<double, 9, 1>>);
+/// @endcode
+template <class M, class Config>
+concept CostMetric = std::copy_constructible<M> && requires(const M& m, const Config& a, const Config& b) {
+  { m(a, b) } -> std::convertible_to<double>;
+};
+
+/// True when the metric type declares `static constexpr bool kSymmetric = true`.
+template <class M>
+[[nodiscard]] constexpr bool declares_symmetric() noexcept {
+  if constexpr (requires { M::kSymmetric; }) {
+    return static_cast<bool>(M::kSymmetric);
+  } else {
+    return false;
+  }
+}
+
+/// Whether a metric promises m(a, b) == m(b, a): its `symmetric()` query when it has one, else its
+/// `kSymmetric` member, else false (an undeclared metric is treated as asymmetric).
+template <class M>
+[[nodiscard]] constexpr bool is_symmetric(const M& m) noexcept {
+  if constexpr (requires {
+                  { m.symmetric() } -> std::convertible_to<bool>;
+                }) {
+    return static_cast<bool>(m.symmetric());
+  } else {
+    return declares_symmetric<M>();
+  }
+}
+
+}  // namespace laserseq::cost

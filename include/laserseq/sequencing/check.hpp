@@ -1,0 +1,136 @@
+#pragma once
+/// @file
+/// The independent plan checker: re-verifies a plan from scratch against its contours and cell, without
+/// any of the planner's code — the kinematics, the contour geometry and the joint limits only. It is what
+/// `laserseq check` runs, and what the planning pipeline's tests hold every plan to.
+///
+/// What it verifies (DESIGN.md: "a plan that laserseq outputs must be checkable"):
+/// - the contour set: every contour is processed exactly once or listed as skipped (not both); every id
+///   in the sequence and the skipped list is a contour of the set;
+/// - per task, its trajectory: every sample puts the focus (forward kinematics) on the contour polyline
+///   (world frame) within `position_tolerance`, with the incidence (travel and work angle, or the cone,
+///   and Z_R) inside the contour's process limits at the local kerf frame — the cutting direction taken in
+///   the task's direction; the samples progress along the contour in the task's direction from
+///   `entry_sigma`, around the whole of a closed contour and from one end to the other of an open one: the
+///   first sample at the entry point, the last at the end, no arc-length step above `max_gap`, never
+///   backwards; all joints inside their position limits; joint speeds between consecutive samples inside
+///   the limits; the time between samples the arc length over the process speed; the first sample the
+///   task's entry configuration, the last its exit configuration;
+/// - the intertask moves: one between each consecutive pair of tasks with matching ids, each at least as
+///   long as the per-joint time max_j |Δq_j| / v_j from the previous exit to the next entry; their samples,
+///   when given, inside the limits and speeds, from that exit to that entry;
+/// - the metrics that are present: process time = Σ task durations, intertask time = Σ move times,
+///   cycle time = their sum, intertask share = intertask / reconfiguration time (relative 1e-6).
+/// The flange-travel metrics are not re-derived (they depend on how a move is interpolated).
+///
+/// Example:
+/// @code
+/// const auto plan = laserseq::io::read_plan("plan.json");
+/// const auto report = laserseq::sequencing::check_plan(plan, laserseq::io::read_contours("contours.json"),
+///                                                      laserseq::io::read_cell("cell.json"));
+/// std::puts(report.summary().c_str());
+/// return report.ok() ? 0 : 1;
+/// @endcode
+
+#include <cstddef>
+#include <limits>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "laserseq/geometry/contour.hpp"
+#include "laserseq/io/cell_file.hpp"
+#include "laserseq/io/plan_file.hpp"
+
+namespace laserseq::sequencing {
+
+/// Slack of the checks. Validated by check_plan (each must be finite and >= 0, max_gap > 0).
+struct CheckOptions {
+  double position_tolerance = 1e-5;  ///< m, focus to contour polyline
+  double angle_tolerance = 1e-6;     ///< rad, slack on incidence limits
+  double joint_tolerance = 1e-9;     ///< rad or m, slack on position limits and on entry/exit configurations
+  double speed_tolerance = 1e-6;     ///< relative slack on speed limits (and on the minimal intertask time)
+  double max_gap = 0.0011;           ///< m, largest allowed arc-length step between trajectory samples
+  /// Relative slack of the timing check |Δt − Δs / speed| (Δs the arc length between two samples, or their
+  /// chord where the polyline turns): 1e-3 leaves room for a planner that times its steps on a resampled
+  /// polyline, whose chords cut the original's corners.
+  double time_tolerance = 1e-3;
+  double metrics_tolerance = 1e-6;   ///< relative slack of the metrics' sums
+  std::size_t max_violations = 100;  ///< violations kept in the report; the rest are only counted
+};
+
+/// What a violation is about.
+enum class ViolationKind {
+  kUnknownContour,    ///< an id in the sequence or the skipped list that is not in the contour set
+  kDuplicateContour,  ///< a contour processed twice, skipped twice, or both processed and skipped
+  kMissingContour,    ///< a contour neither processed nor skipped
+  kNoTrajectory,      ///< a task with fewer than two trajectory samples: nothing to verify
+  kBadConfiguration,  ///< a configuration that is not finite
+  kEntry,             ///< the first sample is not the entry configuration, or not at the entry point
+  kExit,              ///< the last sample is not the exit configuration
+  kIncomplete,        ///< the trajectory stops before the end of the contour
+  kOffContour,        ///< the focus is farther from the contour than the position tolerance
+  kBackwards,         ///< the focus moves backwards along the contour
+  kGap,               ///< an arc-length step between samples above max_gap
+  kIncidence,         ///< incidence angles (or Z_R) outside the process limits
+  kJointLimit,        ///< a joint outside its position limits
+  kJointSpeed,        ///< a joint faster than its speed limit between two samples
+  kTiming,            ///< sample times inconsistent with the process speed, or decreasing
+  kIntertask,         ///< a missing move, or one whose from/to ids do not match the tasks
+  kIntertaskTime,     ///< a move shorter than the per-joint time between exit and entry
+  kMetrics,           ///< a metric that does not match the plan
+};
+
+/// A short name of a kind ("off contour", …).
+std::string_view to_string(ViolationKind kind) noexcept;
+
+/// One thing wrong with a plan. For a task, `what` names the contour id, the sample and the quantity
+/// with its value and limit; a check that fails at many samples of one task is reported once, at its
+/// worst sample, with the number of samples.
+struct Violation {
+  static constexpr std::size_t npos = static_cast<std::size_t>(-1);  ///< "not about one task / sample"
+  std::size_t task = npos;                       ///< index in plan.sequence (for a move: the task before it), or npos
+  std::size_t sample = npos;                     ///< index in that task's (or move's) trajectory, or npos
+  std::string what;                              ///< human-readable: contour id, sample, quantity, value vs limit
+  ViolationKind kind = ViolationKind::kMetrics;  ///< what it is about
+  bool intertask = false;                        ///< true when about the move after task `task` rather than the task
+};
+
+/// The verdict of check_plan.
+struct CheckReport {
+  std::vector<Violation> violations;        ///< the first CheckOptions::max_violations violations
+  std::size_t omitted = 0;                  ///< violations beyond those kept
+  std::size_t tasks = 0;                    ///< tasks checked
+  std::size_t samples = 0;                  ///< trajectory samples checked (tasks and moves)
+  std::size_t contours = 0;                 ///< contours in the contour set
+  std::vector<io::SkippedContour> skipped;  ///< the plan's skipped contours, with their reasons
+  double max_position_error = 0;            ///< m, largest focus-to-contour distance over all task samples
+  double max_speed_ratio = 0;               ///< largest |Δq_j| / (v_j Δt) over all samples (1 = at the limit)
+  double max_incidence = 0;                 ///< rad, largest total incidence angle (beam to inward normal)
+  /// Smallest move time / per-joint time over the intertask moves (1 = exactly the minimum; infinite when
+  /// there is no move with a non-zero per-joint time).
+  double min_intertask_margin = std::numeric_limits<double>::infinity();
+  std::size_t moves = 0;  ///< intertask moves checked
+  CheckOptions options;   ///< the options the check ran with
+
+  /// True when the plan passed every check.
+  [[nodiscard]] bool ok() const noexcept { return violations.empty() && omitted == 0; }
+  /// True when some violation is of this kind.
+  [[nodiscard]] bool has(ViolationKind kind) const noexcept;
+  /// The number of violations kept of this kind.
+  [[nodiscard]] std::size_t count(ViolationKind kind) const noexcept;
+  /// A multi-line human-readable verdict: "plan OK" or "plan FAILED", the figures, the skipped contours
+  /// and the violations.
+  [[nodiscard]] std::string summary() const;
+};
+
+/// Re-verifies `plan` against `contours` (in the workpiece frame, as read from the contour file) on `cell`
+/// (the system from io::make_system, the workpiece pose from the cell). Expected failures are violations
+/// in the report, never exceptions; throws laserseq::Error only when the check cannot run: a cell that
+/// cannot be built, contours with duplicate ids, or invalid options.
+///
+/// Thread safety: a pure function of its arguments; runs on the calling thread.
+CheckReport check_plan(const io::PlanDescription& plan, const std::vector<geometry::Contour>& contours,
+                       const io::CellDescription& cell, const CheckOptions& options = {});
+
+}  // namespace laserseq::sequencing

@@ -1,0 +1,1 @@
+laserseq_add_test(test_sequencing_check test_check.cpp)
