@@ -8,6 +8,12 @@ macro(laserseq_find_core_dependencies)
   find_package(nlohmann_json 3.11 REQUIRED)        # nlohmann-json3-dev (file I/O, linked privately)
 endmacro()
 
+# The collision module (laserseq::collision) only; re-found by laserseqConfig.cmake for its users.
+macro(laserseq_find_collision_dependencies)
+  find_package(ccd REQUIRED)                       # libccd-dev
+  find_package(fcl 0.7 REQUIRED)                   # libfcl-dev (target fcl)
+endmacro()
+
 # The command-line tool only.
 macro(laserseq_find_tool_dependencies)
   find_package(CLI11 2.1 REQUIRED)                 # libcli11-dev

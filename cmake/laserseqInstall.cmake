@@ -1,7 +1,11 @@
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
-install(TARGETS laserseq EXPORT laserseqTargets
+set(_laserseq_targets laserseq)
+if(TARGET laserseq_collision)
+  list(APPEND _laserseq_targets laserseq_collision)
+endif()
+install(TARGETS ${_laserseq_targets} EXPORT laserseqTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

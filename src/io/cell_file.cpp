@@ -110,8 +110,56 @@ std::vector<CollisionObject> read_objects(const Node& list) {
   return v;
 }
 
+RobotCollisionDescription read_robot_collision(const Node& n) {
+  n.expect_fields({"meshes", "unit", "capsules", "radii"});
+  RobotCollisionDescription c;
+  const auto meshes = n.find("meshes");
+  const auto capsules = n.find("capsules");
+  if (meshes && capsules) capsules->fail("give either \"meshes\" or \"capsules\", not both");
+  if (!meshes && !capsules) n.fail("missing required field: \"meshes\" (a folder) or \"capsules\": true");
+  if (meshes) {
+    c.meshes = meshes->string();
+    if (c.meshes.empty()) meshes->fail("must not be empty");
+    if (const auto u = n.find("unit")) {
+      const std::string us = u->string();
+      if (us == "m") {
+        c.mesh_unit = LengthUnit::kMetre;
+      } else if (us == "mm") {
+        c.mesh_unit = LengthUnit::kMillimetre;
+      } else {
+        u->fail("expected \"m\" or \"mm\", got " + describe(u->json()));
+      }
+    }
+    if (const auto r = n.find("radii")) r->fail("not a field of meshes (radii go with \"capsules\")");
+  } else {
+    if (!capsules->boolean()) capsules->fail("must be true (or give \"meshes\")");
+    if (const auto u = n.find("unit")) u->fail("not a field of capsules (the unit goes with \"meshes\")");
+    if (const auto r = n.find("radii")) {
+      r->expect_size(7);
+      for (std::size_t i = 0; i < 7; ++i) c.capsule_radii.push_back(positive((*r)[i], (*r)[i].length(), "a radius"));
+    }
+  }
+  return c;
+}
+
+OJson robot_collision_json(const RobotCollisionDescription& c, const WriteOptions& o) {
+  OJson j = OJson::object();
+  if (!c.capsules()) {
+    j["meshes"] = c.meshes;
+    j["unit"] = unit_name(c.mesh_unit);
+    if (!c.capsule_radii.empty()) throw Error("format_cell: robot.collision: capsule radii given with meshes");
+  } else {
+    j["capsules"] = true;
+    if (!c.capsule_radii.empty()) {
+      if (c.capsule_radii.size() != 7) throw Error("format_cell: robot.collision.radii: expected 7 radii");
+      j["radii"] = out_lengths(c.capsule_radii, o);
+    }
+  }
+  return j;
+}
+
 RobotDescription read_robot(const Node& n) {
-  n.expect_fields({"kind", "model", "parameters", "base", "joint_limits"});
+  n.expect_fields({"kind", "model", "parameters", "base", "joint_limits", "collision"});
   RobotDescription r;
   const Node kind = n.at("kind");
   r.kind = kind.string();
@@ -152,11 +200,12 @@ RobotDescription read_robot(const Node& n) {
     r.limits =
         read_limits(*l, std::vector<bool>(6, true), "lower_deg", "upper_deg", "speed_deg_s", "acceleration_deg_s2");
   }
+  if (const auto c = n.find("collision")) r.collision = read_robot_collision(*c);
   return r;
 }
 
 ScannerDescription read_scanner(const Node& n) {
-  n.expect_fields({"kind", "mount", "mirror_spacing", "working_distance", "mirrors", "focus"});
+  n.expect_fields({"kind", "mount", "mirror_spacing", "working_distance", "mirrors", "focus", "housing"});
   ScannerDescription s;
   const Node kind = n.at("kind");
   s.kind = kind.string();
@@ -187,6 +236,13 @@ ScannerDescription read_scanner(const Node& n) {
   s.limits.upper.push_back(fl.upper[0]);
   s.limits.max_velocity.push_back(fl.max_velocity[0]);
   if (!fl.max_acceleration.empty()) s.limits.max_acceleration.push_back(fl.max_acceleration[0]);
+  if (const auto h = n.find("housing")) {
+    h->expect_fields({"size"});
+    const Node size = h->at("size");
+    const Vec3 v = size.vec3(n.context().metres_per_unit);
+    for (std::size_t i = 0; i < 3; ++i) positive(size[i], v[static_cast<Eigen::Index>(i)], "a housing side");
+    s.housing = v;
+  }
   return s;
 }
 
@@ -285,6 +341,7 @@ OJson cell_json(const CellDescription& c, const WriteOptions& o) {
   if (c.robot.limits)
     r["joint_limits"] = limits_json(*c.robot.limits, std::vector<bool>(6, true), o, "lower_deg", "upper_deg",
                                     "speed_deg_s", "acceleration_deg_s2");
+  if (c.robot.collision) r["collision"] = robot_collision_json(*c.robot.collision, o);
   j["robot"] = std::move(r);
 
   OJson s = OJson::object();
@@ -307,6 +364,11 @@ OJson cell_json(const CellDescription& c, const WriteOptions& o) {
   f["speed"] = out_length(l.max_velocity[2], o);
   if (!l.max_acceleration.empty()) f["acceleration"] = out_length(l.max_acceleration[2], o);
   s["focus"] = std::move(f);
+  if (sc.housing) {
+    OJson h = OJson::object();
+    h["size"] = {out_length(sc.housing->x(), o), out_length(sc.housing->y(), o), out_length(sc.housing->z(), o)};
+    s["housing"] = std::move(h);
+  }
   j["scanner"] = std::move(s);
 
   OJson w = OJson::object();

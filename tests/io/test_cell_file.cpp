@@ -223,6 +223,67 @@ TEST(CellFile, MalformedFilesNameTheJsonPath) {
   expect_error(text, "robot.parameters.signs[2]: expected 1 or -1");
 }
 
+// The optional collision fields: robot.collision (meshes or capsules) and scanner.housing.
+TEST(CellFile, CollisionFieldsRoundTrip) {
+  CellDescription meshes = full_cell();
+  meshes.robot.collision = laserseq::io::RobotCollisionDescription{"../robots/kr120", LengthUnit::kMillimetre, {}};
+  meshes.scanner.housing = Vec3(0.25, 0.2, 0.15);
+  CellDescription capsules = full_cell();
+  capsules.robot.collision =
+      laserseq::io::RobotCollisionDescription{"", LengthUnit::kMetre, {0.4, 0.3, 0.22, 0.17, 0.13, 0.12, 0.08}};
+  CellDescription plain_capsules = full_cell();
+  plain_capsules.robot.collision = laserseq::io::RobotCollisionDescription{};
+  for (const CellDescription& c : {meshes, capsules, plain_capsules}) {
+    for (LengthUnit u : {LengthUnit::kMetre, LengthUnit::kMillimetre}) {
+      const CellDescription r = laserseq::io::parse_cell(laserseq::io::format_cell(c, {u, -1}));
+      expect_same(c, r, 1e-12);
+      ASSERT_TRUE(r.robot.collision.has_value());
+      EXPECT_EQ(r.robot.collision->meshes, c.robot.collision->meshes);
+      EXPECT_EQ(r.robot.collision->mesh_unit, c.robot.collision->mesh_unit);
+      EXPECT_EQ(r.robot.collision->capsules(), c.robot.collision->capsules());
+      expect_near(r.robot.collision->capsule_radii, c.robot.collision->capsule_radii, 1e-12);
+      ASSERT_EQ(r.scanner.housing.has_value(), c.scanner.housing.has_value());
+      if (c.scanner.housing) {
+        EXPECT_LE((*r.scanner.housing - *c.scanner.housing).norm(), 1e-12);
+      }
+    }
+  }
+  // Files without the fields (every file before them) read as before.
+  const CellDescription old = laserseq::io::parse_cell(base_text());
+  EXPECT_FALSE(old.robot.collision.has_value());
+  EXPECT_FALSE(old.scanner.housing.has_value());
+  const std::string text = laserseq::io::format_cell(meshes, {LengthUnit::kMillimetre, 3});
+  EXPECT_NE(text.find("\"collision\": {\n      \"meshes\": \"../robots/kr120\",\n      \"unit\": \"mm\""),
+            std::string::npos)
+      << text;
+}
+
+TEST(CellFile, MalformedCollisionFieldsNameTheJsonPath) {
+  CellDescription c = full_cell();
+  c.robot.collision = laserseq::io::RobotCollisionDescription{"meshes", LengthUnit::kMetre, {}};
+  c.scanner.housing = Vec3(0.25, 0.2, 0.2);
+  const std::string text = laserseq::io::format_cell(c, {LengthUnit::kMillimetre, 3});
+  auto edit = [&](const std::string& from, const std::string& to) {
+    return laserseq::io::testing::edited(text, from, to);
+  };
+  expect_error(edit("\"meshes\": \"meshes\"", "\"meshes\": \"meshes\", \"capsules\": true"),
+               "robot.collision.capsules: give either \"meshes\" or \"capsules\"");
+  expect_error(edit("\"meshes\": \"meshes\",\n      \"unit\": \"m\"", "\"capsules\": false"),
+               "robot.collision.capsules: must be true");
+  expect_error(edit("\"meshes\": \"meshes\",\n      \"unit\": \"m\"", "\"capsules\": true, \"radii\": [1, 2]"),
+               "robot.collision.radii: expected 7 values, got 2");
+  expect_error(edit("\"meshes\": \"meshes\",\n      \"unit\": \"m\"", "\"capsules\": true, \"unit\": \"m\""),
+               "robot.collision.unit: not a field of capsules");
+  expect_error(edit("\"meshes\": \"meshes\",\n      \"unit\": \"m\"", "\"meshes\": \"m\", \"unit\": \"ft\""),
+               "robot.collision.unit: expected \"m\" or \"mm\"");
+  expect_error(edit("\"meshes\": \"meshes\",\n      \"unit\": \"m\"", "\"unit\": \"m\""),
+               "robot.collision: missing required field: \"meshes\"");
+  expect_error(edit("\"size\": [250.0, 200.0, 200.0]", "\"size\": [250.0, 0.0, 200.0]"),
+               "scanner.housing.size[1]: a housing side must be positive");
+  c.robot.collision->capsule_radii = {0.1};
+  EXPECT_THROW((void)laserseq::io::format_cell(c), laserseq::Error);
+}
+
 TEST(CellFile, UnknownFieldsAsWarnings) {
   laserseq::io::Warnings w;
   const auto c =

@@ -37,6 +37,19 @@ struct OpwDescription {
   std::array<double, 6> signs{1, 1, 1, 1, 1, 1};  ///< joint directions, ±1
 };
 
+/// The collision geometry of the robot's links (optional field `robot.collision`): the meshes of a folder
+/// or capsules derived from the kinematic chain (see collision/cell_world.hpp).
+struct RobotCollisionDescription {
+  /// A folder holding base_link.stl, link_1.stl … link_6.stl, as written (relative to the cell file's
+  /// folder); empty for capsules.
+  std::string meshes;
+  LengthUnit mesh_unit = LengthUnit::kMetre;  ///< unit of the meshes' coordinates
+  /// Capsule radii of the 7 links (base link first), m; empty for the defaults. Only with capsules.
+  std::vector<double> capsule_radii;
+  /// True for capsules (when `meshes` is empty).
+  [[nodiscard]] bool capsules() const noexcept { return meshes.empty(); }
+};
+
 /// The robot of a cell.
 struct RobotDescription {
   std::string kind = "opw";                      ///< robot model kind; "opw" is the only one so far
@@ -44,6 +57,7 @@ struct RobotDescription {
   std::optional<OpwDescription> opw;             ///< explicit parameters (instead of `model`)
   Pose base = Pose::Identity();                  ///< world_T_base
   std::optional<JointLimitsDescription> limits;  ///< 6 joints; when absent, the named model's own limits
+  std::optional<RobotCollisionDescription> collision;  ///< link geometry; when absent, the application's choice
 };
 
 /// The two-mirror scanner head (see kinematics::TwoMirrorScannerParameters). The defaults are the generic
@@ -58,6 +72,9 @@ struct ScannerDescription {
                                 {0.17453292519943295, 0.17453292519943295, 0.05},
                                 {600.0, 600.0, 600.0},
                                 {}};
+  /// Full sides of the head's housing box (optional field `scanner.housing`), m; when absent the collision
+  /// module's default (0.25 × 0.2 × 0.2 m).
+  std::optional<Vec3> housing;
 };
 
 /// A collision object: a primitive or a mesh, placed in its parent's frame.

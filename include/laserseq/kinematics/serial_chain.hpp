@@ -90,6 +90,21 @@ class SerialChain {
     return t * tip_;
   }
 
+  /// The frames of the N + 1 links in the base frame: [0] the base link (identity), [i] link i, the frame of
+  /// joint i moved by q_i (URDF `link_i`). The tip is `link_frames(q)[N] * tip()`.
+  template <class Derived>
+  [[nodiscard]] std::array<Pose, N + 1> link_frames(const Eigen::MatrixBase<Derived>& q) const noexcept {
+    std::array<Pose, N + 1> f;
+    f[0] = Pose::Identity();
+    for (int i = 0; i < N; ++i) {
+      const auto& jt = joints_[static_cast<std::size_t>(i)];
+      Pose t = f[static_cast<std::size_t>(i)] * jt.origin;
+      apply_motion(t, jt, q[i]);
+      f[static_cast<std::size_t>(i) + 1] = t;
+    }
+    return f;
+  }
+
   /// The geometric Jacobian (base frame, at the tip origin).
   template <class Derived>
   [[nodiscard]] Jacobian jacobian(const Eigen::MatrixBase<Derived>& q) const noexcept {

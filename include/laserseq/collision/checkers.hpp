@@ -1,0 +1,63 @@
+#pragma once
+/// @file
+/// `ValidityChecker`s of the collision world, to drop into sampling::FilterChain: one rejects
+/// configurations in collision, the other those whose beam does not see its spot.
+///
+/// Example:
+/// @code
+/// const auto world = laserseq::collision::make_world(cell, "examples/plateaus38");
+/// const laserseq::sampling::ConfigurationSampler cs(sys, limits, laserseq::sampling::FilterChain(
+///     laserseq::sampling::JointLimitFilter<9>{sys.limits()}, laserseq::collision::CollisionChecker(world),
+///     laserseq::collision::BeamChecker(world)));
+/// @endcode
+
+#include <string_view>
+#include <utility>
+
+#include "laserseq/collision/world.hpp"
+#include "laserseq/sampling/concepts.hpp"
+
+namespace laserseq::collision {
+
+/// Accepts the configurations that are collision-free: no robot part in another non-adjacent one (except
+/// the world's allowed pairs) nor in the environment. Holds the world (shared, immutable); one shared
+/// checker is safe from several threads: each uses its own `thread_workspace()`. No allocation per call
+/// after a thread's first.
+class CollisionChecker {
+ public:
+  /// A checker of `world`.
+  explicit CollisionChecker(World world) : world_(std::move(world)) {}
+  /// True when q is finite and collision-free.
+  bool operator()(const Config& q) const noexcept { return !world_.in_collision(q, thread_workspace()); }
+  /// The same with an explicit workspace (one per thread).
+  bool operator()(const Config& q, Workspace& ws) const noexcept { return !world_.in_collision(q, ws); }
+  /// "collision".
+  [[nodiscard]] std::string_view name() const noexcept { return "collision"; }
+  /// The world.
+  [[nodiscard]] const World& world() const noexcept { return world_; }
+
+ private:
+  World world_;
+};
+
+/// Accepts the configurations whose beam reaches its focus through no environment object (see
+/// World::beam_obstruction). Stateless apart from the shared world: thread-safe, allocation-free.
+class BeamChecker {
+ public:
+  /// A checker of `world`.
+  explicit BeamChecker(World world) : world_(std::move(world)) {}
+  /// True when the beam of q is clear.
+  bool operator()(const Config& q) const noexcept { return world_.beam_clear(q); }
+  /// "beam line of sight".
+  [[nodiscard]] std::string_view name() const noexcept { return "beam line of sight"; }
+  /// The world.
+  [[nodiscard]] const World& world() const noexcept { return world_; }
+
+ private:
+  World world_;
+};
+
+static_assert(sampling::ValidityChecker<CollisionChecker, Config>);
+static_assert(sampling::ValidityChecker<BeamChecker, Config>);
+
+}  // namespace laserseq::collision

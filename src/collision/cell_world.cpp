@@ -1,0 +1,99 @@
+// The collision world of a cell file.
+#include "laserseq/collision/cell_world.hpp"
+
+#include <map>
+#include <string>
+#include <utility>
+
+#include "laserseq/core/error.hpp"
+#include "laserseq/io/cell_system.hpp"
+
+namespace laserseq::collision {
+
+namespace {
+
+Shape to_shape(const io::CollisionObject& o, const Pose& parent, const std::string& fallback_name,
+               const std::filesystem::path& folder,
+               std::map<std::pair<std::string, double>, std::shared_ptr<const TriangleMesh>>& meshes) {
+  Shape s;
+  s.name = o.name.empty() ? fallback_name : o.name;
+  s.pose = parent * o.pose;
+  switch (o.shape) {
+    case io::CollisionObject::Shape::kBox:
+      s.geometry = Box{o.size};
+      break;
+    case io::CollisionObject::Shape::kSphere:
+      s.geometry = Sphere{o.radius};
+      break;
+    case io::CollisionObject::Shape::kCylinder:
+      s.geometry = Cylinder{o.radius, o.length};
+      break;
+    case io::CollisionObject::Shape::kMesh: {
+      const std::filesystem::path file = (folder / o.path).lexically_normal();
+      const double scale = io::metres_per(o.mesh_unit);
+      auto& m = meshes[{file.string(), scale}];
+      if (!m) m = std::make_shared<const TriangleMesh>(read_stl(file, scale));
+      if (m->empty()) throw Error(file.string() + ": the mesh of \"" + s.name + "\" has no triangle");
+      s.geometry = Mesh{m};
+      break;
+    }
+  }
+  return s;
+}
+
+}  // namespace
+
+std::vector<Shape> environment_shapes(const io::CellDescription& cell, const std::filesystem::path& cell_folder) {
+  std::map<std::pair<std::string, double>, std::shared_ptr<const TriangleMesh>> meshes;
+  std::vector<Shape> out;
+  for (std::size_t i = 0; i < cell.workpiece.collision.size(); ++i)
+    out.push_back(to_shape(cell.workpiece.collision[i], cell.workpiece.pose, "workpiece[" + std::to_string(i) + "]",
+                           cell_folder, meshes));
+  for (std::size_t i = 0; i < cell.obstacles.size(); ++i)
+    out.push_back(to_shape(cell.obstacles[i], Pose::Identity(), "obstacle[" + std::to_string(i) + "]", cell_folder,
+                           meshes));
+  return out;
+}
+
+RobotGeometry robot_geometry(const io::CellDescription& cell, const std::filesystem::path& cell_folder,
+                             const CellWorldOptions& options) {
+  const auto& described = cell.robot.collision;
+  const bool meshes = options.robot == RobotShapes::kMeshes ||
+                      (options.robot == RobotShapes::kFromCell && described && !described->capsules());
+  if (meshes) {
+    if (options.robot == RobotShapes::kMeshes) {
+      if (options.mesh_folder.empty()) throw Error("collision::CellWorldOptions: kMeshes needs a mesh_folder");
+      return robot_meshes(options.mesh_folder, options.mesh_metres_per_unit);
+    }
+    return robot_meshes((cell_folder / described->meshes).lexically_normal(), io::metres_per(described->mesh_unit));
+  }
+  const kinematics::OpwParameters p = io::opw_parameters(cell);
+  std::array<double, kLinks> radii{};
+  if (options.capsule_radii) {
+    radii = *options.capsule_radii;
+  } else if (described && !described->capsule_radii.empty()) {
+    if (described->capsule_radii.size() != static_cast<std::size_t>(kLinks))
+      throw Error("cell robot.collision.radii: expected 7 radii");
+    for (std::size_t i = 0; i < radii.size(); ++i) radii[i] = described->capsule_radii[i];
+  } else {
+    const double scale = (p.c2 + p.c3) / 2.15;
+    for (std::size_t i = 0; i < radii.size(); ++i) radii[i] = kKr120CapsuleRadii[i] * scale;
+  }
+  return robot_capsules(opw_chain(p, io::robot_limits(cell)), radii);
+}
+
+World make_world(const io::CellDescription& cell, const std::filesystem::path& cell_folder,
+                 const CellWorldOptions& options) {
+  const kinematics::TwoMirrorScanner scanner = io::make_scanner(cell);
+  const kinematics::SerialChain<6> chain = opw_chain(io::opw_parameters(cell), io::robot_limits(cell));
+  HeadHousing housing;
+  if (options.housing) {
+    housing = *options.housing;
+  } else if (cell.scanner.housing) {
+    housing.size = *cell.scanner.housing;
+  }
+  return World(chain, cell.robot.base, scanner, robot_geometry(cell, cell_folder, options), {housing.shape()},
+               environment_shapes(cell, cell_folder), options.world);
+}
+
+}  // namespace laserseq::collision
