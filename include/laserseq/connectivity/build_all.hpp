@@ -1,0 +1,108 @@
+#pragma once
+/// @file
+/// The connectivity of many contours at once, in parallel over contours, deterministically.
+
+#include <algorithm>
+#include <atomic>
+#include <cstddef>
+#include <cstdint>
+#include <exception>
+#include <functional>
+#include <mutex>
+#include <span>
+#include <thread>
+#include <utility>
+#include <vector>
+
+#include "laserseq/connectivity/ladder.hpp"
+#include "laserseq/core/error.hpp"
+#include "laserseq/geometry/contour.hpp"
+
+namespace laserseq::connectivity {
+
+/// One contour to build: the contour (world frame), its entry and exit configurations and the seed. Holds
+/// pointers and spans only: what they refer to must outlive `build_all`. A plain value type.
+template <class Config>
+struct ConnectivityJob {
+  const geometry::Contour* contour = nullptr;  ///< the contour, processed from σ = 0 to σ = 1
+  std::span<const Config> entries;             ///< configurations valid at σ = 0
+  std::span<const Config> exits;               ///< configurations valid at σ = 1
+  std::uint64_t seed = 0;                      ///< fixes the layer samples
+
+  /// An empty job (no contour: build_all rejects it).
+  ConnectivityJob() = default;
+  /// A job for `c`.
+  ConnectivityJob(const geometry::Contour& c, std::span<const Config> entry_configs,
+                  std::span<const Config> exit_configs, std::uint64_t job_seed)
+      : contour(&c), entries(entry_configs), exits(exit_configs), seed(job_seed) {}
+};
+
+/// Builds every job with `builder` on `threads` threads (0: the hardware's concurrency) and returns the
+/// results in job order. The results do not depend on the thread count. Contours are shared out one at a
+/// time, longest first; when there are more threads than jobs, a contour's entry and exit sides are swept
+/// at once. `progress(done, total)`, when given, is called once per finished job with `done` counting
+/// 1 … total, under a mutex (so never concurrently), from whichever thread finished the job — keep it short.
+/// Throws laserseq::Error for a job without a contour, and rethrows the exception of the lowest-numbered job
+/// that threw (invalid entries or exits, see LadderBuilder::build) once every thread has stopped.
+template <class System, class Filters, class Policy>
+std::vector<ContourConnectivity<System>> build_all(const LadderBuilder<System, Filters, Policy>& builder,
+                                                   std::span<const ConnectivityJob<typename System::Config>> jobs,
+                                                   unsigned threads,
+                                                   const std::function<void(std::size_t, std::size_t)>& progress = {}) {
+  const std::size_t n = jobs.size();
+  for (std::size_t i = 0; i < n; ++i)
+    if (jobs[i].contour == nullptr) throw Error("connectivity::build_all: job " + std::to_string(i) + " has no contour");
+  std::vector<ContourConnectivity<System>> out(n);
+  if (n == 0) return out;
+  if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
+  const auto workers = static_cast<unsigned>(std::min<std::size_t>(threads, n));
+  const unsigned per_job = workers < threads ? 2u : 1u;
+
+  // Longest contours first, so that a long one does not start last.
+  std::vector<std::size_t> order(n);
+  for (std::size_t i = 0; i < n; ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return jobs[a].contour->length() > jobs[b].contour->length(); });
+
+  std::atomic<std::size_t> next{0};
+  std::atomic<bool> stop{false};
+  std::mutex mutex;
+  std::size_t done = 0;
+  std::vector<std::exception_ptr> errors(n);
+  auto work = [&] {
+    for (;;) {
+      if (stop.load()) return;
+      const std::size_t k = next.fetch_add(1);
+      if (k >= n) return;
+      const std::size_t i = order[k];
+      try {
+        const auto& job = jobs[i];
+        out[i] = builder.build(*job.contour, job.entries, job.exits, job.seed, per_job);
+      } catch (...) {
+        errors[i] = std::current_exception();
+        stop.store(true);
+        return;
+      }
+      if (progress) {
+        const std::lock_guard<std::mutex> lock(mutex);
+        progress(++done, n);
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (unsigned t = 1; t < workers; ++t) pool.emplace_back(work);
+  std::exception_ptr mine;
+  try {
+    work();
+  } catch (...) {  // from progress
+    mine = std::current_exception();
+    stop.store(true);
+  }
+  for (auto& t : pool) t.join();
+  if (mine) std::rethrow_exception(mine);
+  for (const auto& e : errors)
+    if (e) std::rethrow_exception(e);
+  return out;
+}
+
+}  // namespace laserseq::connectivity

@@ -1,0 +1,4 @@
+laserseq_add_test(test_connectivity_ladder test_ladder.cpp)
+laserseq_add_test(test_connectivity_reachability test_reachability.cpp)
+laserseq_add_test(test_connectivity_build_all test_build_all.cpp)
+laserseq_add_test(test_connectivity_concepts test_concepts.cpp)

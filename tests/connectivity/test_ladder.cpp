@@ -1,0 +1,327 @@
+// The ladder builder on the reference workpiece (examples/plateaus38), against oracles written in the
+// test: every reachable pair's trajectory passes an independent checker; the builder finds what a
+// brute-force reference finds on a short contour and nothing that is provably impossible; held motions are
+// found; contours that cannot be processed give an all-unreachable matrix with a reason; results are
+// deterministic; invalid input throws; memory stays bounded.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstddef>
+#include <cstdint>
+#include <laserseq/connectivity.hpp>
+#include <laserseq/io.hpp>
+#include <laserseq/sampling.hpp>
+#include <limits>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "connectivity/ladder_oracle.hpp"
+
+namespace {
+
+using namespace ladder_oracle;  // NOLINT: the test's own oracle namespace
+
+lc::LadderBuilder<Sys>::Result build(const lg::Contour& c, const std::vector<Config>& en,
+                                     const std::vector<Config>& ex, std::uint64_t seed,
+                                     const lc::LadderOptions& opt = {}, unsigned threads = 1) {
+  const lc::LadderBuilder builder(reference().sys, opt);
+  return builder.build(c, en, ex, seed, threads);
+}
+
+// Every reachable pair (or every `stride`-th one) has a trajectory that passes the independent checker.
+void check_trajectories(const lg::Contour& c, std::size_t n, std::size_t stride) {
+  const auto& sys = reference().sys;
+  const auto en = entries_of(sys, c, n, 1), ex = exits_of(sys, c, n, 2);
+  const auto r = build(c, en, ex, 3);
+  ASSERT_GT(r.matrix().finite_pairs(), 0u) << c.id() << ": " << r.report().reason;
+  EXPECT_TRUE(r.report().reason.empty());
+  EXPECT_EQ(r.report().cut_layer, lc::ContourReport::npos);
+  std::size_t seen = 0;
+  for (std::size_t e = 0; e < en.size(); ++e) {
+    for (std::size_t x = 0; x < ex.size(); ++x) {
+      const auto traj = r.trajectory(e, x);
+      ASSERT_EQ(traj.has_value(), r.matrix().reachable(e, x));
+      if (!traj || seen++ % stride != 0) continue;
+      EXPECT_EQ(r.matrix().cost(e, x), 0.0);
+      expect_valid_trajectory(sys, c, *traj, en[e], ex[x]);
+      if (::testing::Test::HasFatalFailure()) return;
+      ASSERT_EQ(traj->sigma.size(), traj->size());
+      EXPECT_EQ(traj->sigma.front(), 0.0);
+      EXPECT_EQ(traj->sigma.back(), 1.0);
+    }
+  }
+}
+
+TEST(Ladder, TrajectoriesOfAShortOpenContourPassTheChecker) { check_trajectories(reference().contour("o09"), 30, 1); }
+TEST(Ladder, TrajectoriesOfASmallClosedContourPassTheChecker) { check_trajectories(reference().contour("c04"), 30, 1); }
+TEST(Ladder, TrajectoriesOfALongOpenContourPassTheChecker) { check_trajectories(reference().contour("o07"), 30, 7); }
+TEST(Ladder, TrajectoriesOfALongClosedContourPassTheChecker) { check_trajectories(reference().contour("c01"), 30, 11); }
+
+// Brute force on short contours (processed slowly, so that many pairs are possible): straight motions e → x
+// and e → n → x through 1,500 middle samples. The builder must find >= 95 % of the reference's pairs with a
+// denser sampling, >= 90 % with the defaults, and never a pair that is provably impossible.
+void compare_with_brute_force(const std::string& id, double speed) {
+  const auto& sys = reference().sys;
+  lg::ProcessData slow = reference().contour(id).process();
+  slow.speed = speed;
+  const lg::Contour c = reference().contour(id).with_process(slow);
+  const auto en = entries_of(sys, c, 40, 5), ex = exits_of(sys, c, 40, 6);
+  const auto middles = sample_at(sys, c, c.frame_at(0.5), 1500, 7);
+  const auto ref = brute_force(sys, c, en, ex, middles, 0.5 * c.length());
+  auto compare = [&](const lc::LadderOptions& opt, double need) {
+    const auto r = build(c, en, ex, 8, opt);
+    std::size_t ref_pairs = 0, found = 0, impossible = 0, found_impossible = 0;
+    for (std::size_t e = 0; e < en.size(); ++e) {
+      for (std::size_t x = 0; x < ex.size(); ++x) {
+        const bool reach = r.matrix().reachable(e, x);
+        ref_pairs += ref[e * ex.size() + x];
+        found += ref[e * ex.size() + x] && reach ? 1 : 0;
+        if (proven_impossible(sys, c, en[e], ex[x])) {
+          ++impossible;
+          found_impossible += reach ? 1 : 0;
+        }
+      }
+    }
+    ASSERT_GT(ref_pairs, 100u);
+    ASSERT_GT(impossible, 100u) << "the instance should have provably impossible pairs";
+    EXPECT_EQ(found_impossible, 0u);
+    const double share = static_cast<double>(found) / static_cast<double>(ref_pairs);
+    std::printf("  %s at %.2f m/s, samples %zu, nodes %zu: %zu of the reference's %zu pairs (%.1f %%), %zu in all; "
+                "%zu of %zu pairs provably impossible\n",
+                id.c_str(), speed, opt.samples_per_layer, opt.max_nodes_per_layer, found, ref_pairs, 100 * share,
+                r.matrix().finite_pairs(), impossible, en.size() * ex.size());
+    EXPECT_GE(share, need);
+  };
+  lc::LadderOptions dense;
+  dense.samples_per_layer = 400;
+  dense.max_nodes_per_layer = 600;
+  compare(dense, 0.95);
+  compare(lc::LadderOptions{}, 0.90);
+}
+
+TEST(Ladder, FindsWhatABruteForceReferenceFindsOnAShortOpenContour) { compare_with_brute_force("o04", 0.05); }
+TEST(Ladder, FindsWhatABruteForceReferenceFindsOnASmallClosedContour) { compare_with_brute_force("c04", 0.05); }
+
+// With exits equal to entries on a small closed contour, every entry whose robot can stand still while the
+// scanner alone follows the contour (checked by brute force) reaches itself.
+TEST(Ladder, FindsEveryHeldMotion) {
+  const auto& sys = reference().sys;
+  const lg::Contour& c = reference().contour("c04");
+  const auto en = entries_of(sys, c, 40, 9);
+  const auto r = build(c, en, en, 10);
+  std::size_t held = 0;
+  for (std::size_t e = 0; e < en.size(); ++e) {
+    if (!straight_motion_ok(sys, c, en[e], 0.0, en[e], c.length())) continue;
+    ++held;
+    EXPECT_TRUE(r.matrix().reachable(e, e)) << "entry " << e;
+  }
+  EXPECT_GT(held, 5u);
+}
+
+// A speed the joints cannot follow: the spot must run along 30 cm at 50 m/s, beyond the scanner's reach.
+TEST(Ladder, TooFastGivesAnAllUnreachableMatrixWithAReason) {
+  const auto& sys = reference().sys;
+  lg::ProcessData fast = reference().contour("o07").process();
+  fast.speed = 50.0;
+  const lg::Contour c = reference().contour("o07").with_process(fast);
+  const auto en = entries_of(sys, c, 20, 11), ex = exits_of(sys, c, 20, 12);
+  const auto r = build(c, en, ex, 13);
+  EXPECT_EQ(r.matrix().finite_pairs(), 0u);
+  EXPECT_EQ(r.report().finite_pairs, 0u);
+  EXPECT_NE(r.report().cut_layer, lc::ContourReport::npos);
+  EXPECT_LT(r.report().cut_layer, r.report().layers);
+  EXPECT_NE(r.report().reason.find("layer"), std::string::npos) << r.report().reason;
+  EXPECT_FALSE(r.trajectory(0, 0).has_value());
+  std::printf("  %s\n", r.report().reason.c_str());
+}
+
+// An obstacle over the middle of the contour (a user predicate that rejects configurations whose focus is in
+// a region) cuts every path; the reason names the filter.
+TEST(Ladder, AnObstacleOverTheContourGivesAnAllUnreachableMatrixWithAReason) {
+  const auto& sys = reference().sys;
+  const lg::Contour& c = reference().contour("o07");
+  const Vec3 centre = c.point_at(0.4);
+  auto filters = ls::FilterChain(ls::predicate(
+      [&sys, centre](const Config& q) { return (sys.forward(q).translation() - centre).norm() > 0.03; }, "obstacle"));
+  const auto en = entries_of(sys, c, 20, 14), ex = exits_of(sys, c, 20, 15);
+  const lc::LadderBuilder builder(sys, lc::LadderOptions{}, filters);
+  const auto r = builder.build(c, en, ex, 16);
+  EXPECT_EQ(r.matrix().finite_pairs(), 0u);
+  EXPECT_NE(r.report().reason.find("rejected by 'obstacle'"), std::string::npos) << r.report().reason;
+  ASSERT_NE(r.report().cut_layer, lc::ContourReport::npos);
+  // The cut is at the obstacle: its layer, or a neighbour when no layer lies inside it.
+  const auto sigmas = r.layer_sigmas();
+  EXPECT_NEAR(sigmas.at(r.report().cut_layer), 0.4, 0.15);
+  std::printf("  %s\n", r.report().reason.c_str());
+  // Without the obstacle the same contour is processable.
+  EXPECT_GT(build(c, en, ex, 16).matrix().finite_pairs(), 0u);
+}
+
+TEST(Ladder, SameSeedSameResultWhateverTheThreads) {
+  const auto& sys = reference().sys;
+  const lg::Contour& c = reference().contour("o05");
+  const auto en = entries_of(sys, c, 40, 17), ex = exits_of(sys, c, 40, 18);
+  const auto a = build(c, en, ex, 19, {}, 1);
+  const auto b = build(c, en, ex, 19, {}, 1);
+  const auto t = build(c, en, ex, 19, {}, 2);
+  EXPECT_GT(a.matrix().finite_pairs(), 0u);
+  EXPECT_EQ(a.matrix().costs(), b.matrix().costs());
+  EXPECT_EQ(a.matrix().costs(), t.matrix().costs());
+  EXPECT_EQ(a.report().nodes, t.report().nodes);
+  EXPECT_EQ(a.report().edges_tested, t.report().edges_tested);
+  for (std::size_t e = 0; e < en.size(); e += 5) {
+    for (std::size_t x = 0; x < ex.size(); x += 3) {
+      const auto ta = a.trajectory(e, x), tt = t.trajectory(e, x);
+      ASSERT_EQ(ta.has_value(), tt.has_value());
+      if (ta) {
+        EXPECT_TRUE(ta->q == tt->q);
+      }
+    }
+  }
+}
+
+TEST(Ladder, LayersAndReport) {
+  const auto& sys = reference().sys;
+  const lg::Contour& c = reference().contour("c05");
+  const auto en = entries_of(sys, c, 20, 20), ex = exits_of(sys, c, 20, 21);
+  lc::LadderOptions opt;
+  opt.layer_spacing = 0.03;
+  const auto r = build(c, en, ex, 22, opt);
+  const auto s = r.layer_sigmas();
+  ASSERT_EQ(s.size(), r.report().layers);
+  EXPECT_EQ(s.front(), 0.0);
+  EXPECT_EQ(s.back(), 1.0);
+  for (std::size_t i = 1; i < s.size(); ++i) {
+    EXPECT_GT(s[i], s[i - 1]);
+    EXPECT_LE((s[i] - s[i - 1]) * c.length(), opt.layer_spacing + opt.resolution);
+  }
+  const auto& rep = r.report();
+  EXPECT_EQ(rep.finite_pairs, r.matrix().finite_pairs());
+  EXPECT_GE(rep.nodes, en.size() + ex.size());
+  EXPECT_GE(rep.edges_tested, rep.edges_valid);
+  EXPECT_GT(rep.edges_valid, 0u);
+  EXPECT_GE(rep.check_points, static_cast<std::size_t>(c.length() / opt.resolution));
+  EXPECT_GT(rep.meet_layer, 0u);
+  EXPECT_LT(rep.meet_layer, rep.layers - 1);
+  EXPECT_GT(rep.bytes, 0u);
+  EXPECT_GE(rep.seconds, 0.0);
+  EXPECT_EQ(rep.invalid_entries, 0u);
+  EXPECT_EQ(rep.invalid_exits, 0u);
+}
+
+TEST(Ladder, EntriesOrExitsThatViolateALimitAreUnreachable) {
+  const auto& sys = reference().sys;
+  const lg::Contour& c = reference().contour("o09");
+  auto en = entries_of(sys, c, 40, 23);
+  const auto ex = exits_of(sys, c, 40, 24);
+  // An entry with the beam at 15° travel angle: its focus is on the point, but outside the ±6° limits.
+  lg::ProcessData wide = c.process();
+  wide.incidence = lg::IncidenceLimits::symmetric(15 * std::numbers::pi / 180, 0.0);
+  auto l = ls::RedundancyLimits::from(wide, sys.scanner().limits());
+  l.incidence.travel_min = 14 * std::numbers::pi / 180;
+  const ls::ConfigurationSampler cs(sys, l);
+  ls::SamplingWorkspace<Sys> ws;
+  ls::UniformSampler policy(25);
+  std::vector<Config> tilted;
+  cs.collect(c.frame(0), 1, 100000, policy, ws, tilted);
+  ASSERT_EQ(tilted.size(), 1u);
+  en.push_back(tilted[0]);
+  const auto r = build(c, en, ex, 26);
+  EXPECT_EQ(r.report().invalid_entries, 1u);
+  for (std::size_t x = 0; x < ex.size(); ++x) EXPECT_FALSE(r.matrix().reachable(en.size() - 1, x));
+  EXPECT_GT(r.matrix().finite_pairs(), 0u);
+  // Only invalid entries: nothing reachable, and the reason says why.
+  const auto none = build(c, std::vector<Config>{tilted[0]}, ex, 26);
+  EXPECT_EQ(none.matrix().finite_pairs(), 0u);
+  EXPECT_EQ(none.report().cut_layer, 0u);
+  EXPECT_NE(none.report().reason.find("incidence"), std::string::npos) << none.report().reason;
+}
+
+TEST(Ladder, NoEntriesOrNoExits) {
+  const auto& sys = reference().sys;
+  const lg::Contour& c = reference().contour("o09");
+  const auto ex = exits_of(sys, c, 10, 27);
+  const auto r = build(c, {}, ex, 28);
+  EXPECT_EQ(r.matrix().entries(), 0u);
+  EXPECT_EQ(r.matrix().exits(), ex.size());
+  EXPECT_EQ(r.matrix().finite_pairs(), 0u);
+  EXPECT_FALSE(r.report().reason.empty());
+  const auto r2 = build(c, entries_of(sys, c, 10, 29), {}, 28);
+  EXPECT_EQ(r2.matrix().exits(), 0u);
+  EXPECT_FALSE(r2.report().reason.empty());
+}
+
+TEST(Ladder, InvalidInputThrows) {
+  const auto& sys = reference().sys;
+  const lg::Contour& c = reference().contour("o09");
+  auto en = entries_of(sys, c, 4, 29);
+  const auto ex = exits_of(sys, c, 4, 30);
+  const lc::LadderBuilder builder(sys, lc::LadderOptions{});
+  // Exits given as entries: their focus is at the other end of the contour.
+  try {
+    (void)builder.build(c, ex, ex, 1);
+    ADD_FAILURE() << "no throw";
+  } catch (const laserseq::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("entry 0: the focus is"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("o09"), std::string::npos) << e.what();
+  }
+  // Indices out of range.
+  const auto r = builder.build(c, en, ex, 1);
+  EXPECT_THROW((void)r.matrix().reachable(en.size(), 0), laserseq::Error);
+  EXPECT_THROW((void)r.trajectory(0, ex.size()), laserseq::Error);
+  // A configuration that is not finite.
+  en[2][0] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW((void)builder.build(c, en, ex, 1), laserseq::Error);
+}
+
+TEST(Ladder, OptionsAreValidated) {
+  const auto& sys = reference().sys;
+  auto bad = [&](auto change) {
+    lc::LadderOptions o;
+    change(o);
+    EXPECT_THROW(lc::LadderBuilder(sys, o), laserseq::Error);
+  };
+  bad([](lc::LadderOptions& o) { o.layer_spacing = 0; });
+  bad([](lc::LadderOptions& o) { o.layer_spacing = std::numeric_limits<double>::infinity(); });
+  bad([](lc::LadderOptions& o) { o.resolution = -1; });
+  bad([](lc::LadderOptions& o) { o.resolution = 2 * o.layer_spacing; });
+  bad([](lc::LadderOptions& o) { o.max_nodes_per_layer = 0; });
+  bad([](lc::LadderOptions& o) { o.speed_tolerance = 1.5; });
+  bad([](lc::LadderOptions& o) { o.merge_fraction = -0.1; });
+  bad([](lc::LadderOptions& o) { o.focus_tolerance = 0; });
+  bad([](lc::LadderOptions& o) { o.hub_rotations = 100000; });
+  try {
+    lc::LadderOptions o;
+    o.resolution = 0.5;
+    lc::LadderBuilder b(sys, o);
+  } catch (const laserseq::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("resolution"), std::string::npos) << e.what();
+  }
+}
+
+// Memory: 1,000 layers (one per waypoint), 100 samples per layer, 100 × 100 entries and exits.
+TEST(Ladder, MemoryStaysBoundedOnAThousandLayers) {
+  const auto& sys = reference().sys;
+  const lg::Contour base = reference().contour("c01");
+  const double step = base.length() / 1000.0;
+  const lg::Contour c = base.resampled(step);
+  ASSERT_GE(c.size(), 1000u);
+  const auto en = entries_of(sys, c, 100, 32);
+  const auto& ex = en;  // a closed contour: its entries are exits too, and their chains fill the layers
+  lc::LadderOptions opt;
+  opt.layer_spacing = step;
+  opt.resolution = step;
+  opt.samples_per_layer = 100;
+  const auto r = build(c, en, ex, 34, opt);
+  EXPECT_GE(r.report().layers, 1000u);
+  EXPECT_GT(r.report().nodes, 50000u);
+  EXPECT_GT(r.matrix().finite_pairs(), 0u);
+  EXPECT_LT(r.report().bytes, 40u << 20) << r.report().bytes;
+  std::printf("  %zu layers, %zu nodes, %.1f MB, %zu pairs\n", r.report().layers, r.report().nodes,
+              static_cast<double>(r.report().bytes) / (1 << 20), r.matrix().finite_pairs());
+}
+
+}  // namespace
