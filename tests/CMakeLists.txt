@@ -23,12 +23,13 @@ foreach(module gtsp kinematics geometry io sampling collision cost connectivity 
 endforeach()
 
 # The install tree works for a consumer: install into a scratch prefix, then configure, build and run
-# a tiny project that does find_package(laserseq) and links laserseq::laserseq.
+# a tiny project that does find_package(laserseq) and links laserseq::laserseq and laserseq::collision.
 if(NOT LASERSEQ_SANITIZE)
   add_test(NAME install_tree_consumer
     COMMAND ${CMAKE_COMMAND}
       -DBUILD_DIR=${PROJECT_BINARY_DIR}
       -DCONSUMER_SOURCE=${CMAKE_CURRENT_SOURCE_DIR}/install_consumer
+      -DEMBED_SOURCE=${PROJECT_SOURCE_DIR}/examples/embed_plan
       -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_consumer_work
       -DBUILD_TYPE=$<CONFIG>
       -P ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer/run.cmake)

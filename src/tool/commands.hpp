@@ -25,5 +25,9 @@ Command add_workpiece_command(CLI::App& app);
 /// `laserseq check PLAN [--contours FILE] [--cell FILE]`: re-verifies a plan; exit 0 ok, 1 violations, 2 bad input.
 Command add_check_command(CLI::App& app);
 
+/// `laserseq plan [--contours FILE --cell FILE] [--out PLAN] [--svg SVG] …`: plans a workpiece (default: the
+/// built-in reference workpiece); exit 0 with a plan that passed the check, 1 on an error or a failed check,
+/// 2 when no plan exists (an unreachable contour, an infeasible instance).
+Command add_plan_command(CLI::App& app);
 
 }  // namespace laserseq::tool

@@ -14,7 +14,8 @@ int main(int argc, char** argv) {
   const std::vector<laserseq::tool::Command> commands{laserseq::tool::add_gtsp_command(app),
                                                       laserseq::tool::add_draw_command(app),
                                                       laserseq::tool::add_workpiece_command(app),
-                                                      laserseq::tool::add_check_command(app)};
+                                                      laserseq::tool::add_check_command(app),
+                                                      laserseq::tool::add_plan_command(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

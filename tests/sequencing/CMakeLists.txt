@@ -1,1 +1,4 @@
 laserseq_add_test(test_sequencing_check test_check.cpp)
+laserseq_add_test(test_sequencing_entry_points test_entry_points.cpp)
+laserseq_add_test(test_sequencing_planner test_planner.cpp)
+target_link_libraries(test_sequencing_planner PRIVATE laserseq::collision)

@@ -67,3 +67,32 @@ laserseq_add_check_test(cli_check_wrong_file_kind 2 "laserseq: error: .*contours
   ${checkdir}/plan.json --cell ${checkdir}/contours.json)
 laserseq_add_check_test(cli_check_bad_option 2 "max_gap must be finite and > 0"
   ${checkdir}/plan.json --max-gap 0)
+
+# laserseq plan: the sheet example with small sizes, then its plan checked by `laserseq check`; the E-GTSP
+# exported with the tour, and the tour decoded back into a plan that passes (tests/sequencing/test_planner.cpp
+# checks that it is the same plan); bad input.
+set(sheet ${PROJECT_SOURCE_DIR}/examples/sheet)
+set(plandir ${work}/plan)
+file(MAKE_DIRECTORY ${plandir})
+set(small --samples 40 --samples-per-layer 30 --entry-candidates 24 --time-limit inf --iterations 30 --seed 3 -q)
+laserseq_add_cli_test(cli_plan_sheet 0 "check: plan OK.*wrote .*sheet-plan\\.json and .*sheet-plan\\.svg"
+  plan --contours ${sheet}/contours.json --cell ${sheet}/cell.json ${small} --out ${plandir}/sheet-plan.json
+  --svg ${plandir}/sheet-plan.svg --export-gtsp ${plandir}/sheet.gtsp --write-tour ${plandir}/sheet.tour)
+set_tests_properties(cli_plan_sheet PROPERTIES FIXTURES_SETUP plan_files TIMEOUT 300)
+laserseq_add_cli_test(cli_plan_checked_by_check 0 "plan OK"
+  check ${plandir}/sheet-plan.json --contours ${sheet}/contours.json)
+laserseq_add_cli_test(cli_plan_import_tour 0 "check: plan OK"
+  plan --contours ${sheet}/contours.json --cell ${sheet}/cell.json ${small} --import-tour ${plandir}/sheet.tour
+  --out ${plandir}/sheet-plan-imported.json --svg ${plandir}/sheet-plan-imported.svg)
+set_tests_properties(cli_plan_checked_by_check cli_plan_import_tour PROPERTIES FIXTURES_REQUIRED plan_files TIMEOUT 300)
+laserseq_add_cli_test(cli_plan_missing_file nonzero "does not exist|not exist"
+  plan --contours ${work}/no-such-file.json --cell ${sheet}/cell.json)
+laserseq_add_cli_test(cli_plan_contours_without_cell 1 "both --contours and --cell"
+  plan --contours ${sheet}/contours.json)
+laserseq_add_cli_test(cli_plan_bad_option 1 "samples_per_point must be at least 1"
+  plan --contours ${sheet}/contours.json --cell ${sheet}/cell.json --samples 0)
+# With no --contours/--cell: the built-in reference workpiece (plateaus38), at reduced sizes.
+laserseq_add_cli_test(cli_plan_builtin_reference 0 "check: plan OK.*planning 38 contours of the built-in reference"
+  plan --samples 20 --samples-per-layer 20 --entry-candidates 10 --time-limit 1 --out ${plandir}/reference.json
+  --svg ${plandir}/reference.svg)
+set_tests_properties(cli_plan_builtin_reference PROPERTIES TIMEOUT 300)

@@ -1,0 +1,125 @@
+// End-to-end benchmark of `laserseq plan` (issue 7): the reference workpiece plateaus38 at the paper's
+// sizes (100 entry candidates, 100 configurations per point, 1 mm resolution), and a dense variant of 380
+// contours on the same footprint. Prints the wall time per step, peak memory, the E-GTSP size and the
+// Table 2 metrics next to the paper's. Run in Release:  bench_plan [--threads 2] [--time-limit 3] [--dense]
+#include <sys/resource.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <laserseq/geometry.hpp>
+#include <laserseq/io.hpp>
+#include <laserseq/sequencing.hpp>
+#include <string>
+
+namespace {
+
+double peak_rss_mb() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_maxrss) / 1024.0;  // Linux: kB
+}
+
+struct Args {
+  unsigned threads = 2;
+  double time_limit = 3.0;
+  bool dense = false;
+  bool reference = true;
+  std::uint64_t seed = 1;
+};
+
+void run(const char* name, laserseq::geometry::Workpiece w, const Args& a) {
+  w.name = "plateaus38";
+  const laserseq::io::CellDescription cell = laserseq::io::example_cell(w);
+  laserseq::sequencing::PlanOptions o;  // the paper's sizes are the defaults
+  o.threads = a.threads;
+  o.time_limit = a.time_limit;
+  o.seed = a.seed;
+  o.skip_unreachable = true;
+  const auto t0 = std::chrono::steady_clock::now();
+  laserseq::sequencing::CellPlanning planning(cell, w.contours, o);
+  const laserseq::sequencing::PlanResult r = planning.plan();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf("\n== %s: %zu contours, %u threads, solver time limit %.1f s, seed %llu ==\n", name, w.contours.size(),
+              a.threads, a.time_limit, static_cast<unsigned long long>(a.seed));
+  if (!r.ok()) {
+    std::printf("status: %s: %s\n", laserseq::sequencing::to_string(r.status), r.message.c_str());
+    return;
+  }
+  std::printf("%-18s %9s\n", "step", "wall s");
+  for (int s = 0; s < 5; ++s)
+    std::printf("%-18s %9.3f\n", laserseq::sequencing::to_string(static_cast<laserseq::sequencing::Step>(s)),
+                r.times.seconds[static_cast<std::size_t>(s)]);
+  std::printf("%-18s %9.3f   (end to end incl. setup %.3f s; paper: 15 h)\n", "total", r.times.total(), wall);
+  std::printf("peak memory        %9.1f MB\n", peak_rss_mb());
+  std::size_t finite = 0, pairs = 0, lo = static_cast<std::size_t>(-1), hi = 0, configs = 0;
+  for (const auto& c : r.contours) {
+    finite += c.finite_pairs;
+    pairs += c.pairs;
+    configs += c.configs_a + c.configs_b;
+    if (c.skipped) continue;
+    for (const auto* d : {&c.forward, &c.backward}) {
+      if (d == &c.backward && c.closed) continue;
+      lo = std::min(lo, d->finite_pairs);
+      hi = std::max(hi, d->finite_pairs);
+    }
+  }
+  std::printf("E-GTSP             %zu nodes (paper: 10,400 for 38 contours), %zu clusters\n", r.nodes, r.clusters);
+  std::printf("configurations     %zu, %.1f %% of draws valid\n", configs, 100.0 * r.sampling.valid_draw_fraction());
+  std::printf("reachable pairs    %zu of %zu; per contour and direction %zu … %zu (paper: 86 … 9,771 of 10,000)\n",
+              finite, pairs, lo, hi);
+  std::printf("skipped            %zu\n", r.plan.skipped.size());
+  std::printf("solver             %lld generations, best after %.3f s\n", static_cast<long long>(r.solver.iterations),
+              r.solver.time_to_best);
+  const auto& m = r.plan.metrics;
+  std::printf("%-30s %10s %10s %9s %14s\n", "metric", "total", "intertask", "share", "paper share");
+  std::printf("%-30s %10.3f %10.3f %8.1f%% %13.1f%%\n", "flange travel, m", m.flange_travel,
+              m.intertask_flange_travel, 100.0 * m.intertask_flange_travel / m.flange_travel, 44.6);
+  std::printf("%-30s %10.3f %10.3f %8.1f%% %13.1f%%\n", "reconfiguration time, s", m.reconfiguration_time,
+              m.intertask_time, 100.0 * m.intertask_share, 9.8);
+  std::printf("process %.3f s, intertask %.3f s, cycle %.3f s\n", m.process_time, m.intertask_time, m.cycle_time);
+  const auto check = laserseq::sequencing::check_plan(r.plan, w.contours, cell);
+  std::printf("check: %s\n", check.ok() ? "ok" : check.summary().c_str());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Args a;
+  for (int i = 1; i < argc; ++i) {
+    const std::string s = argv[i];
+    auto value = [&]() -> const char* {
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "%s needs a value\n", s.c_str());
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    if (s == "--threads") {
+      a.threads = static_cast<unsigned>(std::atoi(value()));
+    } else if (s == "--time-limit") {
+      a.time_limit = std::atof(value());
+    } else if (s == "--seed") {
+      a.seed = std::strtoull(value(), nullptr, 10);
+    } else if (s == "--dense") {
+      a.dense = true;
+    } else if (s == "--dense-only") {
+      a.dense = true;
+      a.reference = false;
+    } else {
+      std::fprintf(stderr, "usage: bench_plan [--threads N] [--time-limit S] [--seed N] [--dense | --dense-only]\n");
+      return 2;
+    }
+  }
+  if (a.reference) run("plateaus38 (reference, paper sizes)", laserseq::geometry::make_plateaus_workpiece(), a);
+  if (a.dense) {
+    laserseq::geometry::PlateausOptions d;
+    d.closed_count = 240;
+    d.open_count = 140;
+    d.min_size = 0.015;
+    d.max_size = 0.08;
+    run("dense: 380 contours on the same footprint", laserseq::geometry::make_plateaus_workpiece(d), a);
+  }
+  return 0;
+}

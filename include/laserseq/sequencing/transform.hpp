@@ -1,0 +1,109 @@
+#pragma once
+/// @file
+/// Step 4 of the pipeline: the E-GTSP over configurations (DESIGN.md). Per closed contour an entry cluster
+/// C_S and an exit cluster C_E; per open contour an entry and an exit cluster, each made of an A part (the
+/// configurations at its first end) and a B part (at its last end). A free node, alone in its cluster, starts
+/// and ends the tour with zero-cost edges, so that the best cycle through it is the best open sequence.
+///
+/// Costs, computed on demand from the configurations (never an n × n matrix):
+/// - C_S(c) → C_E(c): 0 where the contour's reachability matrix is finite — for an open contour A-entry →
+///   B-exit (processing A→B) and B-entry → A-exit (B→A) only;
+/// - C_E(c) → C_S(c′), c′ ≠ c: the reconfiguration metric between the two configurations;
+/// - free → any entry and any exit → free: 0;
+/// - every other transition (into an exit from anywhere but its own entry, out of an entry to anything but
+///   its own exit, exit → own entry, …): the penalty P = (m + 1)·max_metric + 1, where max_metric is the
+///   largest metric over all allowed exit → entry pairs and m the number of contours. A feasible tour uses
+///   at most m + 1 metric edges, so it costs less than P: a best tour that costs P or more has no feasible
+///   alternative in the instance, and is reported as infeasible.
+
+#include <algorithm>
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <utility>
+#include <vector>
+
+#include "laserseq/gtsp/instance.hpp"
+
+namespace laserseq::sequencing {
+
+/// The role of a node of the configuration E-GTSP.
+enum class NodeRole : std::uint8_t {
+  kEntry,  ///< a configuration processing can start from
+  kExit,   ///< a configuration processing can end at
+  kFree,   ///< the free start node
+};
+
+/// Which end of a contour a node's configuration is at: kA for a closed contour's entry point and an open
+/// contour's first point, kB for an open contour's last point.
+enum class End : std::uint8_t { kA, kB };
+
+/// An entries × exits bit matrix.
+struct ReachBits {
+  std::size_t entries = 0;          ///< rows
+  std::size_t exits = 0;            ///< columns
+  std::vector<std::uint8_t> bits;   ///< row-major, 1 = reachable
+  /// True when exit x is reachable from entry e.
+  [[nodiscard]] bool operator()(std::size_t e, std::size_t x) const noexcept { return bits[e * exits + x] != 0; }
+};
+
+/// The nodes of the configuration E-GTSP and what their costs are computed from. Immutable once built;
+/// shared by the cost function's copies. Thread-safe to read.
+template <class Config, class Metric>
+struct ConfigGraph {
+  /// An empty graph with its metric.
+  explicit ConfigGraph(Metric m) : metric(std::move(m)) {}
+
+  std::vector<Config> q;           ///< configuration per node (the free node: zeros)
+  std::vector<int> contour;        ///< contour (index into the planned contours) per node, −1 for the free node
+  std::vector<NodeRole> role;      ///< per node
+  std::vector<End> end;            ///< per node
+  std::vector<int> local;          ///< per node: index in its end's configuration set
+  std::vector<bool> open;          ///< per contour: open
+  /// Per contour, the reachability of processing from end A (closed: the entry set to the exit set; open:
+  /// A-entries to B-exits) and, for an open contour, from end B (B-entries to A-exits).
+  std::vector<ReachBits> from_a, from_b;
+  Metric metric;                   ///< the reconfiguration metric
+  double penalty = 1.0;            ///< cost of a forbidden transition
+  double max_metric = 0.0;         ///< largest metric over the allowed exit → entry pairs
+  std::vector<std::vector<int>> clusters;  ///< the clusters (entry, exit per contour, then the free node)
+
+  /// Cost of i → j (see the file comment).
+  [[nodiscard]] double cost(int i, int j) const noexcept {
+    const auto a = static_cast<std::size_t>(i), b = static_cast<std::size_t>(j);
+    switch (role[a]) {
+      case NodeRole::kEntry: {
+        if (role[b] != NodeRole::kExit || contour[a] != contour[b]) return penalty;
+        const auto c = static_cast<std::size_t>(contour[a]);
+        const auto ea = static_cast<std::size_t>(local[a]), xb = static_cast<std::size_t>(local[b]);
+        if (!open[c]) return from_a[c](ea, xb) ? 0.0 : penalty;
+        if (end[a] == end[b]) return penalty;
+        const ReachBits& r = end[a] == End::kA ? from_a[c] : from_b[c];
+        return r(ea, xb) ? 0.0 : penalty;
+      }
+      case NodeRole::kExit:
+        if (role[b] == NodeRole::kFree) return 0.0;
+        if (role[b] != NodeRole::kEntry || contour[a] == contour[b]) return penalty;
+        return static_cast<double>(metric(q[a], q[b]));
+      case NodeRole::kFree:
+        return role[b] == NodeRole::kEntry ? 0.0 : penalty;
+    }
+    return penalty;
+  }
+  /// Number of nodes.
+  [[nodiscard]] int node_count() const noexcept { return static_cast<int>(q.size()); }
+};
+
+/// The cost function of the configuration E-GTSP: a cheap handle on a shared `ConfigGraph`.
+template <class Config, class Metric>
+struct ConfigCost {
+  std::shared_ptr<const ConfigGraph<Config, Metric>> graph;  ///< the nodes
+  /// Cost of i → j.
+  double operator()(int i, int j) const noexcept { return graph->cost(i, j); }
+};
+
+/// The configuration E-GTSP instance (asymmetric).
+template <class Config, class Metric>
+using ConfigInstance = gtsp::Instance<ConfigCost<Config, Metric>>;
+
+}  // namespace laserseq::sequencing

@@ -1,0 +1,263 @@
+// The planning pipeline end to end on the sheet example (reduced sizes): the plan passes the independent
+// checker, every contour appears once, the decoded cost equals the solver's and the intertask times, seeds
+// reproduce the plan whatever the thread count, the E-GTSP optimum matches an exact DP on a tiny instance,
+// a GTSPLIB export → import round trip gives the same plan, and unreachable contours are reported or skipped.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <laserseq/geometry.hpp>
+#include <laserseq/gtsp.hpp>
+#include <laserseq/io.hpp>
+#include <laserseq/sequencing.hpp>
+#include <limits>
+#include <map>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "gtsp/gtsp_oracle.hpp"
+
+namespace {
+
+using laserseq::Vec3;
+using laserseq::geometry::Contour;
+using laserseq::sequencing::CellPlanning;
+using laserseq::sequencing::PlanOptions;
+using laserseq::sequencing::PlanResult;
+using laserseq::sequencing::PlanStatus;
+
+// Small sizes: a few configurations per point and per layer, a reproducible solver run.
+PlanOptions small_options(std::uint64_t seed = 1, unsigned threads = 1) {
+  PlanOptions o;
+  o.entry_candidates = 12;
+  o.samples_per_point = 40;
+  o.max_draws_per_point = 20'000;
+  o.ladder.samples_per_layer = 30;
+  o.ladder.layer_spacing = 0.02;
+  o.time_limit = std::numeric_limits<double>::infinity();
+  o.entry_time_limit = 1.0;
+  o.iteration_limit = 40;
+  o.seed = seed;
+  o.threads = threads;
+  return o;
+}
+
+struct Sheet {
+  laserseq::geometry::Workpiece w = laserseq::geometry::make_sheet_workpiece();
+  laserseq::io::CellDescription cell;
+  Sheet() {
+    w.name = "sheet";
+    cell = laserseq::io::example_cell(w);
+  }
+};
+
+const Sheet& sheet() {
+  static const Sheet s;
+  return s;
+}
+
+void expect_same_plan(const laserseq::io::PlanDescription& a, const laserseq::io::PlanDescription& b) {
+  ASSERT_EQ(a.sequence.size(), b.sequence.size());
+  for (std::size_t k = 0; k < a.sequence.size(); ++k) {
+    EXPECT_EQ(a.sequence[k].contour, b.sequence[k].contour);
+    EXPECT_EQ(a.sequence[k].direction, b.sequence[k].direction);
+    EXPECT_EQ(a.sequence[k].entry_sigma, b.sequence[k].entry_sigma);
+    EXPECT_EQ(a.sequence[k].entry, b.sequence[k].entry);
+    EXPECT_EQ(a.sequence[k].exit, b.sequence[k].exit);
+    ASSERT_EQ(a.sequence[k].trajectory.size(), b.sequence[k].trajectory.size());
+    for (std::size_t i = 0; i < a.sequence[k].trajectory.size(); ++i)
+      EXPECT_EQ(a.sequence[k].trajectory[i].q, b.sequence[k].trajectory[i].q);
+  }
+  EXPECT_EQ(a.metrics.cycle_time, b.metrics.cycle_time);
+}
+
+TEST(Planner, SheetPlanPassesTheCheckerAndIsConsistent) {
+  const Sheet& s = sheet();
+  CellPlanning planning(s.cell, s.w.contours, small_options());
+  const auto prepared = planning.prepare();
+  ASSERT_EQ(prepared.status, PlanStatus::kOk) << prepared.message;
+  const PlanResult r = planning.solve(prepared);
+  ASSERT_TRUE(r.ok()) << r.message;
+
+  // Every contour exactly once.
+  std::multiset<std::string> ids;
+  for (const auto& t : r.plan.sequence) ids.insert(t.contour);
+  ASSERT_EQ(ids.size(), s.w.contours.size());
+  for (const auto& c : s.w.contours) EXPECT_EQ(ids.count(c.id()), 1u) << c.id();
+
+  // The independent checker accepts it.
+  const auto check = laserseq::sequencing::check_plan(r.plan, s.w.contours, s.cell);
+  EXPECT_TRUE(check.ok()) << check.summary();
+
+  // The decoded cost is the solver's, and the sum of the intertask times (per-joint time metric; the moves
+  // inside a contour and to and from the free node cost 0).
+  const auto inst = prepared.instance();
+  EXPECT_NEAR(r.tour_cost, laserseq::gtsp::tour_cost(inst, r.tour), 1e-12);
+  double inter = 0;
+  for (const auto& m : r.plan.intertask) inter += m.time;
+  EXPECT_NEAR(r.tour_cost, inter, 1e-9);
+  EXPECT_NEAR(r.plan.metrics.intertask_time, inter, 1e-9);
+  EXPECT_LT(r.tour_cost, r.penalty);
+  EXPECT_EQ(r.nodes, static_cast<std::size_t>(inst.node_count()));
+  // Nodes: 2K per closed contour, 4K per open one (fewer where a point has fewer valid configurations), +1.
+  std::size_t expect_nodes = 1;
+  for (const auto& c : r.contours) expect_nodes += c.closed ? c.configs_a + c.configs_b : 2 * (c.configs_a + c.configs_b);
+  EXPECT_EQ(r.nodes, expect_nodes);
+  EXPECT_EQ(r.clusters, 2 * s.w.contours.size() + 1);
+
+  // Metrics add up.
+  const auto& m = r.plan.metrics;
+  EXPECT_NEAR(m.cycle_time, m.process_time + m.intertask_time, 1e-12);
+  EXPECT_GT(m.process_time, 0);
+  EXPECT_GE(m.flange_travel, m.intertask_flange_travel);
+  EXPECT_GE(m.reconfiguration_time, m.intertask_time);
+  double length = 0;
+  for (const auto& c : s.w.contours) length += c.length();
+  // The trajectories follow the contours resampled at 1 mm: the same length within a fraction of a mm.
+  EXPECT_NEAR(m.process_time, length / s.w.contours.front().process().speed, 1e-4 * m.process_time);
+
+  // Through the file: what is written reads back and still passes.
+  const auto file = std::filesystem::temp_directory_path() / "laserseq_test_planner_plan.json";
+  laserseq::io::write_plan(file, r.plan);
+  const auto back = laserseq::io::read_plan(file);
+  std::filesystem::remove(file);
+  EXPECT_TRUE(laserseq::sequencing::check_plan(back, s.w.contours, s.cell).ok());
+
+  // The picture draws every task.
+  const std::string svg = laserseq::sequencing::plan_svg(planning.system(), r.plan, planning.world_contours());
+  EXPECT_NE(svg.find("<svg"), std::string::npos);
+  EXPECT_NE(svg.find(">" + std::to_string(r.plan.sequence.size()) + "<"), std::string::npos);
+}
+
+TEST(Planner, SameSeedSamePlanWhateverTheThreadCount) {
+  const Sheet& s = sheet();
+  const PlanResult a = CellPlanning(s.cell, s.w.contours, small_options(5, 1)).plan();
+  const PlanResult b = CellPlanning(s.cell, s.w.contours, small_options(5, 2)).plan();
+  ASSERT_TRUE(a.ok() && b.ok()) << a.message << b.message;
+  expect_same_plan(a.plan, b.plan);
+  EXPECT_EQ(a.tour, b.tour);
+  const PlanResult c = CellPlanning(s.cell, s.w.contours, small_options(6, 2)).plan();
+  ASSERT_TRUE(c.ok());
+  EXPECT_NE(a.plan.sequence.front().entry, c.plan.sequence.front().entry);  // another seed, other samples
+}
+
+TEST(Planner, SolverFindsTheExactOptimumOfATinyTransform) {
+  // Three contours (two closed, one open) with 3 configurations per point: 25 nodes in 7 clusters, small
+  // enough for the exact dynamic programme.
+  const Sheet& s = sheet();
+  std::vector<Contour> three;
+  for (const auto& c : s.w.contours)
+    if (three.size() < 3 && ((c.closed() && three.size() < 2) || (!c.closed() && three.size() == 2))) three.push_back(c);
+  ASSERT_EQ(three.size(), 3u);
+  // With so few configurations a contour may have no reachable pair for a seed: take the first seed whose
+  // three contours all have one (there is one among the first ten).
+  int tried = 0;
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    PlanOptions o = small_options(seed);
+    o.samples_per_point = 3;
+    o.iteration_limit = 100;
+    CellPlanning planning(s.cell, three, o);
+    const auto prepared = planning.prepare();
+    if (prepared.status != PlanStatus::kOk) continue;
+    ++tried;
+    const auto inst = prepared.instance();
+    ASSERT_LE(inst.node_count(), 25);
+    const PlanResult r = planning.solve(prepared);
+    ASSERT_TRUE(r.ok()) << r.message;
+    EXPECT_NEAR(r.tour_cost, laserseq::gtsp::testing::exact_optimum(inst), 1e-9) << "seed " << seed;
+    if (tried == 3) break;
+  }
+  EXPECT_GE(tried, 1);
+}
+
+TEST(Planner, GtsplibExportImportRoundTripGivesTheSamePlan) {
+  const Sheet& s = sheet();
+  CellPlanning planning(s.cell, s.w.contours, small_options(3));
+  const auto prepared = planning.prepare();
+  const PlanResult r = planning.solve(prepared);
+  ASSERT_TRUE(r.ok()) << r.message;
+  const auto inst = prepared.instance();
+  const auto dir = std::filesystem::temp_directory_path();
+  const auto gtsp_file = dir / "laserseq_test_planner.gtsp", tour_file = dir / "laserseq_test_planner.tour";
+  laserseq::gtsp::GtsplibWriteOptions wo;
+  wo.scale = laserseq::gtsp::gtsplib_scale_to_fit(inst);
+  laserseq::gtsp::write_gtsplib(gtsp_file, inst, wo);
+  // The file is the same instance, scaled to integers.
+  const auto read = laserseq::gtsp::read_gtsplib(gtsp_file);
+  ASSERT_EQ(read.node_count(), inst.node_count());
+  ASSERT_EQ(read.cluster_count(), inst.cluster_count());
+  EXPECT_FALSE(read.symmetric());
+  for (int i = 0; i < inst.node_count(); i += 7)
+    for (int j = 0; j < inst.node_count(); j += 5)
+      if (i != j) {
+        EXPECT_NEAR(read.cost(i, j), static_cast<double>(std::llround(inst.cost(i, j) * wo.scale)), 0.5) << i << " " << j;
+      }
+  // The solver's tour through a TOUR file decodes to the same plan.
+  laserseq::gtsp::write_tour(tour_file, r.tour, "test", r.tour_cost);
+  const PlanResult back = planning.decode(prepared, laserseq::gtsp::read_tour(tour_file));
+  std::filesystem::remove(gtsp_file);
+  std::filesystem::remove(tour_file);
+  ASSERT_TRUE(back.ok()) << back.message;
+  expect_same_plan(r.plan, back.plan);
+  EXPECT_EQ(back.tour_cost, r.tour_cost);
+}
+
+TEST(Planner, ForbiddenTourIsInfeasibleAndNamed) {
+  const Sheet& s = sheet();
+  CellPlanning planning(s.cell, s.w.contours, small_options(4));
+  const auto prepared = planning.prepare();
+  ASSERT_EQ(prepared.status, PlanStatus::kOk);
+  const auto& g = *prepared.graph;
+  // Visit every entry cluster first, then every exit cluster: entry → other entry is forbidden.
+  std::vector<int> tour;
+  const std::size_t m = s.w.contours.size();
+  for (std::size_t c = 0; c < m; ++c) tour.push_back(g.clusters[2 * c].front());
+  for (std::size_t c = 0; c < m; ++c) tour.push_back(g.clusters[2 * c + 1].front());
+  tour.push_back(g.clusters.back().front());
+  const PlanResult r = planning.decode(prepared, tour);
+  EXPECT_EQ(r.status, PlanStatus::kInfeasible);
+  EXPECT_NE(r.message.find("forbidden"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find(s.w.contours[0].id()), std::string::npos) << r.message;
+  // Not a tour at all: an error.
+  tour.pop_back();
+  EXPECT_THROW((void)planning.decode(prepared, tour), laserseq::Error);
+}
+
+TEST(Planner, UnreachableContourIsNamedOrSkipped) {
+  // Move one contour 3 m away from the robot: no configuration reaches it.
+  const Sheet& s = sheet();
+  std::vector<Contour> cs = s.w.contours;
+  laserseq::Pose far = laserseq::Pose::Identity();
+  far.translation() = Vec3(0, 0, 3.0);
+  cs[1] = cs[1].transformed(far);
+  const std::string lost = cs[1].id();
+  PlanOptions o = small_options();
+  o.max_draws_per_point = 2000;
+  const PlanResult r = CellPlanning(s.cell, cs, o).plan();
+  EXPECT_EQ(r.status, PlanStatus::kUnreachable);
+  EXPECT_NE(r.message.find("\"" + lost + "\""), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("no valid configuration"), std::string::npos) << r.message;
+
+  o.skip_unreachable = true;
+  const PlanResult k = CellPlanning(s.cell, cs, o).plan();
+  ASSERT_TRUE(k.ok()) << k.message;
+  ASSERT_EQ(k.plan.skipped.size(), 1u);
+  EXPECT_EQ(k.plan.skipped[0].contour, lost);
+  EXPECT_EQ(k.plan.sequence.size(), cs.size() - 1);
+  EXPECT_TRUE(laserseq::sequencing::check_plan(k.plan, cs, s.cell).ok());
+}
+
+TEST(Planner, InvalidInputIsAnError) {
+  const Sheet& s = sheet();
+  PlanOptions o = small_options();
+  o.samples_per_point = 0;
+  EXPECT_THROW(CellPlanning(s.cell, s.w.contours, o), laserseq::Error);
+  CellPlanning planning(s.cell, {}, small_options());
+  EXPECT_THROW((void)planning.prepare(), laserseq::Error);
+  std::vector<Contour> twice{s.w.contours[0], s.w.contours[0]};
+  EXPECT_THROW((void)CellPlanning(s.cell, twice, small_options()).prepare(), laserseq::Error);
+}
+
+}  // namespace
