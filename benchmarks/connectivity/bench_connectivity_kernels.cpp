@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "reference_cell.hpp"
+
 namespace {
 
 namespace lc = laserseq::connectivity;
@@ -19,11 +21,7 @@ namespace lio = laserseq::io;
 using Sys = lio::CellSystem;
 using Config = Sys::Config;
 
-struct Reference {
-  lio::CellDescription cell = lio::read_cell(LASERSEQ_SOURCE_DIR "/examples/plateaus38/cell.json");
-  Sys sys = lio::make_system(cell);
-  std::vector<laserseq::geometry::Contour> contours =
-      lio::contours_in_world(cell, lio::read_contours(LASERSEQ_SOURCE_DIR "/examples/plateaus38/contours.json"));
+struct Reference : laserseq::benchmarks::ReferenceCell {
   [[nodiscard]] laserseq::geometry::Contour contour(const std::string& id) const {
     for (const auto& c : contours)
       if (c.id() == id) return c.resampled(0.001);

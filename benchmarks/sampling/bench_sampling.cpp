@@ -10,6 +10,8 @@
 #include <laserseq/sampling.hpp>
 #include <vector>
 
+#include "reference_cell.hpp"
+
 namespace {
 
 namespace ls = laserseq::sampling;
@@ -17,16 +19,7 @@ namespace lio = laserseq::io;
 using Sys = lio::CellSystem;
 using Config = Sys::Config;
 
-struct Reference {
-  lio::CellDescription cell = lio::read_cell(LASERSEQ_SOURCE_DIR "/examples/plateaus38/cell.json");
-  Sys sys = lio::make_system(cell);
-  std::vector<laserseq::geometry::Contour> contours =
-      lio::contours_in_world(cell, lio::read_contours(LASERSEQ_SOURCE_DIR "/examples/plateaus38/contours.json"));
-  /// A typical point: the middle point of the middle contour.
-  [[nodiscard]] laserseq::Pose typical_kerf() const {
-    const auto& c = contours[contours.size() / 2];
-    return c.frame(c.size() / 2);
-  }
+struct Reference : laserseq::benchmarks::ReferenceCell {
 };
 
 const Reference& reference() {

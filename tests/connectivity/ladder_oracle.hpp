@@ -30,9 +30,18 @@ using Config = Sys::Config;
 struct Reference {
   lio::CellDescription cell = lio::read_cell(LASERSEQ_SOURCE_DIR "/examples/plateaus38/cell.json");
   Sys sys = lio::make_system(cell);
-  std::vector<lg::Contour> contours = resample(
-      lio::contours_in_world(cell, lio::read_contours(LASERSEQ_SOURCE_DIR "/examples/plateaus38/contours.json")));
-  /// The contour with this id.
+  /// The contours as given (not resampled).
+  std::vector<lg::Contour> raw =
+      lio::contours_in_world(cell, lio::read_contours(LASERSEQ_SOURCE_DIR "/examples/plateaus38/contours.json"));
+  /// The contours resampled at 1 mm.
+  std::vector<lg::Contour> contours = resample(raw);
+  /// The raw contour with this id.
+  [[nodiscard]] const lg::Contour& raw_contour(const std::string& id) const {
+    for (const auto& c : raw)
+      if (c.id() == id) return c;
+    throw laserseq::Error("no contour " + id);
+  }
+  /// The resampled contour with this id.
   [[nodiscard]] const lg::Contour& contour(const std::string& id) const {
     for (const auto& c : contours)
       if (c.id() == id) return c;
@@ -70,6 +79,19 @@ inline std::vector<Config> exits_of(const Sys& sys, const lg::Contour& c, std::s
   return sample_at(sys, c, c.closed() ? c.frame(0) : c.frame(c.size() - 1), n, seed);
 }
 
+/// The kerf frame at σ as a rotation: Contour::frame_at with its cutting direction made perpendicular to
+/// its normal (between contour points frame_at takes the segment's direction as it is, which is off the
+/// plane normal to an interpolated normal by up to ~5e-4 rad on the reference workpiece's rounded points).
+inline Pose kerf_at(const lg::Contour& c, double sigma) {
+  Pose f = c.frame_at(sigma);
+  const Vec3 z = f.linear().col(2).normalized();
+  const Vec3 x = (f.linear().col(0) - f.linear().col(0).dot(z) * z).normalized();
+  f.linear().col(0) = x;
+  f.linear().col(1) = z.cross(x);
+  f.linear().col(2) = z;
+  return f;
+}
+
 /// The independent trajectory checker: the trajectory runs from `entry` (t = 0, σ = 0) to `exit` (σ = 1)
 /// with samples at most `resolution` apart along the contour; at each sample (σ recomputed from t and the
 /// process speed) the focus is on the contour (<= 0.01 mm), the beam within the incidence limits and Z_R
@@ -91,7 +113,7 @@ inline void expect_valid_trajectory(const Sys& sys, const lg::Contour& c, const 
     ASSERT_TRUE(jl.contains(q, 1e-12)) << "sample " << k << ": joint limits";
     const Pose spot = sys.forward(q);
     ASSERT_LE((spot.translation() - c.point_at(sigma)).norm(), 1e-5) << "sample " << k << " (σ " << sigma << ")";
-    const auto a = sys.incidence(q, c.frame_at(sigma));
+    const auto a = sys.incidence(q, kerf_at(c, sigma));
     ASSERT_TRUE(limits.admits_incidence(a.travel, a.work, 1e-9))
         << "sample " << k << ": incidence " << a.travel << ", " << a.work;
     ASSERT_TRUE(limits.admits_rotation(a.rotation, 1e-9)) << "sample " << k << ": Z_R " << a.rotation;
@@ -144,7 +166,7 @@ inline bool straight_motion_ok(const Sys& sys, const lg::Contour& c, const Confi
       const auto sol = sys.scanner().solve(p_head);
       if (!sol.ok()) return false;
       q.tail<3>() = sol.u;
-      const auto inc = sys.incidence(q, c.frame_at(s / length));
+      const auto inc = sys.incidence(q, kerf_at(c, s / length));
       if (!limits.admits_incidence(inc.travel, inc.work) || !limits.admits_rotation(inc.rotation)) return false;
     }
     for (int j = 6; j < 9; ++j)

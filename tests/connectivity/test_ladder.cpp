@@ -59,6 +59,11 @@ TEST(Ladder, TrajectoriesOfAShortOpenContourPassTheChecker) { check_trajectories
 TEST(Ladder, TrajectoriesOfASmallClosedContourPassTheChecker) { check_trajectories(reference().contour("c04"), 30, 1); }
 TEST(Ladder, TrajectoriesOfALongOpenContourPassTheChecker) { check_trajectories(reference().contour("o07"), 30, 7); }
 TEST(Ladder, TrajectoriesOfALongClosedContourPassTheChecker) { check_trajectories(reference().contour("c01"), 30, 11); }
+// As given in the file: points up to 300 mm apart, so most check points lie between contour points.
+TEST(Ladder, TrajectoriesOfContoursAsGivenPassTheChecker) {
+  check_trajectories(reference().raw_contour("c05"), 20, 13);
+  check_trajectories(reference().raw_contour("o07"), 20, 13);
+}
 
 // Brute force on short contours (processed slowly, so that many pairs are possible): straight motions e → x
 // and e → n → x through 1,500 middle samples. The builder must find >= 95 % of the reference's pairs with a
