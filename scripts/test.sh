@@ -4,6 +4,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/deps.sh
 jobs=$(nproc 2>/dev/null || echo 2)
-cmake -S . -B build/release -DCMAKE_BUILD_TYPE=Release
+# The benchmarks are not needed by the tests; leaving them out keeps CI well inside its time.
+cmake -S . -B build/release -DCMAKE_BUILD_TYPE=Release -DLASERSEQ_BUILD_BENCHMARKS=OFF
 cmake --build build/release -j "$jobs"
 ctest --test-dir build/release --output-on-failure -j "$jobs"
