@@ -29,7 +29,7 @@ struct Args {
   std::uint64_t seed = 1;
 };
 
-void run(const char* name, laserseq::geometry::Workpiece w, const Args& a) {
+void run(const char* name, laserseq::geometry::Workpiece w, const Args& a, std::size_t samples = 100) {
   w.name = "plateaus38";
   const laserseq::io::CellDescription cell = laserseq::io::example_cell(w);
   laserseq::sequencing::PlanOptions o;  // the paper's sizes are the defaults
@@ -37,12 +37,13 @@ void run(const char* name, laserseq::geometry::Workpiece w, const Args& a) {
   o.time_limit = a.time_limit;
   o.seed = a.seed;
   o.skip_unreachable = true;
+  o.samples_per_point = samples;
   const auto t0 = std::chrono::steady_clock::now();
   laserseq::sequencing::CellPlanning planning(cell, w.contours, o);
   const laserseq::sequencing::PlanResult r = planning.plan();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::printf("\n== %s: %zu contours, %u threads, solver time limit %.1f s, seed %llu ==\n", name, w.contours.size(),
-              a.threads, a.time_limit, static_cast<unsigned long long>(a.seed));
+  std::printf("\n== %s: %zu contours, %zu configurations per point, %u threads, solver time limit %.1f s, seed %llu ==\n",
+              name, w.contours.size(), samples, a.threads, a.time_limit, static_cast<unsigned long long>(a.seed));
   if (!r.ok()) {
     std::printf("status: %s: %s\n", laserseq::sequencing::to_string(r.status), r.message.c_str());
     return;
@@ -113,13 +114,19 @@ int main(int argc, char** argv) {
     }
   }
   if (a.reference) run("plateaus38 (reference, paper sizes)", laserseq::geometry::make_plateaus_workpiece(), a);
+  std::fflush(stdout);
   if (a.dense) {
     laserseq::geometry::PlateausOptions d;
     d.closed_count = 240;
     d.open_count = 140;
-    d.min_size = 0.015;
-    d.max_size = 0.08;
-    run("dense: 380 contours on the same footprint", laserseq::geometry::make_plateaus_workpiece(d), a);
+    d.min_size = 0.01;
+    d.max_size = 0.045;
+    try {
+      // K = 20: the solver's neighbour lists cost O(n²) cost evaluations, too many at K = 100 (104,000 nodes).
+      run("dense: 380 contours on the same footprint", laserseq::geometry::make_plateaus_workpiece(d), a, 20);
+    } catch (const laserseq::Error& e) {
+      std::printf("dense variant: %s\n", e.what());
+    }
   }
   return 0;
 }

@@ -102,6 +102,16 @@ TEST(Solver, CallbackCanStop) {
   expect_valid(inst, s);
 }
 
+TEST(Solver, ReturnsATourEvenWhenTheLimitLeavesNoTimeToSearch) {
+  laserseq::Rng rng(17);
+  const auto inst = random_instance(rng, 60, 6, false, 0.2);
+  SolverOptions opt;
+  opt.time_limit = 1e-12;  // spent before the first local search
+  const Solution s = solve(inst, opt);
+  EXPECT_EQ(tour_error(inst, s.tour), "");
+  EXPECT_NEAR(s.cost, tour_cost(inst, s.tour), 1e-9);
+}
+
 TEST(Solver, TimeLimitIsHonoured) {
   laserseq::Rng rng(10);
   const auto inst = random_instance(rng, 150, 6, true);

@@ -386,7 +386,11 @@ class Planner {
     if (r.tour_cost >= g.penalty) {
       r.status = PlanStatus::kInfeasible;
       r.message = "the best tour found uses a forbidden transition: " + forbidden_edge(p, g, r.tour) +
-                  " (no entry/exit sequence of the contours was found that the connectivity allows)";
+                  " (no entry/exit sequence of the contours was found that the connectivity allows" +
+                  (stats.stop_reason == gtsp::StopReason::TimeLimit
+                       ? "; the solver stopped at its time limit after " + std::to_string(stats.iterations) +
+                             " generations: a longer time limit may find one)"
+                       : ")");
       r.times.seconds[4] = seconds_since(t0);
       return r;
     }

@@ -614,6 +614,13 @@ class Memetic {
       Tour t = polished(attempts % 2 == 1 ? nearest_neighbour_tour() : random_tour());
       add_unique(population_, t);
     }
+    if (best_.t.empty()) {
+      // The limit stopped the solver before a single tour was polished (e.g. the neighbour lists took the
+      // whole time limit): it still returns a tour, unimproved.
+      Tour t = random_tour();
+      t.hash = edge_hash(t.t);
+      consider_best(t);
+    }
     if (population_.empty()) population_.push_back(best_);
     sort_population();
   }
@@ -710,6 +717,13 @@ class Memetic {
         t = k % 2 == 0 ? random_tour() : nearest_neighbour_tour();
       }
       add_unique(population_, polished(std::move(t)));
+    }
+    if (best_.t.empty()) {
+      // The limit stopped the solver before a single tour was polished (e.g. the neighbour lists took the
+      // whole time limit): it still returns a tour, unimproved.
+      Tour t = random_tour();
+      t.hash = edge_hash(t.t);
+      consider_best(t);
     }
     if (population_.empty()) population_.push_back(best_);
     sort_population();
