@@ -119,6 +119,25 @@ TEST(Contour, FramesAreOrthonormalRightHandedAndFollowThePath) {
   }
 }
 
+TEST(Contour, FramesBetweenPointsAreRotationsWhereTheNormalsDiffer) {
+  // An arc on a cylinder: the normal turns from point to point, so the interpolated normal is not
+  // perpendicular to the raw segment direction; frame_at must still give a rotation.
+  std::vector<Vec3> p, n;
+  for (int k = 0; k < 12; ++k) {
+    const double a = 0.15 * k;
+    p.emplace_back(0.05 * k, std::sin(a) * 0.3, std::cos(a) * 0.3);
+    n.emplace_back(0.0, std::sin(a), std::cos(a));
+  }
+  const Contour c("arc", p, n, Closure::kOpen);
+  for (int i = 0; i <= 200; ++i) {
+    const Pose f = c.frame_at(i / 200.0);
+    const Eigen::Matrix3d r = f.linear();
+    EXPECT_TRUE((r.transpose() * r).isIdentity(1e-12)) << i;
+    EXPECT_NEAR(r.determinant(), 1.0, 1e-12) << i;
+    EXPECT_GT(r.col(0).dot(c.point(c.size() - 1) - c.point(0)), 0.0) << i;  // x follows the path
+  }
+}
+
 TEST(Contour, LengthOfACircleApproachesTwoPiR) {
   for (int n : {8, 100, 2000}) {
     const double r = 0.07;

@@ -146,7 +146,10 @@ class Contour {
     if (l.t <= 1e-12) return frame(l.segment);
     if (l.t >= 1 - 1e-12) return frame(j);
     const Vec3 n = ((1 - l.t) * normals_[l.segment] + l.t * normals_[j]).normalized();
-    return make_frame((1 - l.t) * points_[l.segment] + l.t * points_[j], segment_direction(l.segment), n);
+    // The segment's direction made perpendicular to the interpolated normal, so that the frame is a rotation
+    // where the normals of the two points differ.
+    const Vec3 d = segment_direction(l.segment);
+    return make_frame((1 - l.t) * points_[l.segment] + l.t * points_[j], (d - d.dot(n) * n).normalized(), n);
   }
 
   /// The σ values of n evenly spaced samples: k/n on a closed contour, k/(n−1) on an open one (n >= 1).
