@@ -10,7 +10,7 @@
 #include <laserseq/sampling.hpp>
 #include <vector>
 
-#include "reference_cell.hpp"
+#include "sampling_kernels.hpp"
 
 namespace {
 
@@ -25,18 +25,6 @@ struct Reference : laserseq::benchmarks::ReferenceCell {
 const Reference& reference() {
   static const Reference r;
   return r;
-}
-
-void report(benchmark::State& state, const ls::SamplingStats& st) {
-  const auto d = static_cast<double>(st.draws);
-  state.counters["draws"] = d;
-  state.counters["valid_per_draw"] = st.valid_per_draw();
-  state.counters["draws_valid_frac"] = st.valid_draw_fraction();
-  state.counters["no_ik_frac"] = static_cast<double>(st.no_ik) / d;
-  state.counters["outside_frac"] = static_cast<double>(st.outside_limits) / d;
-  for (std::size_t i = 0; i < st.filter_count; ++i)
-    state.counters[std::string("rej_") + std::string(st.filter_names[i])] = static_cast<double>(st.rejected[i]);
-  state.counters["consistent"] = st.consistent() ? 1.0 : 0.0;
 }
 
 // Valid configurations per second at a typical point, with the joint-limit filter in the chain.
@@ -56,7 +44,7 @@ void BM_ValidConfigurations(benchmark::State& state, Policy policy) {
   }
   benchmark::DoNotOptimize(sink);
   state.SetItemsProcessed(static_cast<std::int64_t>(total.valid));
-  report(state, total);
+  laserseq::benchmarks::report_sampling(state, total);
 }
 BENCHMARK_CAPTURE(BM_ValidConfigurations, uniform, ls::UniformSampler(1));
 BENCHMARK_CAPTURE(BM_ValidConfigurations, halton, ls::HaltonSampler(1));
@@ -79,33 +67,8 @@ BENCHMARK_CAPTURE(BM_Draws, stratified, ls::StratifiedSampler(16, 1));
 // report the fraction of draws that give a valid configuration and the points with none.
 void BM_ReferenceWorkpiece(benchmark::State& state) {
   const auto& ref = reference();
-  const auto draws_per_point = static_cast<std::uint64_t>(state.range(0));
-  ls::SamplingWorkspace<Sys> ws;
-  ls::SamplingStats total;
-  std::size_t points = 0, dead_points = 0;
-  double sink = 0;
-  for (auto _ : state) {
-    total = ls::SamplingStats{};
-    points = dead_points = 0;
-    ls::UniformSampler policy(7);
-    for (const auto& c : ref.contours) {
-      const ls::ConfigurationSampler cs(ref.sys, ls::RedundancyLimits::from(c.process(), ref.sys.scanner().limits()),
-                                        ls::FilterChain(ls::JointLimitFilter<9>{ref.sys.limits()}));
-      if (total.filter_count == 0) total = cs.empty_stats();
-      for (std::size_t i = 0; i < c.size(); ++i) {
-        const auto st = cs.sample(c.frame(i), static_cast<std::size_t>(-1), draws_per_point, policy, ws,
-                                  [&sink](const Config& q, const ls::RedundancySample&) { sink += q[1]; });
-        ++points;
-        if (st.valid == 0) ++dead_points;
-        total += st;
-      }
-    }
-  }
-  benchmark::DoNotOptimize(sink);
-  state.SetItemsProcessed(static_cast<std::int64_t>(total.valid) * static_cast<std::int64_t>(state.iterations()));
-  report(state, total);
-  state.counters["points"] = static_cast<double>(points);
-  state.counters["points_without_valid"] = static_cast<double>(dead_points);
+  laserseq::benchmarks::sample_reference_workpiece(
+      state, ref, [&ref] { return ls::FilterChain(ls::JointLimitFilter<9>{ref.sys.limits()}); }, 0);
 }
 BENCHMARK(BM_ReferenceWorkpiece)->Arg(100)->Unit(benchmark::kMillisecond);
 

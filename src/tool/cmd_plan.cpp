@@ -89,7 +89,7 @@ class ProgressPrinter {
   Clock::time_point start_ = Clock::now(), drawn_{};
 };
 
-void print_summary(const sequencing::PlanResult& r, const sequencing::CellPlanning& planning, double wall) {
+void print_summary(const sequencing::PlanResult& r, double wall) {
   std::printf("\nsteps (wall time, s)\n");
   for (int s = 0; s < 5; ++s)
     std::printf("  %-16s %8.3f\n", sequencing::to_string(static_cast<sequencing::Step>(s)), r.times.seconds[static_cast<std::size_t>(s)]);
@@ -124,7 +124,6 @@ void print_summary(const sequencing::PlanResult& r, const sequencing::CellPlanni
               100.0 * m.intertask_share);
   std::printf("  process time %.3f s, intertask time %.3f s, cycle time %.3f s\n", m.process_time, m.intertask_time,
               m.cycle_time);
-  (void)planning;
 }
 
 int run_plan(PlanArgs& a) {
@@ -191,7 +190,7 @@ int run_plan(PlanArgs& a) {
     sequencing::write_plan_svg(a.svg, planning.system(), r.plan, planning.world_contours(), so);
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-  print_summary(r, planning, wall);
+  print_summary(r, wall);
   int rc = 0;
   if (!a.no_check) {
     const sequencing::CheckReport check = sequencing::check_plan(r.plan, contours, cell);

@@ -79,18 +79,9 @@ inline std::vector<Config> exits_of(const Sys& sys, const lg::Contour& c, std::s
   return sample_at(sys, c, c.closed() ? c.frame(0) : c.frame(c.size() - 1), n, seed);
 }
 
-/// The kerf frame at σ as a rotation: Contour::frame_at with its cutting direction made perpendicular to
-/// its normal (between contour points frame_at takes the segment's direction as it is, which is off the
-/// plane normal to an interpolated normal by up to ~5e-4 rad on the reference workpiece's rounded points).
-inline Pose kerf_at(const lg::Contour& c, double sigma) {
-  Pose f = c.frame_at(sigma);
-  const Vec3 z = f.linear().col(2).normalized();
-  const Vec3 x = (f.linear().col(0) - f.linear().col(0).dot(z) * z).normalized();
-  f.linear().col(0) = x;
-  f.linear().col(1) = z.cross(x);
-  f.linear().col(2) = z;
-  return f;
-}
+/// The kerf frame at σ (Contour::frame_at: a point's own frame, between points a rotation with the
+/// segment's direction made perpendicular to the interpolated normal).
+inline Pose kerf_at(const lg::Contour& c, double sigma) { return c.frame_at(sigma); }
 
 /// The independent trajectory checker: the trajectory runs from `entry` (t = 0, σ = 0) to `exit` (σ = 1)
 /// with samples at most `resolution` apart along the contour; at each sample (σ recomputed from t and the

@@ -112,7 +112,7 @@ struct PlanOptions {
     if (iteration_limit < 0 || stall_limit < 0) fail("iteration_limit and stall_limit must be >= 0");
     if (!std::isfinite(time_limit) && iteration_limit == 0 && stall_limit == 0)
       fail("with no time limit, give an iteration_limit or a stall_limit, or the solver never stops");
-    if (move_samples < 1) fail("move_samples must be at least 1");
+    if (move_samples < 1 || move_samples > 1'000'000) fail("move_samples must lie in [1, 1000000]");
     if (verify_rounds < 1) fail("verify_rounds must be at least 1");
     ladder.validate(std::string(where) + ".ladder");
   }

@@ -39,6 +39,8 @@
 #include "laserseq/connectivity.hpp"
 #include "laserseq/core/error.hpp"
 #include "laserseq/core/random.hpp"
+#include "laserseq/cost/metrics.hpp"
+#include "laserseq/cost/travel.hpp"
 #include "laserseq/geometry/contour.hpp"
 #include "laserseq/gtsp/solver.hpp"
 #include "laserseq/io/plan_file.hpp"
@@ -144,9 +146,7 @@ struct Prepared {
   /// The configuration E-GTSP (asymmetric). Throws laserseq::Error when nothing was built (status not ok).
   [[nodiscard]] ConfigInstance<Config, Metric> instance() const {
     if (!graph) throw Error("Prepared::instance: no E-GTSP was built (" + message + ")");
-    return ConfigInstance<Config, Metric>(gtsp::Clustering(graph->node_count(), graph->clusters),
-                                          ConfigCost<Config, Metric>{graph}, gtsp::Symmetry::Asymmetric,
-                                          "laserseq configuration E-GTSP");
+    return make_instance(graph);
   }
 };
 
@@ -175,6 +175,7 @@ class Planner {
   /// A planner whose connectivity step uses `ladder_filters`; throws laserseq::Error for invalid options.
   Planner(const System& system, PlanOptions options, Metric metric, Filters filters, LadderFilters ladder_filters)
       : system_(&system),
+        time_(system.limits()),
         options_(std::move(options)),
         metric_(std::move(metric)),
         filters_(std::move(filters)),
@@ -310,8 +311,7 @@ class Planner {
     gtsp::SolverStats total;
     for (std::size_t round = 0;; ++round) {
       const auto ts = Clock::now();
-      const ConfigInstance<Config, Metric> gi(gtsp::Clustering(graph->node_count(), graph->clusters),
-                                              ConfigCost<Config, Metric>{graph}, gtsp::Symmetry::Asymmetric);
+      const ConfigInstance<Config, Metric> gi = make_instance(graph);
       const gtsp::Solution sol = gtsp::solve(gi, so);
       solve_time += seconds_since(ts);
       total.iterations += sol.stats.iterations;
@@ -320,10 +320,10 @@ class Planner {
       total.time_to_best = solve_time - sol.stats.time_total + sol.stats.time_to_best;
       total.time_total = solve_time;
       total.stop_reason = sol.stats.stop_reason;
-      PlanResult r = decode_graph(p, *graph, sol.tour, total);
+      PlanResult r = decode_graph(p, graph, sol.tour, total);
       r.times.seconds[3] += solve_time;
       if (!r.ok()) return r;
-      const auto bad = failing_pairs(r, *graph);
+      const auto bad = failing_pairs(r);
       if (bad.empty()) {
         r.plan.metrics.extra["verification_rounds"] = static_cast<double>(round + 1);
         r.plan.metrics.extra["pairs_removed_by_verification"] = static_cast<double>(removed);
@@ -354,7 +354,7 @@ class Planner {
   /// forbidden transition gives status kInfeasible with the transition named.
   PlanResult decode(const PreparedType& p, std::span<const int> tour, const gtsp::SolverStats& stats = {}) const {
     if (p.status != PlanStatus::kOk) return failed(p);
-    return decode_graph(p, *p.graph, tour, stats);
+    return decode_graph(p, p.graph, tour, stats);
   }
 
   /// `prepare` then `solve`.
@@ -364,19 +364,17 @@ class Planner {
   }
 
  private:
-  PlanResult decode_graph(const PreparedType& p, const ConfigGraph<Config, Metric>& g, std::span<const int> tour,
-                          const gtsp::SolverStats& stats) const {
+  // Decodes `tour` of the E-GTSP of `graph` (the prepared one, or a copy with pairs removed).
+  PlanResult decode_graph(const PreparedType& p, const std::shared_ptr<const ConfigGraph<Config, Metric>>& graph,
+                          std::span<const int> tour, const gtsp::SolverStats& stats) const {
     const auto t0 = Clock::now();
-    // For the tour's shape only (the clusters of every copy of the graph are the prepared ones).
-    const ConfigInstance<Config, Metric> inst(gtsp::Clustering(g.node_count(), g.clusters),
-                                              ConfigCost<Config, Metric>{p.graph}, gtsp::Symmetry::Asymmetric);
+    const ConfigGraph<Config, Metric>& g = *graph;
+    const ConfigInstance<Config, Metric> inst = make_instance(graph);
     if (const std::string why = gtsp::tour_error(inst, tour); !why.empty())
       throw Error("plan: the tour is not a tour of the E-GTSP: " + why);
     PlanResult r = base_result(p);
     r.solver = stats;
-    double cost = 0;
-    for (std::size_t k = 0; k < tour.size(); ++k) cost += g.cost(tour[k], tour[(k + 1) % tour.size()]);
-    r.tour_cost = cost;
+    r.tour_cost = gtsp::tour_cost(inst, tour);
     // From the free node on.
     std::size_t start = 0;
     for (std::size_t k = 0; k < tour.size(); ++k)
@@ -419,7 +417,7 @@ class Planner {
       io::IntertaskMove mv;
       mv.from = plan.sequence[k].contour;
       mv.to = plan.sequence[k + 1].contour;
-      mv.time = move_time(plan.sequence[k].exit, plan.sequence[k + 1].entry);
+      mv.time = time_(plan.sequence[k].exit, plan.sequence[k + 1].entry);
       plan.intertask.push_back(std::move(mv));
     }
     fill_metrics(r);
@@ -435,28 +433,6 @@ class Planner {
   /// Sets the plan verifier (not thread-safe: call before planning).
   void set_verifier(PlanVerifier v) { verifier_ = std::move(v); }
 
-  /// The synchronous point-to-point time of a joint-linear move: max over the joints of |Δq_j| / v_j, s.
-  [[nodiscard]] double move_time(const Config& a, const Config& b) const noexcept {
-    const auto& v = system_->limits().max_velocity;
-    double t = 0;
-    for (int j = 0; j < System::kDof; ++j) t = std::max(t, std::abs(b[j] - a[j]) / v[j]);
-    return t;
-  }
-
-  /// The Cartesian length of the flange's path along the joint-linear move from a to b, sampled at
-  /// `samples` intervals, m.
-  [[nodiscard]] double flange_path(const Config& a, const Config& b, std::size_t samples) const {
-    double len = 0;
-    Vec3 prev = system_->flange(a).translation();
-    for (std::size_t i = 1; i <= samples; ++i) {
-      const double s = static_cast<double>(i) / static_cast<double>(samples);
-      const Config q = a + s * (b - a);
-      const Vec3 cur = system_->flange(q).translation();
-      len += (cur - prev).norm();
-      prev = cur;
-    }
-    return len;
-  }
 
  private:
   using Clock = std::chrono::steady_clock;
@@ -704,8 +680,7 @@ class Planner {
   }
 
   // The (entry node, exit node) pairs of the plan whose trajectories some filter rejects, with the reason.
-  std::vector<std::pair<std::pair<int, int>, std::string>> failing_pairs(const PlanResult& r,
-                                                                        const ConfigGraph<Config, Metric>& g) const {
+  std::vector<std::pair<std::pair<int, int>, std::string>> failing_pairs(const PlanResult& r) const {
     std::vector<std::pair<std::pair<int, int>, std::string>> bad;
     if constexpr (Filters::kSize > 0) {
       const auto names = filters_.names();
@@ -715,14 +690,11 @@ class Planner {
           const std::size_t f = filters_.first_rejecting(Config(t.trajectory[i].q));
           if (f == Filters::kSize) continue;
           const int e = r.tour[1 + 2 * k], x = r.tour[2 + 2 * k];
-          (void)g;
           bad.push_back({{e, x}, "contour \"" + t.contour + "\" sample " + std::to_string(i) + ": " +
                                      std::string(names[f])});
           break;
         }
       }
-    } else {
-      (void)g;
     }
     if (verifier_) {
       for (const std::size_t k : verifier_(r.plan)) {
@@ -786,7 +758,7 @@ class Planner {
     for (const io::PlanTask& t : plan.sequence) {
       if (!t.trajectory.empty()) process += t.trajectory.back().t - t.trajectory.front().t;
       for (std::size_t i = 1; i < t.trajectory.size(); ++i) {
-        inner_reconf += move_time(t.trajectory[i - 1].q, t.trajectory[i].q);
+        inner_reconf += time_(t.trajectory[i - 1].q, t.trajectory[i].q);
         inner_travel += (system_->flange(t.trajectory[i].q).translation() -
                          system_->flange(t.trajectory[i - 1].q).translation())
                             .norm();
@@ -795,7 +767,8 @@ class Planner {
     double inter = 0, inter_travel = 0;
     for (std::size_t k = 0; k < plan.intertask.size(); ++k) {
       inter += plan.intertask[k].time;
-      inter_travel += flange_path(plan.sequence[k].exit, plan.sequence[k + 1].entry, options_.move_samples);
+      inter_travel += cost::flange_travel(*system_, plan.sequence[k].exit, plan.sequence[k + 1].entry,
+                                          static_cast<int>(options_.move_samples));
     }
     io::PlanMetrics& mt = plan.metrics;
     mt.process_time = process;
@@ -820,6 +793,7 @@ class Planner {
   }
 
   const System* system_;
+  cost::PerJointTime<9> time_;  // the physical time of a move (intertask times, reconfiguration time)
   PlanOptions options_;
   Config reference_;
   Metric metric_;

@@ -106,4 +106,12 @@ struct ConfigCost {
 template <class Config, class Metric>
 using ConfigInstance = gtsp::Instance<ConfigCost<Config, Metric>>;
 
+/// The instance over `graph` (shared, not copied).
+template <class Config, class Metric>
+ConfigInstance<Config, Metric> make_instance(std::shared_ptr<const ConfigGraph<Config, Metric>> graph) {
+  gtsp::Clustering clustering(graph->node_count(), graph->clusters);
+  return ConfigInstance<Config, Metric>(std::move(clustering), ConfigCost<Config, Metric>{std::move(graph)},
+                                        gtsp::Symmetry::Asymmetric, "laserseq configuration E-GTSP");
+}
+
 }  // namespace laserseq::sequencing

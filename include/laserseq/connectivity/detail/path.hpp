@@ -109,17 +109,10 @@ inline PathSamples make_path(const geometry::Contour& c, double layer_spacing, d
   merged.front().arc = 0.0;
   merged.back().arc = len;
 
-  // A contour point's own frame; between points Contour::frame_at, with its cutting direction (the segment's)
-  // made perpendicular to its (interpolated) normal, as at the points: a kerf frame is a rotation.
+  // A contour point's own frame; between points Contour::frame_at (a rotation: its cutting direction is
+  // made perpendicular to the interpolated normal).
   auto frame_at_arc = [&](double a, std::size_t vertex) -> Pose {
-    if (vertex != npos) return c.frame(vertex);
-    Pose f = c.frame_at(a / len);
-    const Vec3 z = f.linear().col(2).normalized();
-    const Vec3 x = (f.linear().col(0) - f.linear().col(0).dot(z) * z).normalized();
-    f.linear().col(0) = x;
-    f.linear().col(1) = z.cross(x);
-    f.linear().col(2) = z;
-    return f;
+    return vertex != npos ? c.frame(vertex) : c.frame_at(a / len);
   };
   for (std::size_t i = 0; i < merged.size(); ++i) {
     const Break& b = merged[i];
