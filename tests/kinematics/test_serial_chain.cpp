@@ -64,6 +64,47 @@ TEST(SerialChain, JacobianMatchesFiniteDifferencesWithPrismaticJoints) {
   }
 }
 
+// Forward kinematics and link frames equal the textbook product origin_1·Rot(axis_1, q_1)·…·tip for every
+// kind of joint the chain treats specially: axes along ±x, ±y, ±z or skewed, origins with and without
+// rotation, revolute and prismatic.
+TEST(SerialChain, ForwardMatchesTheProductOfJointTransforms) {
+  Rng rng(13);
+  const std::array<Vec3, 7> axes{Vec3::UnitX(), -Vec3::UnitX(), Vec3::UnitY(), -Vec3::UnitY(),
+                                 Vec3::UnitZ(), -Vec3::UnitZ(), Vec3(0.3, -0.5, 0.8)};
+  for (int trial = 0; trial < 40; ++trial) {
+    std::array<lk::ChainJoint, 6> j;
+    for (std::size_t i = 0; i < 6; ++i) {
+      j[i].origin = Pose::Identity();
+      j[i].origin.translation() = Vec3(rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3), rng.uniform(0, 0.5));
+      if (rng.uniform01() < 0.5)
+        j[i].origin.linear() = Eigen::AngleAxisd(rng.uniform(-2, 2), Vec3(rng.uniform(-1, 1), 1, 0.5).normalized())
+                                   .toRotationMatrix();
+      j[i].axis = axes[rng.below(axes.size())];
+      j[i].type = rng.uniform01() < 0.15 ? lk::JointType::kPrismatic : lk::JointType::kRevolute;
+    }
+    Pose tip = Pose::Identity();
+    tip.translation() = Vec3(0.05, 0.02, 0.3);
+    const lk::SerialChain<6> chain(j, tip, lk::JointLimits<6>::symmetric(std::numbers::pi, 1.0));
+    for (int k = 0; k < 25; ++k) {
+      Eigen::Matrix<double, 6, 1> q;
+      for (int i = 0; i < 6; ++i) q[i] = rng.uniform(-3, 3);
+      Pose t = Pose::Identity();
+      const auto frames = chain.link_frames(q);
+      for (std::size_t i = 0; i < 6; ++i) {
+        Pose motion = Pose::Identity();
+        const Vec3 a = j[i].axis.normalized();
+        if (j[i].type == lk::JointType::kRevolute)
+          motion.linear() = Eigen::AngleAxisd(q[static_cast<int>(i)], a).toRotationMatrix();
+        else
+          motion.translation() = q[static_cast<int>(i)] * a;
+        t = t * j[i].origin * motion;
+        ASSERT_LT((frames[i + 1].matrix() - t.matrix()).cwiseAbs().maxCoeff(), 1e-13) << trial << " " << i;
+      }
+      ASSERT_LT((chain.forward(q).matrix() - (t * tip).matrix()).cwiseAbs().maxCoeff(), 1e-13) << trial;
+    }
+  }
+}
+
 TEST(SerialChain, PrismaticJointTranslatesAlongItsAxis) {
   std::array<lk::ChainJoint, 1> j{{{Pose::Identity(), Vec3(0, 0, 2), lk::JointType::kPrismatic}}};
   const lk::SerialChain<1> c(j, Pose::Identity(), lk::JointLimits<1>::symmetric(1.0, 1.0));

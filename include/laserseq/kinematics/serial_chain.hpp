@@ -63,6 +63,14 @@ class SerialChain {
         throw Error("SerialChain: axis of joint " + std::to_string(i + 1) + " is zero or not finite");
       jt.axis /= n;
       if (jt.type == JointType::kRevolute) mask_ |= 1u << i;
+      // Fast paths for what URDFs mostly say: an origin without rotation, an axis along ±x, ±y or ±z.
+      auto& f = fast_[static_cast<std::size_t>(i)];
+      f.translation_only = jt.origin.linear() == Eigen::Matrix3d::Identity();
+      for (int k = 0; k < 3; ++k)
+        if (std::abs(jt.axis[k]) == 1.0 && jt.axis[(k + 1) % 3] == 0.0 && jt.axis[(k + 2) % 3] == 0.0) {
+          f.axis = k;
+          f.sign = jt.axis[k];
+        }
     }
     check_rigid(tip_, "tip transform");
   }
@@ -83,9 +91,8 @@ class SerialChain {
   [[nodiscard]] Pose forward(const Eigen::MatrixBase<Derived>& q) const noexcept {
     Pose t = Pose::Identity();
     for (int i = 0; i < N; ++i) {
-      const auto& jt = joints_[static_cast<std::size_t>(i)];
-      t = t * jt.origin;
-      apply_motion(t, jt, q[i]);
+      to_joint(t, i);
+      move(t, i, q[i]);
     }
     return t * tip_;
   }
@@ -97,9 +104,9 @@ class SerialChain {
     std::array<Pose, N + 1> f;
     f[0] = Pose::Identity();
     for (int i = 0; i < N; ++i) {
-      const auto& jt = joints_[static_cast<std::size_t>(i)];
-      Pose t = f[static_cast<std::size_t>(i)] * jt.origin;
-      apply_motion(t, jt, q[i]);
+      Pose t = f[static_cast<std::size_t>(i)];
+      to_joint(t, i);
+      move(t, i, q[i]);
       f[static_cast<std::size_t>(i) + 1] = t;
     }
     return f;
@@ -120,11 +127,10 @@ class SerialChain {
     Vec3 origin[N], axis[N];
     Pose t = Pose::Identity();
     for (int i = 0; i < N; ++i) {
-      const auto& jt = joints_[static_cast<std::size_t>(i)];
-      t = t * jt.origin;
+      to_joint(t, i);
       origin[i] = t.translation();
-      axis[i] = t.linear() * jt.axis;
-      apply_motion(t, jt, q[i]);
+      axis[i] = t.linear() * joints_[static_cast<std::size_t>(i)].axis;
+      move(t, i, q[i]);
     }
     pose = t * tip_;
     const Vec3 pe = pose.translation();
@@ -140,11 +146,35 @@ class SerialChain {
   }
 
  private:
-  static void apply_motion(Pose& t, const ChainJoint& jt, double q) noexcept {
-    if (jt.type == JointType::kRevolute) {
+  struct Fast {
+    bool translation_only = false;  // the origin does not rotate
+    int axis = -1;                  // the axis is ±e_axis (−1: a general axis)
+    double sign = 1.0;
+  };
+  // t ← t · origin of joint i.
+  void to_joint(Pose& t, int i) const noexcept {
+    const auto& jt = joints_[static_cast<std::size_t>(i)];
+    if (fast_[static_cast<std::size_t>(i)].translation_only)
+      t.translation() += t.linear() * jt.origin.translation();
+    else
+      t = t * jt.origin;
+  }
+  // t ← t · motion of joint i by q.
+  void move(Pose& t, int i, double q) const noexcept {
+    const auto& jt = joints_[static_cast<std::size_t>(i)];
+    const Fast& f = fast_[static_cast<std::size_t>(i)];
+    if (jt.type == JointType::kPrismatic) {
+      t.translation() += t.linear() * (q * jt.axis);
+    } else if (f.axis < 0) {
       t.linear() = t.linear() * Eigen::AngleAxisd(q, jt.axis).toRotationMatrix();
     } else {
-      t.translation() += t.linear() * (q * jt.axis);
+      // A rotation about e_k changes the other two columns only: (c_a, c_b) ← (c·c_a + s·c_b, c·c_b − s·c_a)
+      // with (a, b) = (k + 1, k + 2) mod 3.
+      const double s = std::sin(f.sign * q), c = std::cos(f.sign * q);
+      const int a = (f.axis + 1) % 3, b = (f.axis + 2) % 3;
+      const Vec3 ca = t.linear().col(a), cb = t.linear().col(b);
+      t.linear().col(a) = c * ca + s * cb;
+      t.linear().col(b) = c * cb - s * ca;
     }
   }
   static void check_rigid(const Pose& p, const std::string& what) {
@@ -159,6 +189,7 @@ class SerialChain {
   Pose tip_;
   JointLimits<N> limits_;
   std::uint32_t mask_ = 0;
+  std::array<Fast, N> fast_{};
 };
 
 }  // namespace laserseq::kinematics
