@@ -50,6 +50,12 @@ struct SolverOptions {
   double target = -std::numeric_limits<double>::infinity();
   /// A tour to start from (one node per cluster, in visiting order); empty for none.
   std::vector<int> warm_start;
+  /// Clusters the moves should try next to each cluster before those the solver finds itself: empty, or
+  /// one list per cluster (cluster indices, most promising first). The solver's own lists come from the
+  /// least cost between the clusters' nodes — all of them up to 25 million cost evaluations, evenly spread
+  /// representatives beyond — so a caller that knows its instance's structure (a cluster whose only
+  /// cheap successor is one other cluster, say) names it here.
+  std::vector<std::vector<int>> neighbour_hints;
   /// Number of tours in the population; 0 picks one from the instance size.
   int population_size = 0;
   /// Generations without a new best tour after which the population is restarted around the best.

@@ -104,6 +104,7 @@ class Memetic {
   };
   static constexpr double kEps = 1e-9;
   static constexpr int kNeighbours = 16;
+  static constexpr double kNeighbourBudget = 2.5e7;  // cost evaluations for the neighbour lists
 
   double c(int i, int j) const { return static_cast<double>(inst_.cost()(i, j)); }
   int cluster(int v) const { return cl_.cluster_of(v); }
@@ -180,25 +181,48 @@ class Memetic {
   }
 
   // Nearest neighbour over clusters from a random node: each step goes to the cheapest node of a
-  // cluster not yet visited.
+  // cluster not yet visited. Above the neighbour budget (n·m costs), only the unvisited clusters among
+  // the current cluster's neighbours are scanned, and when all of those are visited, the unvisited
+  // cluster whose first representative is cheapest: O(m·(k·|C| + m)) costs rather than O(m·n).
   Tour nearest_neighbour_tour() {
+    const bool full = static_cast<double>(n_) * static_cast<double>(m_) <= kNeighbourBudget;
     Tour r;
     std::fill(mark_.begin(), mark_.end(), 0);
     int v = static_cast<int>(rng_.below(static_cast<std::uint64_t>(n_)));
     r.t.push_back(v);
     mark_[static_cast<std::size_t>(cluster(v))] = 1;
+    const double inf = std::numeric_limits<double>::infinity();
     for (int k = 1; k < m_; ++k) {
-      double best = std::numeric_limits<double>::infinity();
+      double best = inf;
       int arg = -1;
-      for (int cidx = 0; cidx < m_; ++cidx) {
-        if (mark_[static_cast<std::size_t>(cidx)]) continue;
+      auto scan = [&](int cidx) {
         for (const int u : cl_.members(cidx)) {
           const double d = c(v, u);
-          if (d < best) {
+          if (d < best || arg < 0) {
             best = d;
             arg = u;
           }
         }
+      };
+      if (full) {
+        for (int cidx = 0; cidx < m_; ++cidx)
+          if (!mark_[static_cast<std::size_t>(cidx)]) scan(cidx);
+      } else {
+        for (const int D : neighbours(cluster(v)))
+          if (!mark_[static_cast<std::size_t>(D)]) scan(D);
+      }
+      if (arg < 0) {
+        int near = -1;
+        double dn = inf;
+        for (int cidx = 0; cidx < m_; ++cidx) {
+          if (mark_[static_cast<std::size_t>(cidx)]) continue;
+          const double d = c(v, representatives(cidx)[0]);
+          if (d < dn || near < 0) {
+            dn = d;
+            near = cidx;
+          }
+        }
+        scan(near);
       }
       v = arg;
       r.t.push_back(v);
@@ -363,35 +387,78 @@ class Memetic {
 
   // Neighbour lists: for each cluster the clusters nearest to it (least cost between any of their
   // nodes, in either direction). Moves are only tried where they make an edge between neighbours.
+  // Exact (all n² costs) up to kNeighbourBudget evaluations; on larger instances the least cost between
+  // two clusters is taken over evenly spread representatives of each (the same number per cluster, so
+  // that the evaluations stay within the budget): the lists are a heuristic's candidates, and an
+  // O(n²) pass would cost more than the search itself (10^10 evaluations at 100,000 nodes).
   void build_neighbours() {
     k_ = std::min(m_ - 1, kNeighbours);
     const double inf = std::numeric_limits<double>::infinity();
-    std::vector<double> cd(static_cast<std::size_t>(m_) * static_cast<std::size_t>(m_), inf);
+    const auto mm = static_cast<std::size_t>(m_);
+    std::vector<double> cd(mm * mm, inf);
     auto at = [&](int a, int b) -> double& {
-      return cd[static_cast<std::size_t>(a) * static_cast<std::size_t>(m_) + static_cast<std::size_t>(b)];
+      return cd[static_cast<std::size_t>(a) * mm + static_cast<std::size_t>(b)];
     };
-    for (int u = 0; u < n_; ++u) {
-      const int cu = cluster(u);
-      for (int w = 0; w < n_; ++w) {
-        const int cw = cluster(w);
-        if (cu == cw) continue;
-        const double d = c(u, w);
-        if (d < at(cu, cw)) at(cu, cw) = at(cw, cu) = d;
+    // Representatives per cluster: all members when the exact pass fits the budget.
+    std::size_t per = std::numeric_limits<std::size_t>::max();
+    if (static_cast<double>(n_) * static_cast<double>(n_) > kNeighbourBudget)
+      per = std::max<std::size_t>(1, static_cast<std::size_t>(std::sqrt(kNeighbourBudget) / static_cast<double>(m_)));
+    rep_offsets_.assign(mm + 1, 0);
+    reps_.clear();
+    for (int a = 0; a < m_; ++a) {
+      const auto mem = cl_.members(a);
+      const std::size_t r = std::min(per, mem.size());
+      for (std::size_t k = 0; k < r; ++k) reps_.push_back(mem[k * mem.size() / r]);
+      rep_offsets_[static_cast<std::size_t>(a) + 1] = reps_.size();
+    }
+    for (int a = 0; a < m_; ++a) {
+      for (const int u : representatives(a)) {
+        for (int b = 0; b < m_; ++b) {
+          if (b == a) continue;
+          double& ab = at(a, b);
+          for (const int w : representatives(b)) {
+            const double d = c(u, w);
+            if (d < ab) ab = d;
+          }
+        }
       }
     }
-    nbr_.assign(static_cast<std::size_t>(m_) * static_cast<std::size_t>(k_), 0);
+    // Per cluster: the caller's hints, then the nearest others, k_ in all (or more when the hints are more).
+    nbr_.clear();
+    nbr_offsets_.assign(mm + 1, 0);
     std::vector<int> order;
+    std::fill(mark_.begin(), mark_.end(), 0);
+    auto sym = [&](int a, int b) { return std::min(at(a, b), at(b, a)); };
     for (int a = 0; a < m_; ++a) {
+      const std::size_t first = nbr_.size();
+      if (!opt_.neighbour_hints.empty()) {
+        for (const int h : opt_.neighbour_hints[static_cast<std::size_t>(a)]) {
+          if (h == a || mark_[static_cast<std::size_t>(h)]) continue;
+          mark_[static_cast<std::size_t>(h)] = 1;
+          nbr_.push_back(h);
+        }
+      }
+      const auto want = static_cast<std::ptrdiff_t>(k_) - static_cast<std::ptrdiff_t>(nbr_.size() - first);
       order.clear();
       for (int b = 0; b < m_; ++b)
-        if (b != a) order.push_back(b);
-      std::partial_sort(order.begin(), order.begin() + k_, order.end(),
-                        [&](int x, int y) { return at(a, x) < at(a, y) || (at(a, x) == at(a, y) && x < y); });
-      std::copy(order.begin(), order.begin() + k_, nbr_.begin() + static_cast<std::ptrdiff_t>(a) * k_);
+        if (b != a && !mark_[static_cast<std::size_t>(b)]) order.push_back(b);
+      if (want > 0) {
+        const auto take = std::min<std::ptrdiff_t>(want, static_cast<std::ptrdiff_t>(order.size()));
+        std::partial_sort(order.begin(), order.begin() + take, order.end(),
+                          [&](int x, int y) { return sym(a, x) < sym(a, y) || (sym(a, x) == sym(a, y) && x < y); });
+        nbr_.insert(nbr_.end(), order.begin(), order.begin() + take);
+      }
+      for (std::size_t k = first; k < nbr_.size(); ++k) mark_[static_cast<std::size_t>(nbr_[k])] = 0;
+      nbr_offsets_[static_cast<std::size_t>(a) + 1] = nbr_.size();
     }
   }
+  std::span<const int> representatives(int cidx) const {
+    const std::size_t b = rep_offsets_[static_cast<std::size_t>(cidx)], e = rep_offsets_[static_cast<std::size_t>(cidx) + 1];
+    return {reps_.data() + b, e - b};
+  }
   std::span<const int> neighbours(int cidx) const {
-    return {nbr_.data() + static_cast<std::size_t>(cidx) * static_cast<std::size_t>(k_), static_cast<std::size_t>(k_)};
+    const std::size_t b = nbr_offsets_[static_cast<std::size_t>(cidx)], e = nbr_offsets_[static_cast<std::size_t>(cidx) + 1];
+    return {nbr_.data() + b, e - b};
   }
   void index_positions(const std::vector<int>& t) {
     for (int k = 0; k < m_; ++k) pos_[static_cast<std::size_t>(cluster(t[static_cast<std::size_t>(k)]))] = k;
@@ -739,7 +806,10 @@ class Memetic {
   int pop_size_ = 10;
   int k_ = 0;            // neighbours per cluster
   int max_segment_ = 3;  // longest segment or-opt moves
-  std::vector<int> nbr_;
+  std::vector<int> nbr_;                  // neighbour lists, cluster after cluster
+  std::vector<std::size_t> nbr_offsets_;  // cluster c's neighbours: nbr_[nbr_offsets_[c] .. [c + 1])
+  std::vector<int> reps_;                 // representatives of every cluster, cluster after cluster
+  std::vector<std::size_t> rep_offsets_;  // cluster c's representatives: reps_[rep_offsets_[c] .. [c + 1])
   int restart_after_ = 20;
   bool stopped_ = false;
   SolverStats stats_;
@@ -773,6 +843,17 @@ Solution solve(const Instance<Cost>& inst, const SolverOptions& options) {
   if (!options.warm_start.empty()) {
     const std::string bad = tour_error(inst, options.warm_start);
     if (!bad.empty()) throw Error("gtsp::solve: the warm start is not a tour of the instance: " + bad);
+  }
+  if (!options.neighbour_hints.empty()) {
+    const int m = inst.cluster_count();
+    if (static_cast<int>(options.neighbour_hints.size()) != m)
+      throw Error("gtsp::solve: neighbour_hints has " + std::to_string(options.neighbour_hints.size()) +
+                  " lists, the instance has " + std::to_string(m) + " clusters");
+    for (std::size_t c = 0; c < options.neighbour_hints.size(); ++c)
+      for (const int d : options.neighbour_hints[c])
+        if (d < 0 || d >= m)
+          throw Error("gtsp::solve: neighbour_hints of cluster " + std::to_string(c + 1) + " names cluster " +
+                      std::to_string(d + 1) + ", the instance has " + std::to_string(m));
   }
   detail::Memetic<Cost> engine(inst, options);
   return engine.run();
