@@ -48,6 +48,17 @@ struct Drifting {  // a hidden counter changes the answer (and is not thread-saf
   mutable double calls = 0;
   double operator()(const Q3& a, const Q3& b) const noexcept { return (b - a).norm() * (1 + 1e-9 * ++calls); }
 };
+struct Bumpy {  // claims monotonicity, but costs less past a distance of 2 in joint 0
+  static constexpr bool kMonotone = true;
+  double operator()(const Q3& a, const Q3& b) const noexcept {
+    const double d = std::abs(b[0] - a[0]);
+    return (d > 2 ? d - 1.5 : d) + std::abs(b[1] - a[1]) + std::abs(b[2] - a[2]);
+  }
+};
+struct Directed {  // claims monotonicity, but moving joint 0 up costs double: not a function of |b − a|
+  static constexpr bool kMonotone = true;
+  double operator()(const Q3& a, const Q3& b) const noexcept { return (b - a).norm() + std::max(0.0, b[0] - a[0]); }
+};
 struct Honest {
   double operator()(const Q3& a, const Q3& b) const noexcept { return (b - a).norm(); }
 };
@@ -59,10 +70,12 @@ TEST(MetricProperties, GoodMetricsPass) {
   const auto r = run(lc::PerJointTime<3>(Q3(1, 2, 3)), o);
   EXPECT_TRUE(r.ok()) << r.message;
   EXPECT_TRUE(r.symmetric);
-  EXPECT_EQ(r.evaluations, 500u * 6);  // ab, ab again, aa, ba, bc, ac
+  EXPECT_TRUE(r.monotone);
+  EXPECT_EQ(r.evaluations, 500u * 8);  // ab, ab again, aa, ba, a-farther b, a-mirrored b, bc, ac
   const auto h = run(Honest{});
   EXPECT_TRUE(h.ok()) << h.message;
   EXPECT_FALSE(h.symmetric);
+  EXPECT_FALSE(h.monotone);
   EXPECT_EQ(h.evaluations, 500u * 4);
 }
 
@@ -104,8 +117,23 @@ TEST(MetricProperties, CatchesNonDeterminism) {
   EXPECT_EQ(run(Drifting{}).failed, lc::MetricProperty::kNotDeterministic);
 }
 
+TEST(MetricProperties, CatchesAFalseMonotonicityClaim) {
+  const auto r = run(Bumpy{});
+  EXPECT_EQ(r.failed, lc::MetricProperty::kNotMonotone) << r.message;
+  EXPECT_NE(r.message.find("b' = ["), std::string::npos) << r.message;
+  const auto d = run(Directed{});
+  EXPECT_EQ(d.failed, lc::MetricProperty::kNotMonotone) << d.message;
+  EXPECT_NE(d.message.find("m(a, 2a - b)"), std::string::npos) << d.message;
+  for (const auto& good : {run(lc::TrapezoidalTime<3>(Q3(1, 2, 3), Q3(4, 5, 6))),
+                           run(lc::WeightedDistance<3>(Q3(1, 2, 3), lc::DistanceNorm::kManhattan)),
+                           run(lc::WeightedDistance<3>(Q3(1, 2, 3)))}) {
+    EXPECT_TRUE(good.ok()) << good.message;
+    EXPECT_TRUE(good.monotone);
+  }
+}
+
 TEST(MetricProperties, PropertiesHaveNames) {
-  for (int p = 0; p <= static_cast<int>(lc::MetricProperty::kTriangle); ++p)
+  for (int p = 0; p <= static_cast<int>(lc::MetricProperty::kNotMonotone); ++p)
     EXPECT_NE(lc::to_string(static_cast<lc::MetricProperty>(p)), "unknown");
 }
 

@@ -21,6 +21,11 @@ namespace laserseq::cost {
 ///   kSymmetric = true` member, or with a `bool symmetric() const` query when that depends on its parameters
 ///   (see `is_symmetric`). The sequencing module builds a symmetric E-GTSP for a symmetric metric; a metric
 ///   that says nothing is treated as asymmetric, which is always correct, only slower.
+/// - Monotone or not: a metric whose value depends only on the per-joint distances |b_j − a_j| and never
+///   decreases when one of them grows (every built-in metric) may say so with a `static constexpr bool
+///   kMonotone = true` member. The sequencing module then bounds the largest metric over a set of
+///   configurations by m(lo, hi) of their per-joint bounds, instead of evaluating every pair (2.7·10⁹ pairs
+///   on a 380-contour workpiece); a metric that says nothing gets every pair evaluated.
 /// - The triangle inequality is not required (a penalised metric may break it), but the metric
 ///   conformance suite (laserseq/testing/metric_conformance.hpp) can check it for metrics that promise it.
 ///
@@ -45,6 +50,16 @@ template <class M>
 [[nodiscard]] constexpr bool declares_symmetric() noexcept {
   if constexpr (requires { M::kSymmetric; }) {
     return static_cast<bool>(M::kSymmetric);
+  } else {
+    return false;
+  }
+}
+
+/// True when the metric type declares `static constexpr bool kMonotone = true` (see CostMetric).
+template <class M>
+[[nodiscard]] constexpr bool declares_monotone() noexcept {
+  if constexpr (requires { M::kMonotone; }) {
+    return static_cast<bool>(M::kMonotone);
   } else {
     return false;
   }

@@ -56,6 +56,7 @@ template <int N>
 class PerJointTime {
  public:
   static constexpr bool kSymmetric = true;     ///< m(a, b) == m(b, a), exactly
+  static constexpr bool kMonotone = true;      ///< a non-decreasing function of the |b_j − a_j|
   static constexpr int kDof = N;               ///< joints
   using Vector = Eigen::Matrix<double, N, 1>;  ///< a joint vector
 
@@ -106,6 +107,7 @@ template <int N>
 class TrapezoidalTime {
  public:
   static constexpr bool kSymmetric = true;     ///< m(a, b) == m(b, a), exactly
+  static constexpr bool kMonotone = true;      ///< a non-decreasing function of the |b_j − a_j|
   static constexpr int kDof = N;               ///< joints
   using Vector = Eigen::Matrix<double, N, 1>;  ///< a joint vector
 
@@ -175,6 +177,7 @@ template <int N>
 class WeightedDistance {
  public:
   static constexpr bool kSymmetric = true;     ///< m(a, b) == m(b, a), exactly
+  static constexpr bool kMonotone = true;      ///< a non-decreasing function of the |b_j − a_j|
   static constexpr int kDof = N;               ///< joints
   using Vector = Eigen::Matrix<double, N, 1>;  ///< a joint vector
 

@@ -36,6 +36,8 @@ enum class MetricProperty {
   kNotSymmetric,          ///< the metric claims symmetry but m(a, b) != m(b, a)
   kNotDeclaredSymmetric,  ///< symmetry was required but the metric does not claim it
   kTriangle,              ///< m(a, c) > m(a, b) + m(b, c)
+  kNotMonotone,           ///< the metric claims monotonicity (kMonotone) but a farther b costs less, or a
+                          ///< mirrored b (same |b_j − a_j|) costs otherwise
 };
 
 /// A short name of a property, for messages.
@@ -57,6 +59,8 @@ constexpr std::string_view to_string(MetricProperty p) noexcept {
       return "does not declare symmetry";
     case MetricProperty::kTriangle:
       return "triangle inequality broken";
+    case MetricProperty::kNotMonotone:
+      return "claims monotonicity but is not a non-decreasing function of the joint distances";
   }
   return "unknown";
 }
@@ -77,6 +81,7 @@ struct MetricCheckReport {
   std::string message;                            ///< the counterexample (configurations and values); empty when ok
   std::size_t evaluations = 0;                    ///< metric calls made
   bool symmetric = false;                         ///< what the metric claims (is_symmetric)
+  bool monotone = false;                          ///< what the metric claims (declares_monotone)
   /// True when every checked property held.
   [[nodiscard]] bool ok() const noexcept { return failed == MetricProperty::kNone; }
 };
@@ -103,6 +108,7 @@ requires CostMetric<M, Config>
                                                         const MetricCheckOptions& options = {}) {
   MetricCheckReport r;
   r.symmetric = is_symmetric(m);
+  r.monotone = declares_monotone<M>();
   auto fail = [&](MetricProperty p, const std::string& what) {
     r.failed = p;
     std::ostringstream s;
@@ -142,6 +148,22 @@ requires CostMetric<M, Config>
     if (ba < 0) return fail(MetricProperty::kNegative, "m(b, a) = " + num(ba) + " for " + in);
     if (r.symmetric && !(std::abs(ab - ba) <= options.tolerance * std::max({1.0, ab, ba})))
       return fail(MetricProperty::kNotSymmetric, "m(a, b) = " + num(ab) + ", m(b, a) = " + num(ba) + " for " + in);
+    if (r.monotone) {
+      // b moved farther from a in one joint, and b mirrored through a: the distances grow, or stay.
+      const auto j = static_cast<Eigen::Index>(rng.below(static_cast<std::uint64_t>(a.size())));
+      Config far = b;
+      const double d = b[j] - a[j];
+      far[j] = a[j] + (d == 0 ? 0.1 : d * (1.0 + rng.uniform01()));
+      const Config mirrored = a - (b - a);
+      const double af = eval(a, far), am = eval(a, mirrored);
+      const double slack = options.tolerance * std::max({1.0, ab, af, am});
+      if (!(af >= ab - slack))
+        return fail(MetricProperty::kNotMonotone, "m(a, b) = " + num(ab) + " > m(a, b') = " + num(af) +
+                                                      " with b' = " + detail::describe_config(far) + " for " + in);
+      if (!(std::abs(am - ab) <= slack))
+        return fail(MetricProperty::kNotMonotone, "m(a, b) = " + num(ab) + " but m(a, 2a - b) = " + num(am) +
+                                                      " for " + in);
+    }
     if (options.check_triangle) {
       const double bc = eval(b, c), ac = eval(a, c);
       if (!std::isfinite(bc) || !std::isfinite(ac))
