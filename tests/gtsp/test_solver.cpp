@@ -3,6 +3,10 @@
 #include <cmath>
 #include <laserseq/gtsp.hpp>
 #include <limits>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "gtsp/gtsp_oracle.hpp"
 
@@ -184,6 +188,79 @@ TEST(Solver, CallableCostWithoutMatrix) {
   const Solution s = solve(inst, opt);
   EXPECT_DOUBLE_EQ(s.cost, 6.0);  // four consecutive positions (span 3), there and back
   EXPECT_EQ(tour_error(inst, s.tour), "");
+}
+
+// An instance too large for exact neighbour lists and full nearest-neighbour scans (1,000 clusters of 30
+// nodes: n² = 9·10⁸, n·m = 3·10⁷ cost evaluations, both above the solver's budget), with a known optimum:
+// cluster k holds one node on a circle of radius 1 at angle 2πk/m and 29 at the same angle up to 10⁻⁵
+// farther out. Points in convex position are best visited in angular order, and moving a node outwards
+// lengthens both of its edges (r·cos(2π/m) < 1 for r ≤ 1 + 10⁻⁵), so the optimum is the regular m-gon.
+TEST(Solver, LargeInstanceReachesItsKnownOptimum) {
+  constexpr int m = 1000, size = 30;
+  struct Polar {
+    std::shared_ptr<const std::vector<std::pair<double, double>>> xy;
+    double operator()(int i, int j) const {
+      const auto& a = (*xy)[static_cast<std::size_t>(i)];
+      const auto& b = (*xy)[static_cast<std::size_t>(j)];
+      return std::hypot(a.first - b.first, a.second - b.second);
+    }
+  };
+  auto xy = std::make_shared<std::vector<std::pair<double, double>>>();
+  std::vector<std::vector<int>> clusters(m);
+  laserseq::Rng rng(31);
+  for (int k = 0; k < m; ++k) {
+    const double angle = 2 * std::acos(-1.0) * k / m;
+    for (int i = 0; i < size; ++i) {
+      // The node on the circle is at a different place in every cluster, not always first.
+      const double r = i == k % size ? 1.0 : 1.0 + 1e-5 * (0.05 + 0.95 * rng.uniform01());
+      clusters[static_cast<std::size_t>(k)].push_back(static_cast<int>(xy->size()));
+      xy->emplace_back(r * std::cos(angle), r * std::sin(angle));
+    }
+  }
+  // Shuffle the cluster order so that the instance's numbering says nothing about the tour.
+  for (std::size_t i = clusters.size(); i > 1; --i) std::swap(clusters[i - 1], clusters[rng.below(i)]);
+  const Instance<Polar> inst(Clustering(m * size, clusters), Polar{xy}, Symmetry::Symmetric);
+  const double optimum = 2 * m * std::sin(std::acos(-1.0) / m);
+  SolverOptions opt = deterministic_options(3);
+  opt.stall_limit = 20;
+  opt.target = optimum + 1e-9;
+  const Solution s = solve(inst, opt);
+  EXPECT_EQ(tour_error(inst, s.tour), "");
+  EXPECT_NEAR(s.cost, optimum, 1e-9) << "stopped by " << to_string(s.stats.stop_reason) << " after "
+                                     << s.stats.iterations << " generations";
+}
+
+TEST(Solver, NeighbourHintsAreCheckedAndUsed) {
+  laserseq::Rng rng(15);
+  const auto inst = random_instance(rng, 6, 3, false);
+  SolverOptions opt = deterministic_options(1);
+  opt.neighbour_hints = {{1}, {2}};  // two lists for six clusters
+  try {
+    (void)solve(inst, opt);
+    ADD_FAILURE() << "no error";
+  } catch (const laserseq::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("neighbour_hints has 2 lists, the instance has 6 clusters"),
+              std::string::npos)
+        << e.what();
+  }
+  opt.neighbour_hints.assign(6, {});
+  opt.neighbour_hints[4] = {0, 6};
+  try {
+    (void)solve(inst, opt);
+    ADD_FAILURE() << "no error";
+  } catch (const laserseq::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("neighbour_hints of cluster 5 names cluster 7"), std::string::npos)
+        << e.what();
+  }
+  // Valid hints (every other cluster, in reverse, with repeats and the cluster itself): the optimum still.
+  for (int c = 0; c < 6; ++c) {
+    auto& h = opt.neighbour_hints[static_cast<std::size_t>(c)];
+    h.clear();
+    for (int d = 5; d >= 0; --d) h.insert(h.end(), {d, d});
+  }
+  const Solution s = solve(inst, opt);
+  expect_valid(inst, s);
+  EXPECT_NEAR(s.cost, exact_optimum(inst), 1e-9);
 }
 
 }  // namespace
