@@ -295,6 +295,15 @@ class Planner {
     so.stall_limit = options_.stall_limit;
     so.seed = Rng::split(options_.seed, 4);
     so.target = 0.0;  // a tour of cost 0 (no intertask motion at all) cannot be improved
+    // The structure the solver cannot see from sampled costs: an entry cluster's only allowed successor is
+    // its contour's exit cluster (entry 2k, exit 2k + 1, the free node last), and an exit leaves to the free
+    // node or to an entry.
+    const int mc = static_cast<int>(p.graph->clusters.size());
+    so.neighbour_hints.resize(static_cast<std::size_t>(mc));
+    for (int k = 0; k + 1 < mc; k += 2) {
+      so.neighbour_hints[static_cast<std::size_t>(k)] = {k + 1};
+      so.neighbour_hints[static_cast<std::size_t>(k) + 1] = {k, mc - 1};
+    }
     if (progress) {
       so.progress = [&progress, total = options_.time_limit](const gtsp::Progress& g) {
         const std::string d = "best " + std::to_string(g.best_cost);
@@ -654,6 +663,24 @@ class Planner {
       const auto r = g->role[static_cast<std::size_t>(v)];
       if (r == NodeRole::kEntry) entry_nodes.push_back(v);
       if (r == NodeRole::kExit) exit_nodes.push_back(v);
+    }
+    if (cost::declares_monotone<Metric>() && !entry_nodes.empty()) {
+      // A metric that grows with the joint distances only (kMonotone): every allowed exit → entry metric is at
+      // most the metric across the per-joint bounds of all configurations — an upper bound is all the penalty
+      // needs, in O(n) rather than O(exits × entries) evaluations.
+      Config lo = g->q[static_cast<std::size_t>(entry_nodes.front())], hi = lo;
+      for (const auto* set : {&entry_nodes, &exit_nodes})
+        for (const int v : *set) {
+          lo = lo.cwiseMin(g->q[static_cast<std::size_t>(v)]);
+          hi = hi.cwiseMax(g->q[static_cast<std::size_t>(v)]);
+        }
+      const double bound = static_cast<double>(metric_(lo, hi));
+      if (!std::isfinite(bound) || bound < 0)
+        throw Error("plan: the reconfiguration metric returned " + std::to_string(bound) +
+                    " (it must be finite and non-negative)");
+      g->max_metric = bound;
+      g->penalty = static_cast<double>(p.planned.size() + 1) * g->max_metric + 1.0;
+      return g;
     }
     const unsigned workers = detail::worker_count(options_.threads, exit_nodes.size());
     std::vector<double> worst(workers, 0.0);

@@ -12,9 +12,10 @@
 /// - free → any entry and any exit → free: 0;
 /// - every other transition (into an exit from anywhere but its own entry, out of an entry to anything but
 ///   its own exit, exit → own entry, …): the penalty P = (m + 1)·max_metric + 1, where max_metric is the
-///   largest metric over all allowed exit → entry pairs and m the number of contours. A feasible tour uses
-///   at most m + 1 metric edges, so it costs less than P: a best tour that costs P or more has no feasible
-///   alternative in the instance, and is reported as infeasible.
+///   largest metric over all allowed exit → entry pairs (for a metric that declares kMonotone, the metric
+///   across the per-joint bounds of all configurations, an upper bound of it) and m the number of
+///   contours. A feasible tour uses at most m + 1 metric edges, so it costs less than P: a best tour that
+///   costs P or more has no feasible alternative in the instance, and is reported as infeasible.
 
 #include <algorithm>
 #include <cstddef>
@@ -65,7 +66,7 @@ struct ConfigGraph {
   std::vector<ReachBits> from_a, from_b;
   Metric metric;                   ///< the reconfiguration metric
   double penalty = 1.0;            ///< cost of a forbidden transition
-  double max_metric = 0.0;         ///< largest metric over the allowed exit → entry pairs
+  double max_metric = 0.0;         ///< largest metric over the allowed exit → entry pairs, or a bound of it
   std::vector<std::vector<int>> clusters;  ///< the clusters (entry, exit per contour, then the free node)
 
   /// Cost of i → j (see the file comment).
