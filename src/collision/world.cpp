@@ -124,6 +124,117 @@ bool segment_hits_box(const Vec3& a, const Vec3& b, const Vec3& h) noexcept {
   return true;
 }
 
+// An axis-aligned box in the world.
+struct Aabb {
+  Vec3 lo = Vec3::Zero(), hi = Vec3::Zero();
+};
+
+Aabb bounds(const Obb& b) noexcept {
+  const Vec3 e = b.r.cwiseAbs() * b.h;
+  return {b.c - e, b.c + e};
+}
+
+bool meet(const Aabb& a, const Aabb& b) noexcept {
+  return (a.lo.array() <= b.hi.array()).all() && (b.lo.array() <= a.hi.array()).all();
+}
+
+// A static bounding-volume tree over the environment's objects (their world AABBs): the broad phase of
+// every query, so that a query costs O(log n + objects nearby) rather than O(n) OBB tests (a workpiece
+// of 380 plateaus is 381 objects). Built once; queries allocate nothing.
+class FixedTree {
+ public:
+  void build(const std::vector<Aabb>& boxes) {
+    boxes_ = boxes;
+    items_.resize(boxes.size());
+    std::iota(items_.begin(), items_.end(), 0u);
+    nodes_.clear();
+    if (!boxes.empty()) make(0, static_cast<std::uint32_t>(boxes.size()));
+  }
+
+  // Calls f(object) for every object whose box meets `q`, until f returns true; true when one did.
+  template <class F>
+  bool visit_box(const Aabb& q, F&& f) const noexcept {
+    return visit([&q](const Aabb& b) { return meet(b, q); }, f);
+  }
+  // Calls f(object) for every object whose box the segment a–b meets, until f returns true.
+  template <class F>
+  bool visit_segment(const Vec3& a, const Vec3& b, F&& f) const noexcept {
+    return visit(
+        [&a, &b](const Aabb& box) {
+          const Vec3 c = 0.5 * (box.lo + box.hi), h = 0.5 * (box.hi - box.lo);
+          return segment_hits_box(a - c, b - c, h);
+        },
+        f);
+  }
+
+ private:
+  struct Node {
+    Aabb box;
+    std::uint32_t first = 0, count = 0;  // a leaf's objects: items_[first .. first + count)
+    std::uint32_t right = 0;             // an inner node: its right child (the left one follows it)
+  };
+  static constexpr std::uint32_t kLeaf = 4;
+  static constexpr int kMaxDepth = 33;  // levels of a tree over 2^32 objects split at medians
+
+  std::uint32_t make(std::uint32_t first, std::uint32_t count) {
+    const auto id = static_cast<std::uint32_t>(nodes_.size());
+    nodes_.emplace_back();
+    Aabb box = boxes_[items_[first]];
+    Vec3 clo = centre(items_[first]), chi = clo;
+    for (std::uint32_t k = first; k < first + count; ++k) {
+      const Aabb& b = boxes_[items_[k]];
+      box.lo = box.lo.cwiseMin(b.lo);
+      box.hi = box.hi.cwiseMax(b.hi);
+      clo = clo.cwiseMin(centre(items_[k]));
+      chi = chi.cwiseMax(centre(items_[k]));
+    }
+    nodes_[id].box = box;
+    if (count <= kLeaf || (chi - clo).maxCoeff() <= 0) {  // median splits: at most 32 levels
+      nodes_[id].first = first;
+      nodes_[id].count = count;
+      return id;
+    }
+    int axis = 0;
+    (chi - clo).maxCoeff(&axis);
+    const std::uint32_t half = count / 2;
+    auto by_axis = [&](std::uint32_t x, std::uint32_t y) {
+      const double cx = centre(x)[axis], cy = centre(y)[axis];
+      return cx < cy || (cx == cy && x < y);
+    };
+    std::nth_element(items_.begin() + first, items_.begin() + first + half, items_.begin() + first + count, by_axis);
+    make(first, half);
+    const std::uint32_t right = make(first + half, count - half);
+    nodes_[id].right = right;
+    return id;
+  }
+  Vec3 centre(std::uint32_t i) const { return 0.5 * (boxes_[i].lo + boxes_[i].hi); }
+
+  template <class Meets, class F>
+  bool visit(const Meets& meets, F& f) const noexcept {
+    if (nodes_.empty()) return false;
+    std::uint32_t stack[kMaxDepth + 2];
+    int top = 0;
+    stack[top++] = 0;
+    while (top > 0) {
+      const Node& n = nodes_[stack[--top]];
+      if (!meets(n.box)) continue;
+      if (n.count > 0) {
+        for (std::uint32_t k = n.first; k < n.first + n.count; ++k)
+          if (f(items_[k])) return true;
+        continue;
+      }
+      const auto self = static_cast<std::uint32_t>(&n - nodes_.data());
+      stack[top++] = n.right;
+      stack[top++] = self + 1;  // the left child, visited first
+    }
+    return false;
+  }
+
+  std::vector<Aabb> boxes_;
+  std::vector<std::uint32_t> items_;
+  std::vector<Node> nodes_;
+};
+
 // Squared distance between the segments [p1, q1] and [p2, q2] (Ericson, Real-Time Collision Detection 5.1.9).
 double segment_segment_sq(const Vec3& p1, const Vec3& q1, const Vec3& p2, const Vec3& q2) noexcept {
   const Vec3 d1 = q1 - p1, d2 = q2 - p2, r = p1 - p2;
@@ -360,7 +471,8 @@ struct World::Impl {
   std::vector<Object> fixed;   // environment
   std::vector<Pose> fixed_pose;
   std::vector<Obb> fixed_obb;
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> env_pairs;   // (moving, fixed)
+  FixedTree fixed_tree;                // broad phase over the fixed objects
+  std::vector<std::uint32_t> env_order;  // moving objects in the order they are checked against the environment
   std::vector<std::pair<std::uint32_t, std::uint32_t>> self_pairs;  // (moving, moving)
   std::vector<BodyPair> allowed, checked;
 
@@ -426,9 +538,14 @@ struct World::Impl {
   std::optional<Contact> first(const BodyPoses& poses, Workspace::Impl& w) const noexcept {
     w.prepare(moving.size());
     place_moving(poses, w);
-    for (const auto& [m, f] : env_pairs) {
-      if (overlap(w.obb[m], fixed_obb[f]) && touch(moving[m], w.pose[m], fixed[f], fixed_pose[f], w))
-        return Contact{moving[m].name, fixed[f].name};
+    for (const std::uint32_t m : env_order) {
+      std::uint32_t hit = 0;
+      const bool found = fixed_tree.visit_box(bounds(w.obb[m]), [&](std::uint32_t f) {
+        if (!overlap(w.obb[m], fixed_obb[f]) || !touch(moving[m], w.pose[m], fixed[f], fixed_pose[f], w)) return false;
+        hit = f;
+        return true;
+      });
+      if (found) return Contact{moving[m].name, fixed[hit].name};
     }
     for (const auto& [a, b] : self_pairs) {
       if (overlap(w.obb[a], w.obb[b]) && touch(moving[a], w.pose[a], moving[b], w.pose[b], w))
@@ -437,38 +554,47 @@ struct World::Impl {
     return std::nullopt;
   }
 
+  // The beam from its exit towards the focus, ending `beam_margin` before it.
+  std::optional<std::string_view> beam(const Vec3& exit, const Vec3& focus_point) const noexcept {
+    const Vec3 d = focus_point - exit;
+    const double len = d.norm();
+    if (!(len > options.beam_margin)) return std::nullopt;  // nothing left of the beam (or NaN)
+    return segment(exit, focus_point - (options.beam_margin / len) * d);
+  }
+
+  // The first fixed object (in the cell's order) the segment meets, or nothing.
   std::optional<std::string_view> segment(const Vec3& from, const Vec3& to) const noexcept {
-    for (std::size_t i = 0; i < fixed.size(); ++i) {
-      const Object& o = fixed[i];
-      const Obb& box = fixed_obb[i];
-      const Eigen::Matrix3d rt = box.r.transpose();
-      if (!segment_hits_box(rt * (from - box.c), rt * (to - box.c), box.h)) continue;
-      const Pose inv = fixed_pose[i].inverse(Eigen::Isometry);
-      const Vec3 a = inv * from, b = inv * to;
-      bool hit = false;
-      switch (o.kind) {
-        case Kind::kBox:
-          hit = true;  // the bounding box is the box
-          break;
-        case Kind::kSphere: {
-          hit = segment_segment_sq(a, b, Vec3::Zero(), Vec3::Zero()) <= o.radius * o.radius;
-          break;
-        }
-        case Kind::kCapsule: {
-          const Vec3 e(0, 0, 0.5 * o.length);
-          hit = segment_segment_sq(a, b, -e, e) <= o.radius * o.radius;
-          break;
-        }
-        case Kind::kCylinder:
-          hit = segment_hits_cylinder(a, b, o.radius, o.length);
-          break;
-        case Kind::kMesh:
-          hit = segment_hits_bvh(*o.bvh, 0, a, b);
-          break;
+    std::size_t first = fixed.size();
+    fixed_tree.visit_segment(from, to, [&](std::uint32_t i) {
+      if (i < first && segment_hits(i, from, to)) first = i;
+      return false;
+    });
+    if (first == fixed.size()) return std::nullopt;
+    return std::string_view(fixed[first].name);
+  }
+
+  bool segment_hits(std::size_t i, const Vec3& from, const Vec3& to) const noexcept {
+    const Object& o = fixed[i];
+    const Obb& box = fixed_obb[i];
+    const Eigen::Matrix3d rt = box.r.transpose();
+    if (!segment_hits_box(rt * (from - box.c), rt * (to - box.c), box.h)) return false;
+    const Pose inv = fixed_pose[i].inverse(Eigen::Isometry);
+    const Vec3 a = inv * from, b = inv * to;
+    switch (o.kind) {
+      case Kind::kBox:
+        return true;  // the bounding box is the box
+      case Kind::kSphere:
+        return segment_segment_sq(a, b, Vec3::Zero(), Vec3::Zero()) <= o.radius * o.radius;
+      case Kind::kCapsule: {
+        const Vec3 e(0, 0, 0.5 * o.length);
+        return segment_segment_sq(a, b, -e, e) <= o.radius * o.radius;
       }
-      if (hit) return std::string_view(o.name);
+      case Kind::kCylinder:
+        return segment_hits_cylinder(a, b, o.radius, o.length);
+      case Kind::kMesh:
+        return segment_hits_bvh(*o.bvh, 0, a, b);
     }
-    return std::nullopt;
+    return false;
   }
 };
 
@@ -561,11 +687,15 @@ World::World(const kinematics::SerialChain<6>& chain, const Pose& base, const ki
     impl->fixed_pose.push_back(o.local);
     impl->fixed_obb.push_back(place(o, o.local));
   }
-  // Environment pairs: the head and the wrist first (nearest the workpiece), the base last.
+  {
+    std::vector<Aabb> boxes;
+    for (const Obb& b : impl->fixed_obb) boxes.push_back(bounds(b));
+    impl->fixed_tree.build(boxes);
+  }
+  // Against the environment: the head and the wrist first (nearest the workpiece), the base last.
   for (int body = kHead; body >= 0; --body)
     for (std::uint32_t m = 0; m < impl->moving.size(); ++m)
-      if (impl->moving[m].body == body)
-        for (std::uint32_t f = 0; f < impl->fixed.size(); ++f) impl->env_pairs.emplace_back(m, f);
+      if (impl->moving[m].body == body) impl->env_order.push_back(m);
 
   // Self-collision: non-adjacent bodies, minus the user's pairs and the always-colliding ones.
   std::vector<BodyPair> candidates;
@@ -646,9 +776,10 @@ std::vector<Contact> World::contacts(const Config& q) const {
   impl_->place_moving(impl_->poses(q), w);
   std::vector<Contact> out;
   const auto& I = *impl_;
-  for (const auto& [m, f] : I.env_pairs)
-    if (overlap(w.obb[m], I.fixed_obb[f]) && Impl::touch(I.moving[m], w.pose[m], I.fixed[f], I.fixed_pose[f], w))
-      out.push_back(Contact{I.moving[m].name, I.fixed[f].name});
+  for (const std::uint32_t m : I.env_order)
+    for (std::size_t f = 0; f < I.fixed.size(); ++f)
+      if (overlap(w.obb[m], I.fixed_obb[f]) && Impl::touch(I.moving[m], w.pose[m], I.fixed[f], I.fixed_pose[f], w))
+        out.push_back(Contact{I.moving[m].name, I.fixed[f].name});
   for (const auto& [a, b] : I.self_pairs)
     if (overlap(w.obb[a], w.obb[b]) && Impl::touch(I.moving[a], w.pose[a], I.moving[b], w.pose[b], w))
       out.push_back(Contact{I.moving[a].name, I.moving[b].name});
@@ -657,12 +788,14 @@ std::vector<Contact> World::contacts(const Config& q) const {
 
 std::optional<std::string_view> World::beam_obstruction(const Config& q) const noexcept {
   if (!q.allFinite()) return std::string_view("configuration not finite");
-  const Vec3 exit = impl_->poses(q)[kHead].translation();
-  const Vec3 focus_point = focus(q).translation();
-  const Vec3 d = focus_point - exit;
-  const double len = d.norm();
-  if (!(len > impl_->options.beam_margin)) return std::nullopt;  // nothing left of the beam (or NaN)
-  return impl_->segment(exit, focus_point - (impl_->options.beam_margin / len) * d);
+  // The head frame is the flange's (base · forward) times the mount: one forward pass, not the link frames.
+  const Pose head = impl_->base * impl_->chain.forward(q.head<6>()) * impl_->scanner.mount();
+  return impl_->beam(head.translation(), head * impl_->scanner.head_beam(q.tail<3>()).translation());
+}
+
+std::optional<std::string_view> World::beam_obstruction(const Pose& flange, const Vec3& spot) const noexcept {
+  if (!flange.matrix().allFinite() || !spot.allFinite()) return std::string_view("configuration not finite");
+  return impl_->beam((flange * impl_->scanner.mount()).translation(), spot);
 }
 
 std::optional<std::string_view> World::segment_obstruction(const Vec3& from, const Vec3& to) const noexcept {

@@ -373,6 +373,90 @@ TEST(World, SegmentAgainstPrimitivesMatchesSampling) {
   }
 }
 
+// The environment's broad phase (a tree over the objects) against one-by-one answers: 300 small boxes
+// scattered around the robot, random configurations and segments. Collision: first_contact exists exactly
+// when contacts() (which tests every object) finds one, and names one of those. Segments: the obstruction
+// is the first box in the cell's order that the segment meets, by a slab test here.
+TEST(World, ManyObjectsAnswerAsOneByOne) {
+  Rng rng(21);
+  std::vector<Shape> env;
+  std::vector<std::pair<Pose, Vec3>> boxes;  // pose, half sides
+  for (int k = 0; k < 300; ++k) {
+    const Pose p = testing::pose(rng.uniform(-0.5, 2.5), rng.uniform(-2.0, 2.0), rng.uniform(-0.3, 2.5),
+                                 rng.uniform(-3, 3), rng.uniform(-3, 3), rng.uniform(-3, 3));
+    const Vec3 size(rng.uniform(0.02, 0.2), rng.uniform(0.02, 0.2), rng.uniform(0.02, 0.2));
+    env.push_back(make_shape("box" + std::to_string(k), Box{size}, p));
+    boxes.emplace_back(p, 0.5 * size);
+  }
+  const World w = kr120_world(kr120_capsules(), env, fixed_pairs());
+  ASSERT_EQ(w.environment_size(), 300u);
+  Workspace ws;
+  const auto& lim = kinematics::kr120r2500pro_chain().limits();
+  int colliding = 0;
+  for (int k = 0; k < 300; ++k) {
+    Config q = Config::Zero();
+    for (int j = 0; j < 6; ++j) q[j] = rng.uniform(lim.lower[j], lim.upper[j]);
+    const auto first = w.first_contact(q, ws);
+    const auto all = w.contacts(q);
+    const bool env_contact =
+        std::any_of(all.begin(), all.end(), [](const Contact& c) { return c.second.starts_with("box"); });
+    ASSERT_EQ(first.has_value(), !all.empty()) << k << ": " << describe(all);
+    if (first) {
+      colliding += env_contact;
+      EXPECT_TRUE(std::any_of(all.begin(), all.end(),
+                              [&](const Contact& c) { return c.first == first->first && c.second == first->second; }))
+          << k << ": (" << first->first << ", " << first->second << ") not in " << describe(all);
+    }
+  }
+  EXPECT_GT(colliding, 30);
+  int blocked = 0;
+  for (int k = 0; k < 2000; ++k) {
+    const Vec3 a(rng.uniform(-0.5, 2.5), rng.uniform(-2.0, 2.0), rng.uniform(-0.3, 2.5));
+    const Vec3 b = a + rng.uniform(0.05, 1.5) * Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)).normalized();
+    std::string expect;
+    for (std::size_t i = 0; i < boxes.size() && expect.empty(); ++i) {
+      const Pose inv = boxes[i].first.inverse(Eigen::Isometry);
+      const Vec3 pa = inv * a, d = inv * b - pa;
+      double t0 = 0, t1 = 1;
+      for (int c = 0; c < 3 && t0 <= t1; ++c) {
+        const double h = boxes[i].second[c];
+        if (d[c] == 0) {
+          if (std::abs(pa[c]) > h) t0 = 2;
+          continue;
+        }
+        double lo = (-h - pa[c]) / d[c], hi = (h - pa[c]) / d[c];
+        if (lo > hi) std::swap(lo, hi);
+        t0 = std::max(t0, lo);
+        t1 = std::min(t1, hi);
+      }
+      if (t0 <= t1) expect = "box" + std::to_string(i);
+    }
+    const auto got = w.segment_obstruction(a, b);
+    blocked += !expect.empty();
+    EXPECT_EQ(got ? std::string(*got) : std::string(), expect) << k;
+  }
+  EXPECT_GT(blocked, 200);
+  EXPECT_LT(blocked, 1800);
+  // The beam from known poses (flange and spot, as the connectivity step passes them) = the beam from q.
+  int beams_blocked = 0;
+  for (int k = 0; k < 2000; ++k) {
+    Config q = Config::Zero();
+    for (int j = 0; j < 6; ++j) q[j] = rng.uniform(lim.lower[j], lim.upper[j]);
+    q[6] = rng.uniform(-0.3, 0.3);
+    q[7] = rng.uniform(-0.3, 0.3);
+    q[8] = rng.uniform(-0.05, 0.05);
+    const Pose flange = w.body_poses(q)[kLinks - 1] * w.chain().tip();
+    const auto from_q = w.beam_obstruction(q);
+    const auto known = w.beam_obstruction(flange, w.focus(q).translation());
+    beams_blocked += from_q.has_value();
+    ASSERT_EQ(from_q.has_value(), known.has_value()) << k;
+    if (from_q) {
+      EXPECT_EQ(*from_q, *known) << k;
+    }
+  }
+  EXPECT_GT(beams_blocked, 50);
+}
+
 TEST(World, NonFiniteConfigurationsAreContacts) {
   const World w = kr120_world(kr120_capsules(), {});
   Workspace ws;

@@ -151,6 +151,9 @@ class World {
   /// capsules, a clipped quadratic against cylinders, and a walk down a mesh's OBB tree to exact
   /// segment–triangle tests. Needs no workspace. A q that is not finite gives "configuration not finite".
   [[nodiscard]] std::optional<std::string_view> beam_obstruction(const Config& q) const noexcept;
+  /// beam_obstruction for a configuration whose flange pose (world frame) and focal spot are known: the
+  /// same segment, without forward kinematics.
+  [[nodiscard]] std::optional<std::string_view> beam_obstruction(const Pose& flange, const Vec3& spot) const noexcept;
   /// The first environment object that the segment from `from` to `to` (world frame) passes through.
   [[nodiscard]] std::optional<std::string_view> segment_obstruction(const Vec3& from, const Vec3& to) const noexcept;
 
