@@ -48,6 +48,10 @@ class BeamChecker {
   explicit BeamChecker(World world) : world_(std::move(world)) {}
   /// True when the beam of q is clear.
   bool operator()(const Config& q) const noexcept { return world_.beam_clear(q); }
+  /// True when the beam of q is clear, from its known flange pose and spot (no forward kinematics).
+  bool operator()(const Config& /*q*/, const sampling::KnownPoses& known) const noexcept {
+    return !world_.beam_obstruction(known.flange, known.spot).has_value();
+  }
   /// "beam line of sight".
   [[nodiscard]] std::string_view name() const noexcept { return "beam line of sight"; }
   /// The world.
@@ -59,5 +63,6 @@ class BeamChecker {
 
 static_assert(sampling::ValidityChecker<CollisionChecker, Config>);
 static_assert(sampling::ValidityChecker<BeamChecker, Config>);
+static_assert(sampling::PoseAwareChecker<BeamChecker, Config>);
 
 }  // namespace laserseq::collision

@@ -4,6 +4,7 @@
 
 #include <concepts>
 
+#include "laserseq/core/types.hpp"
 #include "laserseq/sampling/redundancy.hpp"
 
 namespace laserseq::sampling {
@@ -55,5 +56,30 @@ template <class F, class Config>
 concept ValidityChecker = requires(const F& f, const Config& q) {
   { f(q) } -> std::convertible_to<bool>;
 };
+
+/// What a caller that asks about a configuration may already know of it, in the world frame: the flange
+/// pose and the point the beam is focused on. The connectivity step knows both at every motion-check step
+/// (it has just solved the scanner for that point from that flange pose).
+struct KnownPoses {
+  Pose flange = Pose::Identity();  ///< the robot flange, world frame
+  Vec3 spot = Vec3::Zero();        ///< the focal spot, world frame
+};
+
+/// A ValidityChecker that can also answer from KnownPoses, skipping the forward kinematics it would do
+/// from q alone (a beam line-of-sight check needs only the two points). `f(q, known)` must give the same
+/// verdict as `f(q)` when `known` is what q gives (up to the focus tolerance of the caller).
+template <class F, class Config>
+concept PoseAwareChecker = ValidityChecker<F, Config> && requires(const F& f, const Config& q, const KnownPoses& k) {
+  { f(q, k) } -> std::convertible_to<bool>;
+};
+
+/// Asks `f` about q, from `known` when `f` can use it.
+template <class F, class Config>
+[[nodiscard]] bool check_with(const F& f, const Config& q, const KnownPoses& known) noexcept {
+  if constexpr (PoseAwareChecker<F, Config>)
+    return static_cast<bool>(f(q, known));
+  else
+    return static_cast<bool>(f(q));
+}
 
 }  // namespace laserseq::sampling

@@ -40,6 +40,10 @@ struct OptionalCheck {
   std::optional<Check> check;  ///< the checker, or nothing
   /// The checker's verdict, or true.
   bool operator()(const Eigen::Matrix<double, 9, 1>& q) const noexcept { return !check || (*check)(q); }
+  /// The checker's verdict from the poses the caller knows (when it can use them), or true.
+  bool operator()(const Eigen::Matrix<double, 9, 1>& q, const sampling::KnownPoses& known) const noexcept {
+    return !check || sampling::check_with(*check, q, known);
+  }
   /// The checker's name.
   [[nodiscard]] std::string_view name() const noexcept { return check ? check->name() : "(off)"; }
 };
@@ -48,11 +52,15 @@ struct OptionalCheck {
 struct CellPlanningOptions {
   bool collision = true;      ///< robot, head, workpiece and fixtures must not collide
   bool line_of_sight = true;  ///< the beam must reach its spot through no workpiece or fixture
-  /// Check collision and line of sight at every motion-check step of the connectivity step too (about
-  /// 15× slower on the reference workpiece). Off: they are checked at every sampled configuration and at
-  /// every sample of the plan's trajectories, and a failing pair is removed and the tour solved again
+  /// Check collision at every motion-check step of the connectivity step too (about 15× slower on the
+  /// reference workpiece). Off: it is checked at every sampled configuration and at every sample of the
+  /// plan's trajectories, and a failing pair is removed and the tour solved again
   /// (PlanOptions::verify_rounds) — the plan is checked either way.
-  bool while_processing = false;
+  bool collision_while_processing = false;
+  /// Check the line of sight at every motion-check step of the connectivity step too (on by default: a
+  /// segment test, under a microsecond). Off, it is treated like collision above; where contours are close
+  /// (a plateau shading its neighbour's edge) that leaves many reachable pairs the verification rejects.
+  bool line_of_sight_while_processing = true;
   /// The cell file's folder (mesh paths in the cell are relative to it).
   std::filesystem::path cell_folder = ".";
   collision::CellWorldOptions world;  ///< link geometry (default: as the cell says, else capsules)
@@ -129,10 +137,8 @@ class CellPlanning {
       const collision::World world = collision::make_world(cell, o.cell_folder, o.world);
       if (o.collision) c.check.emplace(world);
       if (o.line_of_sight) b.check.emplace(world);
-      if (o.while_processing) {
-        lc = c;
-        lb = b;
-      }
+      if (o.collision_while_processing) lc = c;
+      if (o.line_of_sight_while_processing) lb = b;
     }
     return std::make_unique<PlannerType>(sys, std::move(options), Metric(sys.limits()), Filters(c, b), Filters(lc, lb));
   }

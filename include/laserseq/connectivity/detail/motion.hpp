@@ -155,6 +155,15 @@ std::size_t first_rejecting(const Filters& f, const Q& q) noexcept {
     return f(q) ? 1 : 0;
   }
 }
+/// `first_rejecting` with the poses the caller knows (see sampling::KnownPoses).
+template <class Filters, class Q>
+std::size_t first_rejecting(const Filters& f, const Q& q, const sampling::KnownPoses& known) noexcept {
+  if constexpr (requires { f.first_rejecting(q, known); }) {
+    return f.first_rejecting(q, known);
+  } else {
+    return sampling::check_with(f, q, known) ? 1 : 0;
+  }
+}
 /// The number of filters (1 for a plain checker).
 template <class Filters>
 constexpr std::size_t filter_count() noexcept {
@@ -268,7 +277,10 @@ class MotionModel final : public EdgeOracle<System> {
       if (const Verdict v = check_beam(bw, k); !v.ok) return v;
     }
     if constexpr (filter_count<Filters>() > 0) {
-      const std::size_t bad = first_rejecting(filters_, q);
+      // The flange and the spot are known here: a filter that only needs them (the beam's line of sight)
+      // skips its own forward kinematics.
+      const sampling::KnownPoses known{sys_->base() * flange, sys_->base() * point_b_[k]};
+      const std::size_t bad = first_rejecting(filters_, q, known);
       if (bad < filter_count<Filters>()) return Verdict::fail(FailureKind::kFilter, bad);
     }
     return Verdict::pass();
