@@ -1,7 +1,7 @@
 // End-to-end benchmark of `laserseq plan` (issue 7): the reference workpiece plateaus38 at the paper's
 // sizes (100 entry candidates, 100 configurations per point, 1 mm resolution), and a dense variant of 380
 // contours on the same footprint. Prints the wall time per step, peak memory, the E-GTSP size and the
-// Table 2 metrics next to the paper's. Run in Release:  bench_plan [--threads 2] [--time-limit 3] [--dense]
+// Table 2 metrics next to the paper's. Run in Release:  bench_plan [--threads 2] [--time-limit 3] [--dense] [--dense-samples K]
 #include <sys/resource.h>
 
 #include <chrono>
@@ -27,6 +27,7 @@ struct Args {
   bool dense = false;
   bool reference = true;
   std::uint64_t seed = 1;
+  std::size_t dense_samples = 100;
 };
 
 void run(const char* name, laserseq::geometry::Workpiece w, const Args& a, std::size_t samples = 100) {
@@ -44,16 +45,16 @@ void run(const char* name, laserseq::geometry::Workpiece w, const Args& a, std::
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::printf("\n== %s: %zu contours, %zu configurations per point, %u threads, solver time limit %.1f s, seed %llu ==\n",
               name, w.contours.size(), samples, a.threads, a.time_limit, static_cast<unsigned long long>(a.seed));
-  if (!r.ok()) {
-    std::printf("status: %s: %s\n", laserseq::sequencing::to_string(r.status), r.message.c_str());
-    return;
-  }
   std::printf("%-18s %9s\n", "step", "wall s");
   for (int s = 0; s < 5; ++s)
     std::printf("%-18s %9.3f\n", laserseq::sequencing::to_string(static_cast<laserseq::sequencing::Step>(s)),
                 r.times.seconds[static_cast<std::size_t>(s)]);
   std::printf("%-18s %9.3f   (end to end incl. setup %.3f s; paper: 15 h)\n", "total", r.times.total(), wall);
   std::printf("peak memory        %9.1f MB\n", peak_rss_mb());
+  if (!r.ok()) {
+    std::printf("status: %s: %s\n", laserseq::sequencing::to_string(r.status), r.message.c_str());
+    return;
+  }
   std::size_t finite = 0, pairs = 0, lo = static_cast<std::size_t>(-1), hi = 0, configs = 0;
   for (const auto& c : r.contours) {
     finite += c.finite_pairs;
@@ -73,6 +74,12 @@ void run(const char* name, laserseq::geometry::Workpiece w, const Args& a, std::
   std::printf("skipped            %zu\n", r.plan.skipped.size());
   std::printf("solver             %lld generations, best after %.3f s\n", static_cast<long long>(r.solver.iterations),
               r.solver.time_to_best);
+  auto extra = [&r](const char* key) {
+    const auto it = r.plan.metrics.extra.find(key);
+    return it == r.plan.metrics.extra.end() ? 0.0 : it->second;
+  };
+  std::printf("verification       %.0f rounds, %.0f pairs removed\n", extra("verification_rounds"),
+              extra("pairs_removed_by_verification"));
   const auto& m = r.plan.metrics;
   std::printf("%-30s %10s %10s %9s %14s\n", "metric", "total", "intertask", "share", "paper share");
   std::printf("%-30s %10.3f %10.3f %8.1f%% %13.1f%%\n", "flange travel, m", m.flange_travel,
@@ -105,11 +112,13 @@ int main(int argc, char** argv) {
       a.seed = std::strtoull(value(), nullptr, 10);
     } else if (s == "--dense") {
       a.dense = true;
+    } else if (s == "--dense-samples") {
+      a.dense_samples = std::strtoull(value(), nullptr, 10);
     } else if (s == "--dense-only") {
       a.dense = true;
       a.reference = false;
     } else {
-      std::fprintf(stderr, "usage: bench_plan [--threads N] [--time-limit S] [--seed N] [--dense | --dense-only]\n");
+      std::fprintf(stderr, "usage: bench_plan [--threads N] [--time-limit S] [--seed N] [--dense | --dense-only] [--dense-samples K]\n");
       return 2;
     }
   }
@@ -122,8 +131,8 @@ int main(int argc, char** argv) {
     d.min_size = 0.01;
     d.max_size = 0.045;
     try {
-      // K = 20: the solver's neighbour lists cost O(n²) cost evaluations, too many at K = 100 (104,000 nodes).
-      run("dense: 380 contours on the same footprint", laserseq::geometry::make_plateaus_workpiece(d), a, 20);
+      run("dense: 380 contours on the same footprint", laserseq::geometry::make_plateaus_workpiece(d), a,
+          a.dense_samples);
     } catch (const laserseq::Error& e) {
       std::printf("dense variant: %s\n", e.what());
     }
