@@ -100,6 +100,22 @@ TEST(Planner, SheetPlanPassesTheCheckerAndIsConsistent) {
   EXPECT_NEAR(r.tour_cost, inter, 1e-9);
   EXPECT_NEAR(r.plan.metrics.intertask_time, inter, 1e-9);
   EXPECT_LT(r.tour_cost, r.penalty);
+  // The penalty's bound (the metric is monotone: the metric across the per-joint bounds) is at least the
+  // largest allowed exit → entry metric, found here over every pair.
+  {
+    const auto& g = *prepared.graph;
+    double worst = 0;
+    for (int x = 0; x < g.node_count(); ++x) {
+      if (g.role[static_cast<std::size_t>(x)] != laserseq::sequencing::NodeRole::kExit) continue;
+      for (int e = 0; e < g.node_count(); ++e)
+        if (g.role[static_cast<std::size_t>(e)] == laserseq::sequencing::NodeRole::kEntry &&
+            g.contour[static_cast<std::size_t>(e)] != g.contour[static_cast<std::size_t>(x)])
+          worst = std::max(worst, g.cost(x, e));
+    }
+    EXPECT_GT(worst, 0);
+    EXPECT_GE(g.max_metric, worst);
+    EXPECT_DOUBLE_EQ(g.penalty, static_cast<double>(s.w.contours.size() + 1) * g.max_metric + 1.0);
+  }
   EXPECT_EQ(r.nodes, static_cast<std::size_t>(inst.node_count()));
   // Nodes: 2K per closed contour, 4K per open one (fewer where a point has fewer valid configurations), +1.
   std::size_t expect_nodes = 1;
