@@ -304,6 +304,7 @@ class Planner {
       so.neighbour_hints[static_cast<std::size_t>(k)] = {k + 1};
       so.neighbour_hints[static_cast<std::size_t>(k) + 1] = {k, mc - 1};
     }
+    so.warm_start = step1_tour(p);
     if (progress) {
       so.progress = [&progress, total = options_.time_limit](const gtsp::Progress& g) {
         const std::string d = "best " + std::to_string(g.best_cost);
@@ -606,6 +607,42 @@ class Planner {
       if (!s.forward.reason.empty()) s.reason += ": " + s.forward.reason;
       if (!p.input[c].closed() && !s.backward.reason.empty()) s.reason += "; reverse: " + s.backward.reason;
     }
+  }
+
+  // A first tour in the order of step 1's Cartesian tour: the free node, then per contour an entry and an
+  // exit configuration that the connectivity allows (the solver's cluster optimisation then picks the best
+  // ones for that order). Feasible by construction, and on large instances a far better start than random
+  // or nearest-neighbour tours. Empty when a contour has no reachable pair (it cannot be planned anyway).
+  std::vector<int> step1_tour(const PreparedType& p) const {
+    const ConfigGraph<Config, Metric>& g = *p.graph;
+    std::vector<int> slot(p.input.size(), -1);  // contour → its position among the planned ones
+    for (std::size_t k = 0; k < p.planned.size(); ++k) slot[static_cast<std::size_t>(p.planned[k])] = static_cast<int>(k);
+    std::vector<std::size_t> order;
+    std::vector<char> seen(p.input.size(), 0);
+    for (const std::size_t c : p.entry_points.order)
+      if (c < p.input.size() && slot[c] >= 0 && !seen[c]) {
+        order.push_back(c);
+        seen[c] = 1;
+      }
+    for (const int c : p.planned)
+      if (!seen[static_cast<std::size_t>(c)]) order.push_back(static_cast<std::size_t>(c));
+    std::vector<int> tour{g.clusters.back().front()};
+    for (const std::size_t c : order) {
+      const auto k = static_cast<std::size_t>(slot[c]);
+      bool found = false;
+      for (const int e : g.clusters[2 * k]) {
+        for (const int x : g.clusters[2 * k + 1])
+          if (g.cost(e, x) < g.penalty) {
+            tour.push_back(e);
+            tour.push_back(x);
+            found = true;
+            break;
+          }
+        if (found) break;
+      }
+      if (!found) return {};
+    }
+    return tour;
   }
 
   std::shared_ptr<const ConfigGraph<Config, Metric>> build_graph(const PreparedType& p) const {
