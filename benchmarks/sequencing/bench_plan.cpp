@@ -71,7 +71,23 @@ void run(const char* name, laserseq::geometry::Workpiece w, const Args& a, std::
   std::printf("configurations     %zu, %.1f %% of draws valid\n", configs, 100.0 * r.sampling.valid_draw_fraction());
   std::printf("reachable pairs    %zu of %zu; per contour and direction %zu … %zu (paper: 86 … 9,771 of 10,000)\n",
               finite, pairs, lo, hi);
+  std::size_t ladders = 0, layers = 0, nodes = 0, edges = 0;
+  double ladder_s = 0;
+  for (const auto& c : r.contours) {
+    if (c.skipped) continue;
+    for (const auto* d : {&c.forward, &c.backward}) {
+      if (d == &c.backward && c.closed) continue;
+      ++ladders;
+      layers += d->layers;
+      nodes += d->nodes;
+      edges += d->edges_tested;
+      ladder_s += d->seconds;
+    }
+  }
+  std::printf("ladders            %zu: %zu layers, %zu nodes, %zu edges tested, %.1f ms per ladder (one thread)\n",
+              ladders, layers, nodes, edges, ladders ? 1e3 * ladder_s / static_cast<double>(ladders) : 0.0);
   std::printf("skipped            %zu\n", r.plan.skipped.size());
+  for (const auto& sk : r.plan.skipped) std::printf("  %s: %s\n", sk.contour.c_str(), sk.reason.c_str());
   std::printf("solver             %lld generations, best after %.3f s\n", static_cast<long long>(r.solver.iterations),
               r.solver.time_to_best);
   auto extra = [&r](const char* key) {
