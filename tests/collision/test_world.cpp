@@ -391,7 +391,7 @@ TEST(World, ManyObjectsAnswerAsOneByOne) {
   const World w = kr120_world(kr120_capsules(), env, fixed_pairs());
   ASSERT_EQ(w.environment_size(), 300u);
   Workspace ws;
-  const auto& lim = kinematics::kr120r2500pro_chain().limits();
+  const auto lim = kinematics::kr120r2500pro_chain().limits();  // a copy: the chain is a temporary
   int colliding = 0;
   for (int k = 0; k < 300; ++k) {
     Config q = Config::Zero();
