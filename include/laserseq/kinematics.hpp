@@ -18,6 +18,7 @@
 #include "laserseq/kinematics/joint_limits.hpp"
 #include "laserseq/kinematics/numeric_ik.hpp"
 #include "laserseq/kinematics/opw.hpp"
+#include "laserseq/kinematics/opw_chain.hpp"
 #include "laserseq/kinematics/robots.hpp"
 #include "laserseq/kinematics/scanner.hpp"
 #include "laserseq/kinematics/serial_chain.hpp"

@@ -7,6 +7,7 @@
 
 #include "laserseq/core/error.hpp"
 #include "laserseq/io/cell_system.hpp"
+#include "laserseq/kinematics/opw_chain.hpp"
 
 namespace laserseq::collision {
 
@@ -79,13 +80,13 @@ RobotGeometry robot_geometry(const io::CellDescription& cell, const std::filesys
     const double scale = (p.c2 + p.c3) / 2.15;
     for (std::size_t i = 0; i < radii.size(); ++i) radii[i] = kKr120CapsuleRadii[i] * scale;
   }
-  return robot_capsules(opw_chain(p, io::robot_limits(cell)), radii);
+  return robot_capsules(kinematics::opw_chain(p, io::robot_limits(cell)), radii);
 }
 
 World make_world(const io::CellDescription& cell, const std::filesystem::path& cell_folder,
                  const CellWorldOptions& options) {
   const kinematics::TwoMirrorScanner scanner = io::make_scanner(cell);
-  const kinematics::SerialChain<6> chain = opw_chain(io::opw_parameters(cell), io::robot_limits(cell));
+  const kinematics::SerialChain<6> chain = kinematics::opw_chain(io::opw_parameters(cell), io::robot_limits(cell));
   HeadHousing housing;
   if (options.housing) {
     housing = *options.housing;

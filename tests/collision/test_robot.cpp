@@ -1,11 +1,10 @@
-// The robot side of the world: SerialChain::link_frames, the OPW robot's equivalent chain (its tip is
-// OpwModel::forward, its frames the URDF's for the KR 120), capsules and the head housing.
+// The robot side of the world: capsules and the head housing (SerialChain::link_frames and
+// kinematics::opw_chain are tested with the kinematics).
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <laserseq/collision/robot.hpp>
 #include <laserseq/core/error.hpp>
-#include <laserseq/core/random.hpp>
 #include <laserseq/kinematics/robots.hpp>
 #include <string>
 #include <variant>
@@ -18,67 +17,6 @@ using laserseq::Pose;
 using laserseq::Vec3;
 namespace kin = laserseq::kinematics;
 namespace col = laserseq::collision;
-using Q6 = Eigen::Matrix<double, 6, 1>;
-
-Q6 random_q(laserseq::Rng& rng, double range = 3.0) {
-  Q6 q;
-  for (int j = 0; j < 6; ++j) q[j] = rng.uniform(-range, range);
-  return q;
-}
-
-TEST(LinkFrames, ComposeToTheTipAndFollowTheJoints) {
-  const auto chain = kin::kr120r2500pro_chain();
-  laserseq::Rng rng(1);
-  for (int k = 0; k < 200; ++k) {
-    const Q6 q = random_q(rng);
-    const auto f = chain.link_frames(q);
-    EXPECT_TRUE(f[0].isApprox(Pose::Identity(), 0.0));
-    for (int i = 0; i < 6; ++i) {
-      const auto& jt = chain.joints()[static_cast<std::size_t>(i)];
-      const Pose expect = f[static_cast<std::size_t>(i)] * jt.origin * Eigen::AngleAxisd(q[i], jt.axis);
-      EXPECT_TRUE(f[static_cast<std::size_t>(i) + 1].isApprox(expect, 1e-14)) << k << " " << i;
-    }
-    EXPECT_TRUE((f[6] * chain.tip()).isApprox(chain.forward(q), 1e-14));
-  }
-  // Known frames at q = 0: link_3 at (1.5, 0, 0.675), the wrist links at (2.5, 0, 0.634), all unrotated.
-  const auto z = chain.link_frames(Q6::Zero());
-  EXPECT_TRUE(z[3].translation().isApprox(Vec3(1.5, 0, 0.675), 1e-15));
-  EXPECT_TRUE(z[5].translation().isApprox(Vec3(2.5, 0, 0.634), 1e-15));
-  for (const Pose& p : z) EXPECT_TRUE(p.linear().isIdentity(0.0));
-}
-
-TEST(OpwChain, TipIsOpwForwardForEveryParameterSet) {
-  laserseq::Rng rng(2);
-  const auto limits = kin::JointLimits<6>::symmetric(4.0, 1.0);
-  for (const auto& set : kin::opw_parameter_sets()) {
-    const kin::OpwModel model(set.parameters, limits);
-    const auto chain = col::opw_chain(set.parameters, limits);
-    for (int k = 0; k < 500; ++k) {
-      const Q6 q = random_q(rng, 4.0);
-      const Pose a = chain.forward(q), b = model.forward(q);
-      EXPECT_LE((a.matrix() - b.matrix()).cwiseAbs().maxCoeff(), 1e-9) << set.name << " " << k;
-    }
-  }
-}
-
-TEST(OpwChain, Kr120FramesAreTheUrdfFrames) {
-  const auto urdf = kin::kr120r2500pro_chain();
-  const auto chain = col::opw_chain(kin::kr120r2500pro_parameters(), kin::kr120r2500pro_limits());
-  for (int i = 0; i < 6; ++i) {
-    const auto& a = chain.joints()[static_cast<std::size_t>(i)];
-    const auto& b = urdf.joints()[static_cast<std::size_t>(i)];
-    EXPECT_TRUE(a.origin.isApprox(b.origin, 1e-15)) << i;
-    EXPECT_TRUE(a.axis.isApprox(b.axis, 1e-15)) << i;
-  }
-  laserseq::Rng rng(3);
-  for (int k = 0; k < 200; ++k) {
-    const Q6 q = random_q(rng);
-    const auto fa = chain.link_frames(q), fb = urdf.link_frames(q);
-    for (std::size_t i = 0; i < fa.size(); ++i)
-      EXPECT_LE((fa[i].matrix() - fb[i].matrix()).cwiseAbs().maxCoeff(), 1e-12) << k << " " << i;
-  }
-}
-
 TEST(Capsules, SpanTheLinksSegments) {
   const auto chain = kin::kr120r2500pro_chain();
   const col::RobotGeometry g = col::robot_capsules(chain);

@@ -5,12 +5,14 @@
 #include <cmath>
 #include <laserseq/core/random.hpp>
 #include <laserseq/kinematics/opw.hpp>
+#include <laserseq/kinematics/opw_chain.hpp>
 #include <laserseq/kinematics/robots.hpp>
 #include <limits>
 #include <numbers>
 #include <string>
 #include <vector>
 
+#include "random_joints.hpp"
 #include "urdf_chain.hpp"
 
 namespace {
@@ -189,6 +191,41 @@ INSTANTIATE_TEST_SUITE_P(AllParameterSets, OpwRoundTrip, ::testing::Range(0, 8),
   for (auto& c : n) c = std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
   return n;
 });
+
+using laserseq::kinematics::testing::Q6;
+using laserseq::kinematics::testing::random_q6;
+
+TEST(OpwChain, TipIsOpwForwardForEveryParameterSet) {
+  Rng rng(2);
+  const auto limits = lk::JointLimits<6>::symmetric(4.0, 1.0);
+  for (const auto& set : lk::opw_parameter_sets()) {
+    const lk::OpwModel model(set.parameters, limits);
+    const auto chain = lk::opw_chain(set.parameters, limits);
+    for (int k = 0; k < 500; ++k) {
+      const Q6 q = random_q6(rng, 4.0);
+      const Pose a = chain.forward(q), b = model.forward(q);
+      EXPECT_LE((a.matrix() - b.matrix()).cwiseAbs().maxCoeff(), 1e-9) << set.name << " " << k;
+    }
+  }
+}
+
+TEST(OpwChain, Kr120FramesAreTheUrdfFrames) {
+  const auto urdf = lk::kr120r2500pro_chain();
+  const auto chain = lk::opw_chain(lk::kr120r2500pro_parameters(), lk::kr120r2500pro_limits());
+  for (int i = 0; i < 6; ++i) {
+    const auto& a = chain.joints()[static_cast<std::size_t>(i)];
+    const auto& b = urdf.joints()[static_cast<std::size_t>(i)];
+    EXPECT_TRUE(a.origin.isApprox(b.origin, 1e-15)) << i;
+    EXPECT_TRUE(a.axis.isApprox(b.axis, 1e-15)) << i;
+  }
+  Rng rng(3);
+  for (int k = 0; k < 200; ++k) {
+    const Q6 q = random_q6(rng);
+    const auto fa = chain.link_frames(q), fb = urdf.link_frames(q);
+    for (std::size_t i = 0; i < fa.size(); ++i)
+      EXPECT_LE((fa[i].matrix() - fb[i].matrix()).cwiseAbs().maxCoeff(), 1e-12) << k << " " << i;
+  }
+}
 
 TEST(Opw, BranchesOutOfReachAreDropped) {
   const auto robot = lk::kuka_kr120r2500pro();

@@ -1,4 +1,5 @@
-// Serial chain: Jacobian against finite differences, construction errors.
+// Serial chain: forward kinematics and link frames against the product of joint transforms, the Jacobian
+// against finite differences, construction errors.
 
 #include <gtest/gtest.h>
 
@@ -8,6 +9,8 @@
 #include <laserseq/testing/jacobian.hpp>
 #include <limits>
 #include <numbers>
+
+#include "random_joints.hpp"
 
 namespace {
 
@@ -103,6 +106,30 @@ TEST(SerialChain, ForwardMatchesTheProductOfJointTransforms) {
       ASSERT_LT((chain.forward(q).matrix() - (t * tip).matrix()).cwiseAbs().maxCoeff(), 1e-13) << trial;
     }
   }
+}
+
+using laserseq::kinematics::testing::Q6;
+using laserseq::kinematics::testing::random_q6;
+
+TEST(LinkFrames, ComposeToTheTipAndFollowTheJoints) {
+  const auto chain = lk::kr120r2500pro_chain();
+  Rng rng(1);
+  for (int k = 0; k < 200; ++k) {
+    const Q6 q = random_q6(rng);
+    const auto f = chain.link_frames(q);
+    EXPECT_TRUE(f[0].isApprox(Pose::Identity(), 0.0));
+    for (int i = 0; i < 6; ++i) {
+      const auto& jt = chain.joints()[static_cast<std::size_t>(i)];
+      const Pose expect = f[static_cast<std::size_t>(i)] * jt.origin * Eigen::AngleAxisd(q[i], jt.axis);
+      EXPECT_TRUE(f[static_cast<std::size_t>(i) + 1].isApprox(expect, 1e-14)) << k << " " << i;
+    }
+    EXPECT_TRUE((f[6] * chain.tip()).isApprox(chain.forward(q), 1e-14));
+  }
+  // Known frames at q = 0: link_3 at (1.5, 0, 0.675), the wrist links at (2.5, 0, 0.634), all unrotated.
+  const auto z = chain.link_frames(Q6::Zero());
+  EXPECT_TRUE(z[3].translation().isApprox(Vec3(1.5, 0, 0.675), 1e-15));
+  EXPECT_TRUE(z[5].translation().isApprox(Vec3(2.5, 0, 0.634), 1e-15));
+  for (const Pose& p : z) EXPECT_TRUE(p.linear().isIdentity(0.0));
 }
 
 TEST(SerialChain, PrismaticJointTranslatesAlongItsAxis) {

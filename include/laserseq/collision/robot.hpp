@@ -1,8 +1,8 @@
 #pragma once
 /// @file
-/// The robot side of a collision world: the serial chain whose link frames place the link geometry (an
-/// OPW robot's equivalent chain, with the URDF's frames for the KR 120 R2500 pro), the links' geometry as
-/// meshes or as simplified capsules, and the scanner head's housing.
+/// The robot side of a collision world: the links' geometry as meshes or as simplified capsules, placed by a
+/// serial chain's link frames (for an OPW robot, kinematics::opw_chain, with the URDF's frames for the
+/// KR 120 R2500 pro), and the scanner head's housing.
 ///
 /// Link frames (URDF convention): link 0 is the base link (robot base frame), link i the frame of joint i
 /// moved by q_i; every link frame is parallel to the base frame at q = 0; the flange (tool0) is
@@ -17,7 +17,7 @@
 #include "laserseq/collision/shapes.hpp"
 #include "laserseq/core/types.hpp"
 #include "laserseq/kinematics/joint_limits.hpp"
-#include "laserseq/kinematics/opw.hpp"
+#include "laserseq/kinematics/opw_chain.hpp"
 #include "laserseq/kinematics/serial_chain.hpp"
 
 namespace laserseq::collision {
@@ -28,12 +28,6 @@ inline constexpr int kLinks = 7;
 /// The names of the links, as in the KR 120 URDF: "base_link", "link_1" … "link_6".
 inline constexpr std::array<std::string_view, kLinks> kLinkNames{"base_link", "link_1", "link_2", "link_3",
                                                                  "link_4",    "link_5", "link_6"};
-
-/// The serial chain equivalent to an OPW robot: `chain.forward(q) == OpwModel(p, l).forward(q)` for every q.
-/// Joint 1 sits at height c1 on the base z axis, joint 2 at (a1, b, 0) from it; every link frame is parallel
-/// to the base frame at q = 0, so that for the KR 120 R2500 pro the link frames are its URDF's (those of
-/// kinematics::kr120r2500pro_chain()). Throws laserseq::Error for invalid parameters or limits.
-kinematics::SerialChain<6> opw_chain(const kinematics::OpwParameters& p, const kinematics::JointLimits<6>& limits);
 
 /// The geometry of the robot's links, each a list of shapes in its link frame.
 struct RobotGeometry {
@@ -52,7 +46,7 @@ inline constexpr std::array<double, kLinks> kKr120CapsuleRadii{0.40, 0.30, 0.22,
 /// joint's origin (the base link: from the base origin to joint 1; link 6: to the flange), a sphere where
 /// that segment is shorter than 1 mm, with `radii[i]` (m, all > 0). Coarser (and more conservative) than
 /// the meshes, but checked without FCL: about as fast where everything is apart, an order of magnitude
-/// faster where parts come close; any robot (e.g. from opw_chain) gets one. Throws laserseq::Error for a
+/// faster where parts come close; any robot (e.g. from kinematics::opw_chain) gets one. Throws laserseq::Error for a
 /// radius that is not positive.
 RobotGeometry robot_capsules(const kinematics::SerialChain<6>& chain,
                              const std::array<double, kLinks>& radii = kKr120CapsuleRadii);
