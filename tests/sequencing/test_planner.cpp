@@ -147,6 +147,86 @@ TEST(Planner, SheetPlanPassesTheCheckerAndIsConsistent) {
   EXPECT_NE(svg.find(">" + std::to_string(r.plan.sequence.size()) + "<"), std::string::npos);
 }
 
+// The intertask moves are checked for collision: a plate put where the head passes halfway through the move
+// of the plateaus38 plan whose head goes farthest from its ends makes that plan collide (shown with the move
+// check off), and with the check on the plan avoids it: no move collides, sampled 4× finer than the
+// planner's check.
+TEST(Planner, IntertaskMovesAvoidAnObstacleOnTheirPath) {
+  namespace col = laserseq::collision;
+  using Q = Eigen::Matrix<double, 9, 1>;
+  // The reference workpiece (longer moves than the sheet's), at reduced sizes.
+  struct {
+    laserseq::geometry::Workpiece w = laserseq::geometry::make_plateaus_workpiece();
+    laserseq::io::CellDescription cell;
+  } s;
+  s.w.name = "plateaus38";
+  s.cell = laserseq::io::example_cell(s.w);
+  const PlanResult r0 = CellPlanning(s.cell, s.w.contours, small_options()).plan();
+  ASSERT_TRUE(r0.ok()) << r0.message;
+  // The move whose head passes farthest from both of its ends, halfway.
+  const col::World w0 = col::make_world(s.cell, ".", {});
+  auto head = [&](const Q& q) { return w0.body_poses(q)[col::kHead].translation(); };
+  std::size_t longest = 0;
+  double away = 0;
+  for (std::size_t k = 0; k + 1 < r0.plan.sequence.size(); ++k) {
+    const Q a = r0.plan.sequence[k].exit, b = r0.plan.sequence[k + 1].entry;
+    const laserseq::Vec3 h = head(Q(0.5 * (a + b)));
+    const double d = std::min((h - head(a)).norm(), (h - head(b)).norm());
+    if (d > away) {
+      away = d;
+      longest = k;
+    }
+  }
+  ASSERT_GT(away, 0.14);
+  const Q qa = r0.plan.sequence[longest].exit, qb = r0.plan.sequence[longest + 1].entry;
+  const Q mid = 0.5 * (qa + qb);
+  laserseq::io::CellDescription cell = s.cell;
+  // A thin plate across the head's path there (4 mm thick along the path, 12 cm square).
+  const laserseq::Vec3 along = (head(Q(mid + 0.01 * (qb - qa))) - head(Q(mid - 0.01 * (qb - qa)))).normalized();
+  laserseq::io::CollisionObject plate;
+  plate.name = "plate";
+  plate.shape = laserseq::io::CollisionObject::Shape::kBox;
+  plate.size = laserseq::Vec3(0.004, 0.12, 0.12);
+  plate.pose = laserseq::Pose::Identity();
+  plate.pose.linear() = Eigen::Quaterniond::FromTwoVectors(laserseq::Vec3::UnitX(), along).toRotationMatrix();
+  plate.pose.translation() = head(mid);
+  cell.obstacles.push_back(plate);
+  const col::CollisionChecker free_of(col::make_world(cell, ".", {}));
+  ASSERT_FALSE(free_of(mid));
+  auto colliding_moves = [&](const PlanResult& r) {
+    std::size_t n = 0;
+    for (std::size_t k = 0; k + 1 < r.plan.sequence.size(); ++k) {
+      const Q a = r.plan.sequence[k].exit, b = r.plan.sequence[k + 1].entry;
+      const auto steps = static_cast<int>(std::ceil((b.head<6>() - a.head<6>()).cwiseAbs().maxCoeff() / 0.0025));
+      for (int i = 1; i < steps; ++i)
+        if (!free_of(Q(a + (static_cast<double>(i) / steps) * (b - a)))) {
+          ++n;
+          break;
+        }
+    }
+    return n;
+  };
+  // Collision while processing too: the processing trajectories near the plate must avoid it in the ladder
+  // (their verification alone removes one pair per round), so that only the moves are left to check.
+  laserseq::sequencing::CellPlanningOptions checked;
+  checked.collision_while_processing = true;
+  laserseq::sequencing::CellPlanningOptions unchecked = checked;
+  unchecked.check_moves = false;
+  PlanOptions o = small_options();
+  o.skip_unreachable = true;  // the plate shades part of a contour at these small sizes
+  const PlanResult blind = CellPlanning(cell, s.w.contours, o, unchecked).plan();
+  ASSERT_TRUE(blind.ok()) << to_string(blind.status) << ": " << blind.message;
+  EXPECT_GE(colliding_moves(blind), 1u);
+  const PlanResult r = CellPlanning(cell, s.w.contours, o, checked).plan();
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_EQ(colliding_moves(r), 0u);
+  EXPECT_GE(r.plan.metrics.extra.at("moves_forbidden_by_verification"), 1.0);
+  EXPECT_TRUE(laserseq::sequencing::check_plan(r.plan, s.w.contours, cell).ok());
+  laserseq::sequencing::CellPlanningOptions bad;
+  bad.move_step = 0;
+  EXPECT_THROW(CellPlanning(cell, s.w.contours, small_options(), bad), laserseq::Error);
+}
+
 TEST(Planner, SameSeedSamePlanWhateverTheThreadCount) {
   const Sheet& s = sheet();
   const PlanResult a = CellPlanning(s.cell, s.w.contours, small_options(5, 1)).plan();

@@ -14,7 +14,9 @@
 /// if (!r.ok()) std::cerr << r.message << "\n";
 /// @endcode
 
+#include <cmath>
 #include <filesystem>
+#include <string>
 #include <memory>
 #include <optional>
 #include <string_view>
@@ -61,6 +63,11 @@ struct CellPlanningOptions {
   /// segment test, under a microsecond). Off, it is treated like collision above; where contours are close
   /// (a plateau shading its neighbour's edge) that leaves many reachable pairs the verification rejects.
   bool line_of_sight_while_processing = true;
+  /// Check collision along every intertask move too (the joint-linear move between two tasks, at steps of
+  /// `move_step` in the robot joints); a colliding move is forbidden and the tour solved again. Needs
+  /// `collision`.
+  bool check_moves = true;
+  double move_step = 0.01;  ///< rad, largest robot-joint step between the checked configurations of a move
   /// The cell file's folder (mesh paths in the cell are relative to it).
   std::filesystem::path cell_folder = ".";
   collision::CellWorldOptions world;  ///< link geometry (default: as the cell says, else capsules)
@@ -86,7 +93,25 @@ class CellPlanning {
       : cell_(std::move(cell)),
         system_(std::make_unique<io::CellSystem>(io::make_system(cell_))),
         contours_(io::contours_in_world(cell_, contours)),
-        planner_(make_planner(*system_, cell_, std::move(options), checks)) {
+        planner_(make_planner(*system_, cell_, std::move(options), checks, move_checker_)) {
+    if (!(checks.move_step > 0) || !std::isfinite(checks.move_step))
+      throw Error("CellPlanning: move_step must be positive and finite (value " + std::to_string(checks.move_step) + ")");
+    if (move_checker_ && checks.check_moves) {
+      planner_->set_move_check([this, step = checks.move_step](const PlannerType::Config& a,
+                                                               const PlannerType::Config& b) -> std::string {
+        const double span = (b.head<6>() - a.head<6>()).cwiseAbs().maxCoeff();
+        const auto n = static_cast<std::size_t>(std::ceil(span / step));
+        for (std::size_t i = 1; i < n; ++i) {
+          const double s = static_cast<double>(i) / static_cast<double>(n);
+          const PlannerType::Config q = a + s * (b - a);
+          if ((*move_checker_)(q)) continue;
+          const auto c = move_checker_->world().first_contact(q, collision::thread_workspace());
+          return "collision" + (c ? " of " + std::string(c->first) + " and " + std::string(c->second) : std::string()) +
+                 " at " + std::to_string(static_cast<int>(std::lround(100 * s))) + " % of the move";
+        }
+        return {};
+      });
+    }
     // The plan must pass the independent checker: a task it rejects (e.g. an incidence a hair outside the
     // limits where the checker's kerf frame at a vertex differs from the ladder's) is re-planned without
     // that entry/exit pair.
@@ -130,12 +155,14 @@ class CellPlanning {
 
  private:
   static std::unique_ptr<PlannerType> make_planner(const io::CellSystem& sys, const io::CellDescription& cell,
-                                                   PlanOptions options, const CellPlanningOptions& o) {
+                                                   PlanOptions options, const CellPlanningOptions& o,
+                                                   std::optional<collision::CollisionChecker>& move_checker) {
     OptionalCheck<collision::CollisionChecker> c, lc;
     OptionalCheck<collision::BeamChecker> b, lb;
     if (o.collision || o.line_of_sight) {
       const collision::World world = collision::make_world(cell, o.cell_folder, o.world);
       if (o.collision) c.check.emplace(world);
+      if (o.collision) move_checker.emplace(world);
       if (o.line_of_sight) b.check.emplace(world);
       if (o.collision_while_processing) lc = c;
       if (o.line_of_sight_while_processing) lb = b;
@@ -149,6 +176,7 @@ class CellPlanning {
   }
 
   io::CellDescription cell_;
+  std::optional<collision::CollisionChecker> move_checker_;  // the intertask moves' check (declared before planner_)
   std::unique_ptr<io::CellSystem> system_;
   std::vector<geometry::Contour> contours_;
   std::unique_ptr<PlannerType> planner_;

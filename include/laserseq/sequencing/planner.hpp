@@ -334,18 +334,24 @@ class Planner {
       r.times.seconds[3] += solve_time;
       if (!r.ok()) return r;
       const auto bad = failing_pairs(r);
-      if (bad.empty()) {
+      const auto bad_moves = failing_moves(r, *graph);
+      if (bad.empty() && bad_moves.empty()) {
         r.plan.metrics.extra["verification_rounds"] = static_cast<double>(round + 1);
         r.plan.metrics.extra["pairs_removed_by_verification"] = static_cast<double>(removed);
+        r.plan.metrics.extra["moves_forbidden_by_verification"] = static_cast<double>(graph->forbidden_moves.size());
         return r;
       }
       if (round + 1 >= options_.verify_rounds) {
         r.status = PlanStatus::kInfeasible;
-        r.message = "after " + std::to_string(round + 1) + " rounds, the plan's trajectories still fail the checks: " +
-                    bad.front().second;
+        r.message = "after " + std::to_string(round + 1) + " rounds, the plan still fails the checks: " +
+                    (bad.empty() ? bad_moves.front().second : bad.front().second);
         return r;
       }
       auto copy = std::make_shared<ConfigGraph<Config, Metric>>(*graph);
+      for (const auto& [move, why] : bad_moves) copy->forbidden_moves.push_back(move);
+      std::sort(copy->forbidden_moves.begin(), copy->forbidden_moves.end());
+      copy->forbidden_moves.erase(std::unique(copy->forbidden_moves.begin(), copy->forbidden_moves.end()),
+                                  copy->forbidden_moves.end());
       for (const auto& [pair, why] : bad) {
         const auto [e, x] = pair;
         const auto c = static_cast<std::size_t>(copy->contour[static_cast<std::size_t>(e)]);
@@ -442,6 +448,13 @@ class Planner {
   using PlanVerifier = std::function<std::vector<std::size_t>(const io::PlanDescription&)>;
   /// Sets the plan verifier (not thread-safe: call before planning).
   void set_verifier(PlanVerifier v) { verifier_ = std::move(v); }
+  /// A check of an intertask move (the joint-linear move from one task's exit configuration to the next
+  /// task's entry configuration): empty when the move is valid, else why not (e.g. "collision of link_3 and
+  /// fixture at 40 % of the move"). An invalid move is forbidden in the E-GTSP and the tour solved again,
+  /// within PlanOptions::verify_rounds. CellPlanning checks collision along the move. Cold path; may be empty.
+  using MoveCheck = std::function<std::string(const Config& from, const Config& to)>;
+  /// Sets the intertask move check (not thread-safe: call before planning).
+  void set_move_check(MoveCheck c) { move_check_ = std::move(c); }
 
 
  private:
@@ -771,6 +784,36 @@ class Planner {
     return bad;
   }
 
+  // The intertask moves that the move check rejects, as codes (ConfigGraph::move_code) with the reasons: for
+  // every move of the plan that fails, every exit → entry move between the same two contours that fails too
+  // (one forbidden move per round would take as many rounds as the obstacle blocks pairs; a cold path:
+  // the moves between two contours only, and only where the plan's move fails).
+  std::vector<std::pair<std::uint64_t, std::string>> failing_moves(const PlanResult& r,
+                                                                   const ConfigGraph<Config, Metric>& g) const {
+    std::vector<std::pair<std::uint64_t, std::string>> bad;
+    if (!move_check_) return bad;
+    for (std::size_t k = 0; k + 1 < r.plan.sequence.size(); ++k) {
+      const int x = r.tour[2 + 2 * k], e = r.tour[3 + 2 * k];
+      const std::string why = move_check_(g.q[static_cast<std::size_t>(x)], g.q[static_cast<std::size_t>(e)]);
+      if (why.empty()) continue;
+      const std::string what = "the move from \"" + r.plan.sequence[k].contour + "\" to \"" +
+                               r.plan.sequence[k + 1].contour + "\": " + why;
+      bad.push_back({ConfigGraph<Config, Metric>::move_code(x, e), what});
+      const int cx = g.contour[static_cast<std::size_t>(x)], ce = g.contour[static_cast<std::size_t>(e)];
+      std::vector<int> exits, entries;
+      for (int v = 0; v < g.node_count(); ++v) {
+        const auto sv = static_cast<std::size_t>(v);
+        if (g.role[sv] == NodeRole::kExit && g.contour[sv] == cx) exits.push_back(v);
+        if (g.role[sv] == NodeRole::kEntry && g.contour[sv] == ce) entries.push_back(v);
+      }
+      for (const int a : exits)
+        for (const int b : entries)
+          if ((a != x || b != e) && !move_check_(g.q[static_cast<std::size_t>(a)], g.q[static_cast<std::size_t>(b)]).empty())
+            bad.push_back({ConfigGraph<Config, Metric>::move_code(a, b), what});
+    }
+    return bad;
+  }
+
   // The first forbidden transition of a tour, named.
   std::string forbidden_edge(const PreparedType& p, const ConfigGraph<Config, Metric>& g,
                              const std::vector<int>& tour) const {
@@ -864,6 +907,7 @@ class Planner {
   Filters filters_;
   LadderFilters ladder_filters_;
   PlanVerifier verifier_;
+  MoveCheck move_check_;
 };
 
 }  // namespace laserseq::sequencing

@@ -10,6 +10,7 @@
 ///   B-exit (processing A→B) and B-entry → A-exit (B→A) only;
 /// - C_E(c) → C_S(c′), c′ ≠ c: the reconfiguration metric between the two configurations;
 /// - free → any entry and any exit → free: 0;
+/// - an exit → entry move that the verification found invalid (`forbidden_moves`): the penalty;
 /// - every other transition (into an exit from anywhere but its own entry, out of an entry to anything but
 ///   its own exit, exit → own entry, …): the penalty P = (m + 1)·max_metric + 1, where max_metric is the
 ///   largest metric over all allowed exit → entry pairs (for a metric that declares kMonotone, the metric
@@ -68,6 +69,14 @@ struct ConfigGraph {
   double penalty = 1.0;            ///< cost of a forbidden transition
   double max_metric = 0.0;         ///< largest metric over the allowed exit → entry pairs, or a bound of it
   std::vector<std::vector<int>> clusters;  ///< the clusters (entry, exit per contour, then the free node)
+  /// Exit → entry moves found invalid (e.g. colliding), as sorted codes `exit << 32 | entry`: they cost the
+  /// penalty. Empty unless the verification found some.
+  std::vector<std::uint64_t> forbidden_moves;
+
+  /// The code of the move from exit node x to entry node e in `forbidden_moves`.
+  [[nodiscard]] static std::uint64_t move_code(int x, int e) noexcept {
+    return static_cast<std::uint64_t>(static_cast<std::uint32_t>(x)) << 32 | static_cast<std::uint32_t>(e);
+  }
 
   /// Cost of i → j (see the file comment).
   [[nodiscard]] double cost(int i, int j) const noexcept {
@@ -85,6 +94,9 @@ struct ConfigGraph {
       case NodeRole::kExit:
         if (role[b] == NodeRole::kFree) return 0.0;
         if (role[b] != NodeRole::kEntry || contour[a] == contour[b]) return penalty;
+        if (!forbidden_moves.empty() &&
+            std::binary_search(forbidden_moves.begin(), forbidden_moves.end(), move_code(i, j)))
+          return penalty;
         return static_cast<double>(metric(q[a], q[b]));
       case NodeRole::kFree:
         return role[b] == NodeRole::kEntry ? 0.0 : penalty;
