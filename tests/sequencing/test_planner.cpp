@@ -165,7 +165,7 @@ TEST(Planner, IntertaskMovesAvoidAnObstacleOnTheirPath) {
   ASSERT_TRUE(r0.ok()) << r0.message;
   // The move whose head passes farthest from both of its ends, halfway.
   const col::World w0 = col::make_world(s.cell, ".", {});
-  auto head = [&](const Q& q) { return w0.body_poses(q)[col::kHead].translation(); };
+  auto head = [&](const Q& q) -> laserseq::Vec3 { return w0.body_poses(q)[col::kHead].translation(); };
   std::size_t longest = 0;
   double away = 0;
   for (std::size_t k = 0; k + 1 < r0.plan.sequence.size(); ++k) {
