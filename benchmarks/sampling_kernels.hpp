@@ -30,6 +30,22 @@ inline void report_sampling(benchmark::State& state, const sampling::SamplingSta
 /// Samples `state.range(0)` draws at `points_per_contour` evenly spread points of every contour of `ref`
 /// (0: every point) with the chain `make_filters()`, and reports the valid configurations per second, the
 /// rejection breakdown and the points without a valid configuration.
+// Times `cs` drawing up to 1,000 valid configurations at `kerf` per iteration (the typical-point kernel of
+// bench_sampling and bench_collision) and reports the statistics.
+template <class Sampler, class Policy>
+void sample_at_point(benchmark::State& state, const Sampler& cs, const Pose& kerf, Policy& policy) {
+  sampling::SamplingWorkspace<io::CellSystem> ws;
+  sampling::SamplingStats total = cs.empty_stats();
+  double sink = 0;
+  for (auto _ : state) {
+    total += cs.sample(kerf, 1000, 1000000, policy, ws,
+                       [&sink](const io::CellSystem::Config& q, const sampling::RedundancySample&) { sink += q[0]; });
+  }
+  benchmark::DoNotOptimize(sink);
+  state.SetItemsProcessed(static_cast<std::int64_t>(total.valid));
+  report_sampling(state, total);
+}
+
 template <class MakeFilters>
 void sample_reference_workpiece(benchmark::State& state, const ReferenceCell& ref, MakeFilters make_filters,
                                 std::size_t points_per_contour) {

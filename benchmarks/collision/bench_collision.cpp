@@ -56,16 +56,7 @@ void BM_ValidConfigurations(benchmark::State& state, bool meshes) {
   const ls::ConfigurationSampler cs(ref.sys, ls::RedundancyLimits::from(contour.process(), ref.sys.scanner().limits()),
                                     filters(ref, meshes));
   ls::UniformSampler policy(1);
-  ls::SamplingWorkspace<Sys> ws;
-  ls::SamplingStats total = cs.empty_stats();
-  double sink = 0;
-  for (auto _ : state) {
-    total += cs.sample(kerf, 1000, 1000000, policy, ws,
-                       [&sink](const Config& q, const ls::RedundancySample&) { sink += q[0]; });
-  }
-  benchmark::DoNotOptimize(sink);
-  state.SetItemsProcessed(static_cast<std::int64_t>(total.valid));
-  laserseq::benchmarks::report_sampling(state, total);
+  laserseq::benchmarks::sample_at_point(state, cs, kerf, policy);
 }
 BENCHMARK_CAPTURE(BM_ValidConfigurations, kr120_meshes, true)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_ValidConfigurations, capsules, false)->Unit(benchmark::kMillisecond);

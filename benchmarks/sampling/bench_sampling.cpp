@@ -35,16 +35,7 @@ void BM_ValidConfigurations(benchmark::State& state, Policy policy) {
   const auto& contour = ref.contours[ref.contours.size() / 2];
   const ls::ConfigurationSampler cs(ref.sys, ls::RedundancyLimits::from(contour.process(), ref.sys.scanner().limits()),
                                     ls::FilterChain(ls::JointLimitFilter<9>{ref.sys.limits()}));
-  ls::SamplingWorkspace<Sys> ws;
-  ls::SamplingStats total = cs.empty_stats();
-  double sink = 0;
-  for (auto _ : state) {
-    total += cs.sample(kerf, 1000, 1000000, policy, ws,
-                       [&sink](const Config& q, const ls::RedundancySample&) { sink += q[0]; });
-  }
-  benchmark::DoNotOptimize(sink);
-  state.SetItemsProcessed(static_cast<std::int64_t>(total.valid));
-  laserseq::benchmarks::report_sampling(state, total);
+  laserseq::benchmarks::sample_at_point(state, cs, kerf, policy);
 }
 BENCHMARK_CAPTURE(BM_ValidConfigurations, uniform, ls::UniformSampler(1));
 BENCHMARK_CAPTURE(BM_ValidConfigurations, halton, ls::HaltonSampler(1));
