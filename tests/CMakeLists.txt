@@ -14,7 +14,7 @@ function(laserseq_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600)
 endfunction()
 
-laserseq_add_test(test_core core/test_random.cpp)
+laserseq_add_test(test_core core/test_random.cpp core/test_parallel.cpp)
 
 foreach(module gtsp kinematics geometry io sampling collision cost connectivity sequencing tool)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)

@@ -3,7 +3,12 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cstddef>
+#include <memory>
+#include <stdexcept>
+#include <stop_token>
+#include <string_view>
 #include <laserseq/connectivity.hpp>
 #include <mutex>
 #include <set>
@@ -96,6 +101,89 @@ TEST(BuildAll, NoJobsAndInvalidJobs) {
   } catch (const laserseq::Error& e) {
     EXPECT_NE(std::string(e.what()).find("c04"), std::string::npos) << e.what();
   }
+}
+
+}  // namespace
+
+namespace {
+
+// A filter that throws at its n-th call (counted over every thread), to see that the exception comes out of
+// build_all on the calling thread, with every worker joined (no std::terminate), with 1, 2 and 3 threads.
+struct ThrowingFilter {
+  std::shared_ptr<std::atomic<long>> calls = std::make_shared<std::atomic<long>>(0);
+  long at = 1000;
+  bool operator()(const Config&) const {
+    if (calls->fetch_add(1) == at) throw std::runtime_error("filter broke");
+    return true;
+  }
+  [[nodiscard]] std::string_view name() const noexcept { return "throwing"; }
+};
+
+TEST(BuildAll, AFilterThatThrowsInAnyThreadComesOutAsItsException) {
+  const Jobs j({"o09", "c04", "o05", "o02"});
+  for (const unsigned threads : {1u, 2u, 3u}) {
+    for (const long at : {0L, 500L, 20'000L}) {
+      const ls::FilterChain chain(ThrowingFilter{std::make_shared<std::atomic<long>>(0), at});
+      const lc::LadderBuilder builder(reference().sys, lc::LadderOptions{}, chain);
+      try {
+        (void)lc::build_all(builder, j.span(), threads);
+        ADD_FAILURE() << "no throw with " << threads << " threads at call " << at;
+      } catch (const std::runtime_error& e) {
+        EXPECT_STREQ(e.what(), "filter broke");
+      }
+    }
+  }
+}
+
+TEST(BuildAll, AProgressCallbackThatThrowsStopsTheBuild) {
+  const Jobs j({"o09", "c04", "o05", "o02"});
+  const lc::LadderBuilder builder(reference().sys, lc::LadderOptions{});
+  for (const unsigned threads : {1u, 2u, 3u}) {
+    EXPECT_THROW((void)lc::build_all(builder, j.span(), threads,
+                                     [](std::size_t done, std::size_t) {
+                                       if (done == 2) throw std::logic_error("stop here");
+                                     }),
+                 std::logic_error);
+  }
+}
+
+TEST(BuildAll, CancellationLeavesTheUnbuiltJobsMarked) {
+  const Jobs j({"o09", "c04", "o05", "o02", "c12"});
+  const lc::LadderBuilder builder(reference().sys, lc::LadderOptions{});
+  for (const unsigned threads : {1u, 2u, 3u}) {
+    std::stop_source cancel;
+    const laserseq::StopCondition stop(cancel.get_token());
+    const auto r = lc::build_all(
+        builder, j.span(), threads,
+        [&](std::size_t done, std::size_t) {
+          if (done == 1) cancel.request_stop();
+        },
+        stop);
+    ASSERT_EQ(r.size(), j.jobs.size());
+    std::size_t built = 0, interrupted = 0;
+    for (const auto& c : r) {
+      if (c.report().interrupted == laserseq::Interruption::kNone) {
+        ++built;
+        EXPECT_GT(c.matrix().finite_pairs(), 0u);
+      } else {
+        ++interrupted;
+        EXPECT_EQ(c.report().interrupted, laserseq::Interruption::kCancelled);
+        EXPECT_EQ(c.matrix().finite_pairs(), 0u);
+        EXPECT_FALSE(c.report().reason.empty());
+      }
+    }
+    EXPECT_GE(built, 1u) << threads;
+    EXPECT_GE(interrupted, 1u) << threads;
+    EXPECT_EQ(built + interrupted, j.jobs.size());
+  }
+  // A condition that has already stopped builds nothing.
+  std::stop_source cancelled;
+  cancelled.request_stop();
+  const auto none = lc::build_all(builder, j.span(), 2, {}, laserseq::StopCondition(cancelled.get_token()));
+  for (const auto& c : none) EXPECT_EQ(c.report().interrupted, laserseq::Interruption::kCancelled);
+  // A deadline in the past likewise, with its own reason.
+  const auto late = lc::build_all(builder, j.span(), 2, {}, laserseq::StopCondition().with_timeout(0.0));
+  for (const auto& c : late) EXPECT_EQ(c.report().interrupted, laserseq::Interruption::kDeadline);
 }
 
 }  // namespace

@@ -3,19 +3,19 @@
 /// The connectivity of many contours at once, in parallel over contours, deterministically.
 
 #include <algorithm>
-#include <atomic>
 #include <cstddef>
 #include <cstdint>
-#include <exception>
 #include <functional>
-#include <mutex>
 #include <span>
+#include <string>
 #include <thread>
 #include <utility>
 #include <vector>
 
 #include "laserseq/connectivity/ladder.hpp"
+#include "laserseq/core/detail/parallel.hpp"
 #include "laserseq/core/error.hpp"
+#include "laserseq/core/stop.hpp"
 #include "laserseq/geometry/contour.hpp"
 
 namespace laserseq::connectivity {
@@ -41,21 +41,26 @@ struct ConnectivityJob {
 /// results in job order. The results do not depend on the thread count. Contours are shared out one at a
 /// time, longest first; when there are more threads than jobs, a contour's entry and exit sides are swept
 /// at once. `progress(done, total)`, when given, is called once per finished job with `done` counting
-/// 1 … total, under a mutex (so never concurrently), from whichever thread finished the job — keep it short.
-/// Throws laserseq::Error for a job without a contour, and rethrows the exception of the lowest-numbered job
-/// that threw (invalid entries or exits, see LadderBuilder::build) once every thread has stopped.
+/// 1 … total, on the calling thread only (never concurrently) — keep it short.
+///
+/// Stopping: `stop` is asked before every job and, inside a build, before every layer; a job it stopped
+/// (or never started) has an empty matrix and `report().interrupted` set. Throws laserseq::Error for a job
+/// without a contour; rethrows the exception of the lowest-numbered job that threw (invalid entries or
+/// exits, see LadderBuilder::build, or a user's filter or sampler), or of `progress`, once every thread has
+/// stopped.
 template <class System, class Filters, class Policy>
 std::vector<ContourConnectivity<System>> build_all(const LadderBuilder<System, Filters, Policy>& builder,
                                                    std::span<const ConnectivityJob<typename System::Config>> jobs,
                                                    unsigned threads,
-                                                   const std::function<void(std::size_t, std::size_t)>& progress = {}) {
+                                                   const std::function<void(std::size_t, std::size_t)>& progress = {},
+                                                   const StopCondition& stop = {}) {
   const std::size_t n = jobs.size();
   for (std::size_t i = 0; i < n; ++i)
     if (jobs[i].contour == nullptr) throw Error("connectivity::build_all: job " + std::to_string(i) + " has no contour");
   std::vector<ContourConnectivity<System>> out(n);
   if (n == 0) return out;
   if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
-  const auto workers = static_cast<unsigned>(std::min<std::size_t>(threads, n));
+  const unsigned workers = laserseq::detail::worker_count(threads, n);
   const unsigned per_job = workers < threads ? 2u : 1u;
 
   // Longest contours first, so that a long one does not start last.
@@ -63,45 +68,22 @@ std::vector<ContourConnectivity<System>> build_all(const LadderBuilder<System, F
   for (std::size_t i = 0; i < n; ++i) order[i] = i;
   std::stable_sort(order.begin(), order.end(),
                    [&](std::size_t a, std::size_t b) { return jobs[a].contour->length() > jobs[b].contour->length(); });
-
-  std::atomic<std::size_t> next{0};
-  std::atomic<bool> stop{false};
-  std::mutex mutex;
   std::size_t done = 0;
-  std::vector<std::exception_ptr> errors(n);
-  auto work = [&] {
-    for (;;) {
-      if (stop.load()) return;
-      const std::size_t k = next.fetch_add(1);
-      if (k >= n) return;
-      const std::size_t i = order[k];
-      try {
+  std::vector<char> built(n, 0);  // written by the worker of each job, read after they are joined
+  const laserseq::detail::ParallelRun run = laserseq::detail::parallel_for(
+      n, workers, stop,
+      [&](std::size_t i, unsigned) {
         const auto& job = jobs[i];
-        out[i] = builder.build(*job.contour, job.entries, job.exits, job.seed, per_job);
-      } catch (...) {
-        errors[i] = std::current_exception();
-        stop.store(true);
-        return;
-      }
-      if (progress) {
-        const std::lock_guard<std::mutex> lock(mutex);
-        progress(++done, n);
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  for (unsigned t = 1; t < workers; ++t) pool.emplace_back(work);
-  std::exception_ptr mine;
-  try {
-    work();
-  } catch (...) {  // from progress
-    mine = std::current_exception();
-    stop.store(true);
-  }
-  for (auto& t : pool) t.join();
-  if (mine) std::rethrow_exception(mine);
-  for (const auto& e : errors)
-    if (e) std::rethrow_exception(e);
+        out[i] = builder.build(*job.contour, job.entries, job.exits, job.seed, per_job, stop);
+        built[i] = 1;
+      },
+      [&](std::size_t) {
+        if (progress) progress(++done, n);
+      },
+      order);
+  if (!run.complete(n))
+    for (std::size_t i = 0; i < n; ++i)
+      if (!built[i]) out[i] = ContourConnectivity<System>::interrupted_result(run.interrupted);
   return out;
 }
 

@@ -57,6 +57,7 @@
 #include "laserseq/connectivity/detail/motion.hpp"
 #include "laserseq/connectivity/reachability.hpp"
 #include "laserseq/core/error.hpp"
+#include "laserseq/core/stop.hpp"
 #include "laserseq/geometry/contour.hpp"
 #include "laserseq/sampling/filters.hpp"
 #include "laserseq/sampling/samplers.hpp"
@@ -150,6 +151,14 @@ class ContourConnectivity {
 
   /// An empty result (0 × 0 matrix).
   ContourConnectivity() = default;
+
+  /// The result of a build that `why` stopped before it began (empty, `report().interrupted == why`).
+  [[nodiscard]] static ContourConnectivity interrupted_result(Interruption why) {
+    ContourConnectivity r;
+    r.report_.interrupted = why;
+    r.report_.reason = std::string("not built: ") + to_string(why);
+    return r;
+  }
 
   /// The entries × exits reachability matrix.
   [[nodiscard]] const Reachability& matrix() const noexcept { return matrix_; }
@@ -320,11 +329,14 @@ class LadderBuilder {
   /// the same time; the result is the same. Entries or exits that violate a joint limit, the incidence limits
   /// or a filter are unreachable (counted in the report); one that is not finite, or whose focus is further
   /// than `focus_tolerance` from its point, is invalid input: throws laserseq::Error naming the contour and
-  /// the index.
+  /// the index. `stop` is asked before every layer: a build it stops returns an empty matrix with
+  /// `report().interrupted` set. An exception of a filter or of the sampling policy is rethrown, after the
+  /// second sweep's thread (with `threads` >= 2) has been joined.
   [[nodiscard]] Result build(const geometry::Contour& contour, std::span<const Config> entries,
-                             std::span<const Config> exits, std::uint64_t seed, unsigned threads = 1) const {
+                             std::span<const Config> exits, std::uint64_t seed, unsigned threads = 1,
+                             const StopCondition& stop = {}) const {
     detail::LadderRun<System, Filters, Policy> run(*system_, options_, filters_, contour, seed);
-    return run.run(entries, exits, threads);
+    return run.run(entries, exits, threads, stop);
   }
 
  private:

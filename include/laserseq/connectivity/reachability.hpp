@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "laserseq/core/error.hpp"
+#include "laserseq/core/stop.hpp"
 
 namespace laserseq::connectivity {
 
@@ -103,6 +104,9 @@ struct ContourReport {
   std::size_t meet_layer = npos;    ///< the layer where the entry and exit sweeps meet
   std::size_t check_points = 0;     ///< motion check points along the contour
   std::size_t bytes = 0;            ///< memory held by the result's layer data, bytes
+  /// Not kNone when the build was stopped early (cancelled, or its deadline passed): the matrix is then
+  /// empty (nothing reachable) and `reason` says so; such a result is not the contour's connectivity.
+  Interruption interrupted = Interruption::kNone;
 };
 
 }  // namespace laserseq::connectivity

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "laserseq/core/error.hpp"
+#include "laserseq/core/stop.hpp"
 #include "laserseq/gtsp/instance.hpp"
 
 namespace laserseq::gtsp {
@@ -61,15 +62,20 @@ struct SolverOptions {
   /// Generations without a new best tour after which the population is restarted around the best.
   int restart_after = 0;  ///< 0 picks one from the instance size.
   /// Called at every new best tour and once per generation; return false to stop the solver. Runs on
-  /// the solver's thread.
+  /// the solver's thread; an exception it throws propagates out of `solve`.
   std::function<bool(const Progress&)> progress;
+  /// A cancellation token and deadline, asked wherever the time limit is (and while the neighbour lists
+  /// are built): when it says stop, the solver returns its best tour so far with the stop reason
+  /// Cancelled or Deadline. Unlike `time_limit`, its deadline is a point in time, shared by every step of
+  /// a pipeline.
+  StopCondition stop;
 
   /// True when the options are usable; otherwise writes the reason to `*why` (when given).
   [[nodiscard]] bool is_valid(std::string* why = nullptr) const;
 };
 
 /// Why the solver stopped.
-enum class StopReason { TimeLimit, IterationLimit, StallLimit, Target, Callback };
+enum class StopReason { TimeLimit, IterationLimit, StallLimit, Target, Callback, Cancelled, Deadline };
 
 /// Human-readable name of a stop reason.
 [[nodiscard]] inline const char* to_string(StopReason r) noexcept {
@@ -84,6 +90,10 @@ enum class StopReason { TimeLimit, IterationLimit, StallLimit, Target, Callback 
       return "target reached";
     case StopReason::Callback:
       return "stopped by callback";
+    case StopReason::Cancelled:
+      return "cancelled";
+    case StopReason::Deadline:
+      return "deadline";
   }
   return "unknown";
 }

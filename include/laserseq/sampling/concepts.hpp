@@ -40,7 +40,8 @@ concept RedundancySampler = requires(S& s, const RedundancyLimits& limits) {
 
 /// A check on a whole configuration (joint limits, collision, beam line of sight, a user rule).
 ///
-/// Contract: `f(q)` is `const`, returns true when q is acceptable, never throws, and is safe to call from
+/// Contract: `f(q)` is `const`, returns true when q is acceptable, should not throw (an exception ends the
+/// planning run with an error naming the filter, on whichever thread it was thrown), and is safe to call from
 /// several threads at once on one shared checker (keep per-thread scratch out of it, or make it
 /// `thread_local`/mutable-free). An optional `std::string_view name() const` names it in rejection reports.
 ///
@@ -75,7 +76,7 @@ concept PoseAwareChecker = ValidityChecker<F, Config> && requires(const F& f, co
 
 /// Asks `f` about q, from `known` when `f` can use it.
 template <class F, class Config>
-[[nodiscard]] bool check_with(const F& f, const Config& q, const KnownPoses& known) noexcept {
+[[nodiscard]] bool check_with(const F& f, const Config& q, const KnownPoses& known) {
   if constexpr (PoseAwareChecker<F, Config>)
     return static_cast<bool>(f(q, known));
   else

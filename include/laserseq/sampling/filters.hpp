@@ -87,22 +87,22 @@ class FilterChain {
 
   /// The index of the first filter that rejects q, or `kSize` when all accept it.
   template <class Q>
-  [[nodiscard]] std::size_t first_rejecting(const Q& q) const noexcept {
+  [[nodiscard]] std::size_t first_rejecting(const Q& q) const {
     return first_rejecting_impl(q, std::index_sequence_for<Fs...>{});
   }
   /// `first_rejecting(q)`, asking the filters that can use them with the poses the caller knows.
   template <class Q>
-  [[nodiscard]] std::size_t first_rejecting(const Q& q, const KnownPoses& known) const noexcept {
+  [[nodiscard]] std::size_t first_rejecting(const Q& q, const KnownPoses& known) const {
     return first_rejecting_known(q, known, std::index_sequence_for<Fs...>{});
   }
   /// True when every filter accepts q.
   template <class Q>
-  bool operator()(const Q& q) const noexcept {
+  bool operator()(const Q& q) const {
     return first_rejecting(q) == kSize;
   }
   /// True when every filter accepts q (asked with `known` where they can use it).
   template <class Q>
-  bool operator()(const Q& q, const KnownPoses& known) const noexcept {
+  bool operator()(const Q& q, const KnownPoses& known) const {
     return first_rejecting(q, known) == kSize;
   }
   /// The names of the filters, in order.
@@ -115,14 +115,14 @@ class FilterChain {
 
  private:
   template <class Q, std::size_t... I>
-  std::size_t first_rejecting_impl(const Q& q, std::index_sequence<I...>) const noexcept {
+  std::size_t first_rejecting_impl(const Q& q, std::index_sequence<I...>) const {
     std::size_t r = kSize;
     // Short-circuits at the first rejecting filter.
     (void)((std::get<I>(filters_)(q) ? true : (r = I, false)) && ...);
     return r;
   }
   template <class Q, std::size_t... I>
-  std::size_t first_rejecting_known(const Q& q, const KnownPoses& known, std::index_sequence<I...>) const noexcept {
+  std::size_t first_rejecting_known(const Q& q, const KnownPoses& known, std::index_sequence<I...>) const {
     std::size_t r = kSize;
     (void)((check_with(std::get<I>(filters_), q, known) ? true : (r = I, false)) && ...);
     return r;

@@ -79,7 +79,7 @@ struct ConfigGraph {
   }
 
   /// Cost of i → j (see the file comment).
-  [[nodiscard]] double cost(int i, int j) const noexcept {
+  [[nodiscard]] double cost(int i, int j) const {
     const auto a = static_cast<std::size_t>(i), b = static_cast<std::size_t>(j);
     switch (role[a]) {
       case NodeRole::kEntry: {
@@ -112,7 +112,7 @@ template <class Config, class Metric>
 struct ConfigCost {
   std::shared_ptr<const ConfigGraph<Config, Metric>> graph;  ///< the nodes
   /// Cost of i → j.
-  double operator()(int i, int j) const noexcept { return graph->cost(i, j); }
+  double operator()(int i, int j) const { return graph->cost(i, j); }
 };
 
 /// The configuration E-GTSP instance (asymmetric).

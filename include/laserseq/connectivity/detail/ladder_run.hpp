@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstddef>
@@ -23,6 +24,7 @@
 #include "laserseq/connectivity/ladder.hpp"
 #include "laserseq/core/error.hpp"
 #include "laserseq/core/random.hpp"
+#include "laserseq/core/stop.hpp"
 #include "laserseq/kinematics/incidence.hpp"
 #include "laserseq/sampling/configuration_sampler.hpp"
 #include "laserseq/sampling/redundancy.hpp"
@@ -51,7 +53,8 @@ class LadderRun {
         sampler_(sys, limits_, filters),
         seed_(seed) {}
 
-  Result run(std::span<const Config> entries, std::span<const Config> exits, unsigned threads) {
+  Result run(std::span<const Config> entries, std::span<const Config> exits, unsigned threads,
+             const StopCondition& stop) {
     const auto t0 = std::chrono::steady_clock::now();
     const PathSamples& path = model_->path();
     const std::size_t last = path.layers() - 1;  // >= 2
@@ -70,29 +73,54 @@ class LadderRun {
     bwd.layers.push_back(endpoint_layer(exits, last, "exit", bwd, rep.invalid_exits));
     if (entries.empty()) fwd.died = 0;  // nothing to propagate
     if (exits.empty()) bwd.died = last;
+    // Each sweep asks `stop` before every layer; `interrupted` is written by one sweep at a time only
+    // through the atomic flag below, and read after both have finished.
+    std::atomic<int> interrupted{static_cast<int>(Interruption::kNone)};
+    auto stopped = [&] {
+      if (interrupted.load(std::memory_order_relaxed) != static_cast<int>(Interruption::kNone)) return true;
+      const Interruption why = stop.check();
+      if (why == Interruption::kNone) return false;
+      interrupted.store(static_cast<int>(why), std::memory_order_relaxed);
+      return true;
+    };
     auto sweep_fwd = [&] {
-      for (std::size_t g = 1; g < m && fwd.died == kNoLayer; ++g) step(fwd, g);
+      for (std::size_t g = 1; g < m && fwd.died == kNoLayer && !stopped(); ++g) step(fwd, g);
     };
     auto sweep_bwd = [&] {
-      for (std::size_t g = last - 1; g > m && bwd.died == kNoLayer; --g) step(bwd, g);
+      for (std::size_t g = last - 1; g > m && bwd.died == kNoLayer && !stopped(); --g) step(bwd, g);
     };
     if (threads >= 2) {
+      // The exit side on a second thread, joined on every path (also when the entry side throws).
       std::exception_ptr error;
-      std::thread worker([&] {
+      {
+        std::jthread worker([&] {
+          try {
+            sweep_bwd();
+          } catch (...) {
+            error = std::current_exception();
+            interrupted.store(static_cast<int>(Interruption::kCancelled), std::memory_order_relaxed);
+          }
+        });
         try {
-          sweep_bwd();
+          sweep_fwd();
         } catch (...) {
-          error = std::current_exception();
+          interrupted.store(static_cast<int>(Interruption::kCancelled), std::memory_order_relaxed);
+          worker.join();
+          throw;
         }
-      });
-      sweep_fwd();
-      worker.join();
+      }
       if (error) std::rethrow_exception(error);
     } else {
       sweep_fwd();
       sweep_bwd();
     }
-    if (fwd.died == kNoLayer && bwd.died == kNoLayer) meet(fwd, bwd, m, r);
+    if (!stopped() && fwd.died == kNoLayer && bwd.died == kNoLayer) meet(fwd, bwd, m, r);
+    if (const auto why = static_cast<Interruption>(interrupted.load()); why != Interruption::kNone) {
+      Result cut = Result::interrupted_result(why);
+      cut.report_.reason = std::string("stopped while building (") + to_string(why) + ")";
+      cut.report_.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      return cut;
+    }
 
     for (const Side* s : {&fwd, &bwd}) {
       rep.sampled += s->sampled;

@@ -148,7 +148,7 @@ struct FailureCounts {
 
 /// A filter's rejection index: `first_rejecting` of a FilterChain, or 0/1 for a plain checker.
 template <class Filters, class Q>
-std::size_t first_rejecting(const Filters& f, const Q& q) noexcept {
+std::size_t first_rejecting(const Filters& f, const Q& q) {
   if constexpr (requires { f.first_rejecting(q); }) {
     return f.first_rejecting(q);
   } else {
@@ -157,7 +157,7 @@ std::size_t first_rejecting(const Filters& f, const Q& q) noexcept {
 }
 /// `first_rejecting` with the poses the caller knows (see sampling::KnownPoses).
 template <class Filters, class Q>
-std::size_t first_rejecting(const Filters& f, const Q& q, const sampling::KnownPoses& known) noexcept {
+std::size_t first_rejecting(const Filters& f, const Q& q, const sampling::KnownPoses& known) {
   if constexpr (requires { f.first_rejecting(q, known); }) {
     return f.first_rejecting(q, known);
   } else {
@@ -252,13 +252,13 @@ class MotionModel final : public EdgeOracle<System> {
   /// The configuration with robot joints `r` whose focus is on check point k (scanner joints solved), and
   /// its checks: scanner range, incidence, Z_R, filters. Writes q even on failure (scanner part undefined).
   template <class R>
-  Verdict place(const Eigen::MatrixBase<R>& r, std::size_t k, Config& q) const noexcept {
+  Verdict place(const Eigen::MatrixBase<R>& r, std::size_t k, Config& q) const {
     q.template head<kRobotDof>() = r;
     return place_at(sys_->robot().forward(q.template head<kRobotDof>()), k, q);
   }
 
   /// `place` for the robot joints already in q, whose flange pose in the robot base frame is `flange`.
-  Verdict place_at(const Pose& flange, std::size_t k, Config& q) const noexcept {
+  Verdict place_at(const Pose& flange, std::size_t k, Config& q) const {
     const Eigen::Matrix3d& fr = flange.linear();
     const Vec3 pf = fr.transpose() * (point_b_[k] - flange.translation());
     const auto s = sys_->scanner().solve(mount_inv_ * pf);
@@ -309,12 +309,12 @@ class MotionModel final : public EdgeOracle<System> {
   /// the incidence limits, filters. `sink(k, q)` sees every check point from the lower end to the upper end
   /// (both included) while the edge is valid so far.
   template <class Sink>
-  Verdict edge(const Config& a, std::size_t ka, const Config& b, std::size_t kb, Sink&& sink) const noexcept {
+  Verdict edge(const Config& a, std::size_t ka, const Config& b, std::size_t kb, Sink&& sink) const {
     if (ka > kb) return ordered(b, kb, a, ka, sink);
     return ordered(a, ka, b, kb, sink);
   }
   /// `edge` without a sink.
-  Verdict edge(const Config& a, std::size_t ka, const Config& b, std::size_t kb) const noexcept {
+  Verdict edge(const Config& a, std::size_t ka, const Config& b, std::size_t kb) const {
     return edge(a, ka, b, kb, [](std::size_t, const Config&) {});
   }
 
@@ -368,7 +368,7 @@ class MotionModel final : public EdgeOracle<System> {
   }
 
   template <class Sink>
-  Verdict ordered(const Config& lo, std::size_t klo, const Config& hi, std::size_t khi, Sink& sink) const noexcept {
+  Verdict ordered(const Config& lo, std::size_t klo, const Config& hi, std::size_t khi, Sink& sink) const {
     const double a0 = path_.arc[klo];
     const double ds = path_.arc[khi] - a0;
     const double speed = path_.speed;

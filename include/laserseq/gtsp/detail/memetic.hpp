@@ -136,6 +136,8 @@ class Memetic {
       stop(StopReason::Target);
     else if (elapsed() >= opt_.time_limit)
       stop(StopReason::TimeLimit);
+    else if (const Interruption why = opt_.stop.check(); why != Interruption::kNone)
+      stop(why == Interruption::kCancelled ? StopReason::Cancelled : StopReason::Deadline);
     return stopped_;
   }
   bool report() {
@@ -412,6 +414,7 @@ class Memetic {
       rep_offsets_[static_cast<std::size_t>(a) + 1] = reps_.size();
     }
     for (int a = 0; a < m_; ++a) {
+      if (should_stop()) break;  // the lists stay partial: the run ends before it uses them much
       for (const int u : representatives(a)) {
         for (int b = 0; b < m_; ++b) {
           if (b == a) continue;
