@@ -69,6 +69,46 @@ void BM_OpwForward(benchmark::State& state) {
 }
 BENCHMARK(BM_OpwForward);
 
+// Two poses per call (OpwModel::forward2, the ladder's motion check); items = poses.
+void BM_OpwForwardPair(benchmark::State& state) {
+  const auto robot = lk::kuka_kr120r2500pro();
+  const auto qs = random_configurations(robot.limits(), 2);
+  std::size_t i = 0;
+  Pose a, b;
+  for (auto _ : state) {
+    robot.forward2(qs[i % kCount], qs[(i + 1) % kCount], a, b);
+    i += 2;
+    benchmark::DoNotOptimize(a);
+    benchmark::DoNotOptimize(b);
+  }
+  state.SetItemsProcessed(2 * static_cast<std::int64_t>(state.iterations()));
+}
+BENCHMARK(BM_OpwForwardPair);
+
+std::vector<laserseq::Vec3> scanner_points(const lk::TwoMirrorScanner& head, std::uint64_t seed) {
+  Rng rng(seed);
+  std::vector<laserseq::Vec3> pts(kCount);
+  for (auto& p : pts) {
+    Eigen::Vector3d u;
+    for (int j = 0; j < 3; ++j) u[j] = rng.uniform(head.limits().lower[j], head.limits().upper[j]);
+    p = head.head_beam(u).translation();
+  }
+  return pts;
+}
+
+// Whether a point is in range and the beam's direction, without atan2 (the ladder's motion check).
+void BM_ScannerQuickSolve(benchmark::State& state) {
+  const lk::TwoMirrorScanner head;
+  const auto pts = scanner_points(head, 3);
+  std::size_t i = 0;
+  for (auto _ : state) {
+    auto s = head.quick_solve(pts[i++ % kCount]);
+    benchmark::DoNotOptimize(s);
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
+}
+BENCHMARK(BM_ScannerQuickSolve);
+
 void BM_ScannerSolve(benchmark::State& state) {
   const lk::TwoMirrorScanner head;
   Rng rng(3);

@@ -15,7 +15,9 @@
 
 #include "laserseq/kinematics/concepts.hpp"
 #include "laserseq/kinematics/incidence.hpp"
+#include "laserseq/kinematics/joint_info.hpp"
 #include "laserseq/kinematics/joint_limits.hpp"
+#include "laserseq/kinematics/linear_track.hpp"
 #include "laserseq/kinematics/numeric_ik.hpp"
 #include "laserseq/kinematics/opw.hpp"
 #include "laserseq/kinematics/opw_chain.hpp"

@@ -1,8 +1,9 @@
 #pragma once
 /// @file
-/// Extension points of the kinematics module: `RobotModel` and `ScannerModel`.
+/// Extension points of the kinematics module: `RobotModel`, `LinkFrameModel` and `ScannerModel`.
 
 #include <Eigen/Core>
+#include <array>
 #include <concepts>
 #include <cstddef>
 #include <string_view>
@@ -58,6 +59,64 @@ concept RobotModel = requires {
   { r.limits() } -> std::convertible_to<const JointLimits<R::kDof>&>;
   { r.forward(q) } -> std::convertible_to<Pose>;
   { r.inverse(pose, out) } -> std::convertible_to<int>;
+};
+
+/// A robot whose link frames are known: what a collision model needs to place link geometry. It asks for
+/// the forward-kinematics half of `RobotModel` only (no `inverse`), so that a bare `SerialChain` models it
+/// as well as `OpwModel`.
+///
+/// Contract:
+/// - `R::kDof`, `R::Joints` (= `Eigen::Matrix<double, kDof, 1>`), `limits()` and `forward(q)` as for
+///   `RobotModel`.
+/// - `R::kLinks` is the (compile-time) number of link frames, the base link included (a serial arm of N
+///   joints has N + 1).
+/// - `link_frames(q)` returns, convertible to `std::array<Pose, kLinks>`, the link frames in the robot base
+///   frame; [0] is the base link. A link's geometry is fixed in its frame.
+/// - `tip()` is the flange in the last link's frame, so that `forward(q) == link_frames(q).back() * tip()`
+///   (to rounding).
+/// - Optionally `link_names()`: kLinks names (e.g. the URDF's), convertible to
+///   `std::array<std::string_view, kLinks>`; see `NamedLinkFrameModel`.
+/// - `link_frames` and `tip` are `const`, never throw, should not allocate (they run per collision query)
+///   and are safe to call from several threads at once.
+///
+/// Example (a linear axis carrying a turntable: two joints, three links):
+/// @code
+/// struct TrackAndTurntable {
+///   static constexpr int kDof = 2, kLinks = 3;
+///   using Joints = Eigen::Matrix<double, 2, 1>;
+///   laserseq::kinematics::JointLimits<2> lim;
+///   const laserseq::kinematics::JointLimits<2>& limits() const noexcept { return lim; }
+///   std::array<laserseq::Pose, 3> link_frames(const Joints& q) const noexcept {
+///     std::array<laserseq::Pose, 3> f;
+///     f[0] = laserseq::Pose::Identity();                                   // the rail
+///     f[1] = laserseq::Pose(Eigen::Translation3d(q[0], 0, 0.5));           // the carriage
+///     f[2] = f[1] * Eigen::AngleAxisd(q[1], Eigen::Vector3d::UnitZ());     // the table
+///     return f;
+///   }
+///   laserseq::Pose tip() const noexcept { return laserseq::Pose(Eigen::Translation3d(0, 0, 0.1)); }
+///   laserseq::Pose forward(const Joints& q) const noexcept { return link_frames(q).back() * tip(); }
+/// };
+/// static_assert(laserseq::kinematics::LinkFrameModel<TrackAndTurntable>);
+/// @endcode
+template <class R>
+concept LinkFrameModel = requires {
+  { R::kDof } -> std::convertible_to<int>;
+  { R::kLinks } -> std::convertible_to<int>;
+  typename R::Joints;
+  requires R::kDof > 0;
+  requires R::kLinks > 0;
+  requires std::same_as<typename R::Joints, Eigen::Matrix<double, R::kDof, 1>>;
+} && requires(const R& r, const typename R::Joints& q) {
+  { r.limits() } -> std::convertible_to<const JointLimits<R::kDof>&>;
+  { r.forward(q) } -> std::convertible_to<Pose>;
+  { r.link_frames(q) } -> std::convertible_to<std::array<Pose, static_cast<std::size_t>(R::kLinks)>>;
+  { r.tip() } -> std::convertible_to<Pose>;
+};
+
+/// A `LinkFrameModel` that names its links: `link_names()` gives kLinks names, base link first.
+template <class R>
+concept NamedLinkFrameModel = LinkFrameModel<R> && requires(const R& r) {
+  { r.link_names() } -> std::convertible_to<std::array<std::string_view, static_cast<std::size_t>(R::kLinks)>>;
 };
 
 /// Why a scanner could not put its focus on a point.

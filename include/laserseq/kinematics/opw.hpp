@@ -13,6 +13,7 @@
 #include <numbers>
 #include <sstream>
 #include <string>
+#include <string_view>
 
 #include "laserseq/core/error.hpp"
 #include "laserseq/core/types.hpp"
@@ -21,6 +22,7 @@
 #include "laserseq/kinematics/detail/periodic.hpp"
 #include "laserseq/kinematics/detail/pose_math.hpp"
 #include "laserseq/kinematics/joint_limits.hpp"
+#include "laserseq/kinematics/serial_chain.hpp"
 #include "laserseq/kinematics/solution_set.hpp"
 
 namespace laserseq::kinematics {
@@ -117,26 +119,91 @@ class OpwModel {
     double t[6];
     for (int i = 0; i < 6; ++i) t[i] = q[i] * p_.signs[i] - p_.offsets[i];
     double s1, c1, s2, c2, s23, c23, s4, c4, s5, c5, s6, c6;
-    detail::fast_sincos(t[0], s1, c1);
-    detail::fast_sincos(t[1], s2, c2);
-    detail::fast_sincos(t[1] + t[2], s23, c23);
-    detail::fast_sincos(t[3], s4, c4);
-    detail::fast_sincos(t[4], s5, c5);
-    detail::fast_sincos(t[5], s6, c6);
+    detail::fast_sincos2(t[0], t[1], s1, c1, s2, c2);
+    detail::fast_sincos2(t[1] + t[2], t[3], s23, c23, s4, c4);
+    detail::fast_sincos2(t[4], t[5], s5, c5, s6, c6);
     // Wrist centre in the arm plane, then rotated by θ1.
     const double cx1 = p_.c2 * s2 + p_.c3 * s23 + p_.a2 * c23 + p_.a1;
     const double cz1 = p_.c2 * c2 + p_.c3 * c23 - p_.a2 * s23;
-    Eigen::Matrix3d r0c;
-    r0c << c1 * c23, -s1, c1 * s23,  //
-        s1 * c23, c1, s1 * s23,      //
-        -s23, 0.0, c23;
-    Eigen::Matrix3d rce;
-    rce << c4 * c5 * c6 - s4 * s6, -c4 * c5 * s6 - s4 * c6, c4 * s5,  //
-        s4 * c5 * c6 + c4 * s6, -s4 * c5 * s6 + c4 * c6, s4 * s5,     //
-        -s5 * c6, s5 * s6, c5;
-    const Eigen::Matrix3d r = r0c * rce;
-    const Vec3 wc(cx1 * c1 - p_.b * s1, cx1 * s1 + p_.b * c1, cz1 + p_.c1);
-    return detail::make_pose(r, wc + p_.c4 * r.col(2));
+    // R = R_0c · R_ce, written out: R_0c = Rz(θ1)·Ry(θ2+θ3), R_ce = Rz(θ4)·Ry(θ5)·Rz(θ6) (row-major a, b).
+    // Each entry is summed as Eigen 3.4 sums a 3 × 3 product with 128-bit SIMD (rows 0 and 1 left to right,
+    // row 2 as x0 + (x1 + x2), the zero of R_0c included), so these are the bits of `r0c * rce`.
+    const double a[9] = {c1 * c23, -s1, c1 * s23, s1 * c23, c1, s1 * s23, -s23, 0.0, c23};
+    const double b[9] = {c4 * c5 * c6 - s4 * s6, -c4 * c5 * s6 - s4 * c6, c4 * s5,
+                         s4 * c5 * c6 + c4 * s6, -s4 * c5 * s6 + c4 * c6, s4 * s5,
+                         -s5 * c6,               s5 * s6,                 c5};
+    Pose pose;
+    auto& m = pose.matrix();
+    for (int j = 0; j < 3; ++j) {
+      m(0, j) = a[0] * b[j] + a[1] * b[3 + j] + a[2] * b[6 + j];
+      m(1, j) = a[3] * b[j] + a[4] * b[3 + j] + a[5] * b[6 + j];
+      m(2, j) = a[6] * b[j] + (a[7] * b[3 + j] + a[8] * b[6 + j]);
+    }
+    m(0, 3) = (cx1 * c1 - p_.b * s1) + p_.c4 * m(0, 2);
+    m(1, 3) = (cx1 * s1 + p_.b * c1) + p_.c4 * m(1, 2);
+    m(2, 3) = (cz1 + p_.c1) + p_.c4 * m(2, 2);
+    m(3, 0) = m(3, 1) = m(3, 2) = 0.0;
+    m(3, 3) = 1.0;
+    return pose;
+  }
+
+  /// `forward` of two joint vectors at once, written to pa and pb: the same operations on the two lanes of
+  /// a vector (detail::Double2), so the same bits as two calls, in about two thirds of the time. For a
+  /// caller with many poses to compute (the ladder's motion checks).
+  template <class D0, class D1>
+  void forward2(const Eigen::MatrixBase<D0>& qa, const Eigen::MatrixBase<D1>& qb, Pose& pa, Pose& pb) const noexcept {
+#if defined(__GNUC__) && !defined(LASERSEQ_NO_VECTOR_EXTENSIONS)
+    using V = detail::Double2;
+    V t[6];
+    bool small = true;
+    for (int i = 0; i < 6; ++i) {
+      t[i] = V{qa[i], qb[i]} * p_.signs[i] - p_.offsets[i];
+      small = small && std::abs(t[i][0]) < 1e5 && std::abs(t[i][1]) < 1e5;
+    }
+    const V t23 = t[1] + t[2];
+    small = small && std::abs(t23[0]) < 1e5 && std::abs(t23[1]) < 1e5;
+    if (!small) {  // fast_sincos's own fallback, one pose at a time
+      pa = forward(qa);
+      pb = forward(qb);
+      return;
+    }
+    V s1, c1, s2, c2, s23, c23, s4, c4, s5, c5, s6, c6;
+    detail::fast_sincos_lanes(t[0], s1, c1);
+    detail::fast_sincos_lanes(t[1], s2, c2);
+    detail::fast_sincos_lanes(t23, s23, c23);
+    detail::fast_sincos_lanes(t[3], s4, c4);
+    detail::fast_sincos_lanes(t[4], s5, c5);
+    detail::fast_sincos_lanes(t[5], s6, c6);
+    // As in `forward`, lane by lane.
+    const V cx1 = p_.c2 * s2 + p_.c3 * s23 + p_.a2 * c23 + p_.a1;
+    const V cz1 = p_.c2 * c2 + p_.c3 * c23 - p_.a2 * s23;
+    const V zero = {0.0, 0.0};
+    const V a[9] = {c1 * c23, -s1, c1 * s23, s1 * c23, c1, s1 * s23, -s23, zero, c23};
+    const V b[9] = {c4 * c5 * c6 - s4 * s6, -c4 * c5 * s6 - s4 * c6, c4 * s5,
+                    s4 * c5 * c6 + c4 * s6, -s4 * c5 * s6 + c4 * c6, s4 * s5,
+                    -s5 * c6,               s5 * s6,                 c5};
+    V m[3][4];
+    for (int j = 0; j < 3; ++j) {
+      m[0][j] = a[0] * b[j] + a[1] * b[3 + j] + a[2] * b[6 + j];
+      m[1][j] = a[3] * b[j] + a[4] * b[3 + j] + a[5] * b[6 + j];
+      m[2][j] = a[6] * b[j] + (a[7] * b[3 + j] + a[8] * b[6 + j]);
+    }
+    m[0][3] = (cx1 * c1 - p_.b * s1) + p_.c4 * m[0][2];
+    m[1][3] = (cx1 * s1 + p_.b * c1) + p_.c4 * m[1][2];
+    m[2][3] = (cz1 + p_.c1) + p_.c4 * m[2][2];
+    auto& ma = pa.matrix();
+    auto& mb = pb.matrix();
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 4; ++j) {
+        ma(i, j) = m[i][j][0];
+        mb(i, j) = m[i][j][1];
+      }
+    ma(3, 0) = ma(3, 1) = ma(3, 2) = mb(3, 0) = mb(3, 1) = mb(3, 2) = 0.0;
+    ma(3, 3) = mb(3, 3) = 1.0;
+#else
+    pa = forward(qa);
+    pb = forward(qb);
+#endif
   }
 
   /// The 8 branches for `pose`, in joint space, without limits or 2π copies; a branch that does not exist
@@ -283,8 +350,68 @@ class OpwModel {
   OpwParameters p_;
   JointLimits<6> limits_;
   double k_ = 0, cpsi_ = 1, spsi_ = 0;  // k = |(a2, c3)|, ψ3 = atan2(a2, c3)
+
+  // Link frames (LinkFrameModel), for collision models: declared after the IK's state, which keeps its
+  // layout.
+ public:
+  static constexpr int kLinks = 7;  ///< link frames: the base link and links 1…6
+
+  /// The serial chain equivalent to an OPW robot (what kinematics::opw_chain returns): the same forward
+  /// kinematics as OpwModel(p, limits), with every link frame parallel to the base frame at q = 0 — for the
+  /// KR 120 R2500 pro its URDF's frames. Throws laserseq::Error for invalid parameters or limits.
+  [[nodiscard]] static SerialChain<6> equivalent_chain(const OpwParameters& p, const JointLimits<6>& limits) {
+    p.validate();
+    // The OPW zero pose (θ = 0): joint axes z, y, y, z, y, z; joint 2 at (a1, b, c1), joint 3 c2 above it,
+    // the wrist centre at (a2, 0, c3) from joint 3, the flange c4 beyond it. With θ_i = s_i·q_i − o_i, the
+    // frame of link i at q = 0 is turned by R0_i = Π_{k≤i} Rot(a_k, −o_k) from the OPW frame; taking every
+    // link frame parallel to the base at q = 0 moves that rotation into the joint origins (R0_{i−1}·p_i) and
+    // axes (R0_{i−1}·s_i·a_i), and leaves R0_6 in the tip. Joint 1 is moved up to c1 along its own axis.
+    const std::array<Vec3, 6> axes{Vec3::UnitZ(), Vec3::UnitY(), Vec3::UnitY(),
+                                   Vec3::UnitZ(), Vec3::UnitY(), Vec3::UnitZ()};
+    const std::array<Vec3, 6> origins{Vec3(0, 0, p.c1), Vec3(p.a1, p.b, 0), Vec3(0, 0, p.c2),
+                                      Vec3(p.a2, 0, p.c3), Vec3::Zero(),     Vec3::Zero()};
+    std::array<ChainJoint, 6> joints;
+    Eigen::Matrix3d r0 = Eigen::Matrix3d::Identity();  // R0_{i−1}
+    for (std::size_t i = 0; i < 6; ++i) {
+      joints[i].origin = Pose::Identity();
+      joints[i].origin.translation() = r0 * origins[i];
+      joints[i].axis = r0 * (p.signs[i] * axes[i]);
+      joints[i].type = JointType::kRevolute;
+      r0 = r0 * Eigen::AngleAxisd(-p.offsets[i], axes[i]).toRotationMatrix();
+    }
+    Pose tip = Pose::Identity();
+    tip.linear() = r0;
+    tip.translation() = r0 * Vec3(0, 0, p.c4);
+    return SerialChain<6>(joints, tip, limits);
+  }
+
+  /// The equivalent chain the link frames come from.
+  [[nodiscard]] const SerialChain<6>& chain() const noexcept { return chain_; }
+  /// The frames of the base link and links 1…6 in the base frame (those of chain()); the flange is
+  /// `link_frames(q)[6] * tip()`, forward(q) to rounding (forward is the closed form, not this product).
+  template <class Derived>
+  [[nodiscard]] std::array<Pose, 7> link_frames(const Eigen::MatrixBase<Derived>& q) const noexcept {
+    return chain_.link_frames(q);
+  }
+  /// The flange in link 6's frame.
+  [[nodiscard]] const Pose& tip() const noexcept { return chain_.tip(); }
+  /// The links' names, as in the KR 120 URDF: "base_link", "link_1" … "link_6".
+  [[nodiscard]] static constexpr std::array<std::string_view, 7> link_names() noexcept {
+    return {"base_link", "link_1", "link_2", "link_3", "link_4", "link_5", "link_6"};
+  }
+
+ private:
+  // Validates as the constructor does (parameters, then limits) before building the chain: this
+  // initialiser runs before the constructor's body.
+  static SerialChain<6> checked_chain(const OpwParameters& p, const JointLimits<6>& limits) {
+    p.validate();
+    limits.validate("OpwModel limits");
+    return equivalent_chain(p, limits);
+  }
+  SerialChain<6> chain_ = checked_chain(p_, limits_);
 };
 
 static_assert(RobotModel<OpwModel>);
+static_assert(NamedLinkFrameModel<OpwModel>);
 
 }  // namespace laserseq::kinematics

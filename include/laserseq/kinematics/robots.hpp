@@ -34,6 +34,20 @@ inline JointLimits<6> kr120r2500pro_limits() {
                                       {136, 130, 120, 292, 258, 284});
 }
 
+/// OPW parameters of an ABB IRB 6640 (the 2.55 m variants): from its published DH table (d1 0.78, a1 0.32,
+/// a2 1.075, a3 0.2, d4 1.3925, d6 0.2 m) in ABB's joint conventions (axis 3 offset by −90°, every sign +1).
+inline OpwParameters abb_irb6640_parameters() noexcept {
+  return {0.320, -0.200, 0.0, 0.780, 1.075, 1.3925, 0.200, detail::kAbbOffsets, detail::kPlusSigns};
+}
+
+/// Limits of the ABB IRB 6640-180/2.55 as its product specification gives them. Degrees: axis 1 ±170,
+/// axis 2 −65…+85, axis 3 −180…+70, axis 4 ±300, axis 5 ±120, axis 6 ±360; speeds 100/90/90/170/120/190 °/s.
+/// No acceleration limits.
+inline JointLimits<6> abb_irb6640_limits() {
+  return JointLimits<6>::from_degrees({-170, -65, -180, -300, -120, -360}, {170, 85, 70, 300, 120, 360},
+                                      {100, 90, 90, 170, 120, 190});
+}
+
 /// The default robot: KUKA KR 120 R2500 pro as an OPW model with its limits (flange = URDF tool0).
 inline OpwModel kuka_kr120r2500pro() { return OpwModel(kr120r2500pro_parameters(), kr120r2500pro_limits()); }
 
@@ -64,9 +78,10 @@ struct OpwRobot {
   OpwParameters parameters;  ///< geometry and joint conventions
 };
 
-/// The OPW parameter sets of the data README. Only the KR 120 R2500 pro comes with joint limits (see
-/// kr120r2500pro_limits); for the others supply the datasheet's limits to OpwModel.
-inline std::array<OpwRobot, 8> opw_parameter_sets() noexcept {
+/// The OPW parameter sets of the data README, and the ABB IRB 6640. Only the KR 120 R2500 pro and the
+/// IRB 6640 come with joint limits (kr120r2500pro_limits, abb_irb6640_limits); for the others supply the
+/// datasheet's limits to OpwModel.
+inline std::array<OpwRobot, 9> opw_parameter_sets() noexcept {
   using detail::kAbbOffsets, detail::kKukaOffsets, detail::kKukaSigns, detail::kPlusSigns;
   return {{
       {"KUKA KR 120 R2500 pro", kr120r2500pro_parameters()},
@@ -77,6 +92,7 @@ inline std::array<OpwRobot, 8> opw_parameter_sets() noexcept {
       {"ABB IRB 2400-10", {0.100, -0.135, 0, 0.615, 0.705, 0.755, 0.085, kAbbOffsets, kPlusSigns}},
       {"ABB IRB 4600-60/2.05", {0.175, -0.175, 0, 0.495, 0.900, 0.960, 0.135, kAbbOffsets, kPlusSigns}},
       {"Staubli TX40", {0, 0, 0.035, 0.320, 0.225, 0.225, 0.065, kAbbOffsets, kPlusSigns}},
+      {"ABB IRB 6640-180/2.55", abb_irb6640_parameters()},
   }};
 }
 

@@ -16,6 +16,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 #include <sstream>
 #include <string>
@@ -108,6 +109,10 @@ class TwoMirrorScanner {
     p_.validate();
     mount_inv_ = p_.mount.inverse(Eigen::Isometry);
     path0_ = p_.mirror_spacing + p_.working_distance;
+    for (int j = 0; j < 2; ++j) {  // the mirror limits as `solve` compares them, on the tangent of θ = 2φ
+      tan_lower_[j] = std::tan(2.0 * (p_.limits.lower[j] - kSlack));
+      tan_upper_[j] = std::tan(2.0 * (p_.limits.upper[j] + kSlack));
+    }
   }
 
   /// The parameters.
@@ -135,6 +140,14 @@ class TwoMirrorScanner {
     r.col(1) = d2.cross(x);
     r.col(2) = d2;
     return detail::make_pose(r, f);
+  }
+
+  /// The beam direction after mirror 2 in the head frame: the z axis of `head_beam(u)`, to the bit, without
+  /// the focus point or the rest of the frame (two sines and cosines, no division). What an incidence test
+  /// needs.
+  template <class Derived>
+  [[nodiscard]] Vec3 head_beam_direction(const Eigen::MatrixBase<Derived>& u) const noexcept {
+    return direction(u[0], u[1]);
   }
 
   /// The focal-spot frame in the flange frame (mount · head_beam(u)).
@@ -185,6 +198,118 @@ class TwoMirrorScanner {
     return s;
   }
 
+  /// What `quick_solve` tells.
+  struct QuickSolution {
+    /// kOk: `solve(p)` succeeds; kOut: it fails; kUnsure: p is too close to a mirror limit to tell
+    /// without `solve` (about 1e-12 relative to the point's distance: hardly ever).
+    enum class Kind : std::uint8_t { kOk, kOut, kUnsure };
+    Kind kind = Kind::kUnsure;      ///< the answer
+    Vec3 direction = Vec3::Zero();  ///< kOk: the beam direction times `scale` (not normalised)
+    double scale = 0;               ///< kOk: the length of `direction`, about
+  };
+  /// Bound on each coordinate of `direction / scale` − `head_beam_direction(solve(p).u)` (the latter is
+  /// computed from rounded angles that `solve` may also have moved onto a limit, by up to its 1e-12 rad
+  /// slack).
+  static constexpr double kQuickDirectionError = 1e-11;
+
+  /// Whether `solve(p)` succeeds — told for certain, without its atan2 calls, except for a point within
+  /// about 1e-12 (relative) of a mirror limit — and, when it does, the beam direction in the head frame
+  /// from p itself, without a division: (x·ρ, a·y, a·z) = L·ρ·(x/L, a·y/(L·ρ), a·z/(L·ρ)) with
+  /// ρ = hypot(y, z), a = ρ + e, L = hypot(x, a); the unit vector is head_beam_direction(solve(p).u) in
+  /// real arithmetic (θ1 = atan2(x, a), θ2 = atan2(y, z)), within kQuickDirectionError in floating point.
+  /// The focus limit is tested on solve's own focus offset (the same operations) with a 1e-12 m margin;
+  /// the mirror limits on the tangents, with a margin that covers atan2's rounding. For a caller that needs only a verdict and the
+  /// direction: a test within the limits with a margin above kQuickDirectionError · scale gives the verdict
+  /// `solve` and `head_beam_direction` would give.
+  [[nodiscard]] [[gnu::always_inline]] QuickSolution quick_solve(const Vec3& p) const noexcept {
+    // Computed through, then told: no branch before the verdict, so that a caller's next point can overlap
+    // this one's square roots.
+    using Kind = QuickSolution::Kind;
+    const double x = p.x(), y = p.y(), z = p.z();
+    const double rho = std::sqrt(y * y + z * z);
+    const double a = rho + p_.mirror_spacing;
+    const double len = std::sqrt(x * x + a * a);
+    const double focus = len - path0_;  // solve's δ, to the bit
+    // φ = atan2(n, d)/2 (d > 0) against [lower − slack, upper + slack]: n against d·tan(2·limit), which
+    // tan preserves (|2·limit| < π/4). The margin: 1e-12 of the magnitudes, far above atan2's rounding.
+    const auto side = [&](double n, double d, int j) {  // 0 inside, 1 outside, 2 unsure
+      constexpr double kMargin = 1e-12;
+      const double gl = n - d * tan_lower_[j], tl = kMargin * (std::abs(n) + d * (std::abs(tan_lower_[j]) + 1.0));
+      const double gh = n - d * tan_upper_[j], th = kMargin * (std::abs(n) + d * (std::abs(tan_upper_[j]) + 1.0));
+      const bool out = (gl < -tl) | (gh > th), unsure = (gl <= tl) | (gh >= -th);
+      return out ? 1 : (unsure ? 2 : 0);
+    };
+    const int m1 = side(x, a, 0), m2 = side(y, z, 1);
+    QuickSolution s;
+    s.direction = Vec3(x * rho, a * y, a * z);
+    s.scale = len * rho;
+    // solve's failures: kInvalidInput, kBehindHead, a limit. z and the focus are solve's to the bit where the
+    // compiler contracts no multiply-add; margins keep the answer certain where it may.
+    const double flo = p_.limits.lower[2] - kSlack, fhi = p_.limits.upper[2] + kSlack;
+    const bool finite = std::isfinite(x) && std::isfinite(y) && std::isfinite(z);
+    const bool out = !finite || !(z > -kQuickZ) || focus < flo - kQuickFocus || focus > fhi + kQuickFocus ||
+                     m1 == 1 || m2 == 1;
+    const bool unsure = !(z > kQuickZ) || !(focus > flo + kQuickFocus && focus < fhi - kQuickFocus) || m1 == 2 ||
+                        m2 == 2;
+    s.kind = out ? Kind::kOut : (unsure ? Kind::kUnsure : Kind::kOk);
+    return s;
+  }
+
+#if defined(__GNUC__) && !defined(LASERSEQ_NO_VECTOR_EXTENSIONS)
+  /// `quick_solve` of two points at once, lane by lane.
+  struct QuickSolution2 {
+    QuickSolution::Kind kind[2];     ///< each point's answer
+    detail::Double2 dx, dy, dz;      ///< kOk: the direction (times scale), lane by lane
+    detail::Double2 scale;           ///< kOk: its length, about
+  };
+  /// `quick_solve` of the points (x[0], y[0], z[0]) and (x[1], y[1], z[1]): the same operations on the two
+  /// lanes of a vector (the same answers, the same bits where they are exact), in about half the time of
+  /// two calls.
+  [[nodiscard]] [[gnu::always_inline]] QuickSolution2 quick_solve2(detail::Double2 x, detail::Double2 y,
+                                                                   detail::Double2 z) const noexcept {
+    using Kind = QuickSolution::Kind;
+    using V = detail::Double2;
+    const V rho = detail::sqrt_lanes(y * y + z * z);
+    const V a = rho + p_.mirror_spacing;
+    const V len = detail::sqrt_lanes(x * x + a * a);
+    const V focus = len - path0_;  // solve's δ, to the bit, lane by lane
+    constexpr double kMargin = 1e-12;
+    const V ax = detail::abs_lanes(x), ay = detail::abs_lanes(y);
+    const V gl1 = x - a * tan_lower_[0], tl1 = kMargin * (ax + a * (std::abs(tan_lower_[0]) + 1.0));
+    const V gh1 = x - a * tan_upper_[0], th1 = kMargin * (ax + a * (std::abs(tan_upper_[0]) + 1.0));
+    const V gl2 = y - z * tan_lower_[1], tl2 = kMargin * (ay + z * (std::abs(tan_lower_[1]) + 1.0));
+    const V gh2 = y - z * tan_upper_[1], th2 = kMargin * (ay + z * (std::abs(tan_upper_[1]) + 1.0));
+    QuickSolution2 s;
+    s.dx = x * rho;
+    s.dy = a * y;
+    s.dz = a * z;
+    s.scale = len * rho;
+    const double flo = p_.limits.lower[2] - kSlack, fhi = p_.limits.upper[2] + kSlack;
+    for (int i = 0; i < 2; ++i) {  // as in quick_solve
+      const bool finite = std::isfinite(x[i]) && std::isfinite(y[i]) && std::isfinite(z[i]);
+      const bool out = !finite || !(z[i] > -kQuickZ) || focus[i] < flo - kQuickFocus ||
+                       focus[i] > fhi + kQuickFocus || gl1[i] < -tl1[i] || gh1[i] > th1[i] || gl2[i] < -tl2[i] ||
+                       gh2[i] > th2[i];
+      const bool unsure = !(z[i] > kQuickZ) || !(focus[i] > flo + kQuickFocus && focus[i] < fhi - kQuickFocus) ||
+                          gl1[i] <= tl1[i] || gh1[i] >= -th1[i] || gl2[i] <= tl2[i] || gh2[i] >= -th2[i];
+      s.kind[i] = out ? Kind::kOut : (unsure ? Kind::kUnsure : Kind::kOk);
+    }
+    return s;
+  }
+#endif
+
+  /// The joints `solve(p)` gives, within a few ulp (detail::fast_atan2 for its std::atan2 calls, the same
+  /// clamping), for a point `quick_solve` found in range. For a caller whose use of them does not depend
+  /// on their last bits.
+  [[nodiscard]] Joints quick_joints(const Vec3& p) const noexcept {
+    const double rho = std::sqrt(p.y() * p.y() + p.z() * p.z());
+    const double a = rho + p_.mirror_spacing;
+    double u[3] = {0.5 * detail::fast_atan2(p.x(), a), 0.5 * detail::fast_atan2(p.y(), p.z()),
+                   std::sqrt(p.x() * p.x() + a * a) - path0_};
+    for (int j = 0; j < 3; ++j) u[j] = std::clamp(u[j], p_.limits.lower[j], p_.limits.upper[j]);
+    return Joints(u[0], u[1], u[2]);
+  }
+
   /// `solve` for a point given in the flange frame.
   [[nodiscard]] ScanSolution<3> solve_flange(const Vec3& p_flange) const noexcept {
     return solve(mount_inv_ * p_flange);
@@ -192,6 +317,8 @@ class TwoMirrorScanner {
 
  private:
   static constexpr double kSlack = 1e-12;
+  static constexpr double kQuickZ = 1e-9;       // m: quick_solve's margin on z > 0
+  static constexpr double kQuickFocus = 1e-12;  // m: quick_solve's margin on the focus limits
 
   // Traces the ray through both mirrors: h2 is the hit point on mirror 2, d2 the output direction; returns
   // the path length from P1 to h2. The incoming beam meets mirror 1 on its rotation axis, at P1, whatever
@@ -213,9 +340,26 @@ class TwoMirrorScanner {
     return t2;
   }
 
+  // The output direction of `trace` alone, written out in scalars: the same operations in the same order
+  // as trace's Eigen expressions (each dot product summed left to right, 2·x·n as (2·x)·n, the zeros of
+  // d0 = e_x and of the normals' third and first coordinates included), so the same bits, without the
+  // round trip through memory that the small vector temporaries cost there.
+  [[nodiscard]] Vec3 direction(double phi1, double phi2) const noexcept {
+    constexpr double r = std::numbers::sqrt2 / 2;
+    double c1, s1, c2, s2;
+    detail::fast_sincos2(phi1, phi2, s1, c1, s2, c2);
+    const double n1x = r * (s1 - c1), n1y = r * (s1 + c1), n1z = 0.0;
+    const double n2x = 0.0, n2y = r * (s2 - c2), n2z = r * (s2 + c2);
+    const double k1 = 2.0 * ((1.0 * n1x + 0.0 * n1y) + 0.0 * n1z);
+    const double d1x = 1.0 - k1 * n1x, d1y = 0.0 - k1 * n1y, d1z = 0.0 - k1 * n1z;
+    const double k2 = 2.0 * ((d1x * n2x + d1y * n2y) + d1z * n2z);
+    return Vec3(d1x - k2 * n2x, d1y - k2 * n2y, d1z - k2 * n2z);
+  }
+
   TwoMirrorScannerParameters p_;
   Pose mount_inv_;
   double path0_ = 0;
+  double tan_lower_[2] = {0, 0}, tan_upper_[2] = {0, 0};  // tan(2·(limit ∓ slack)) of each mirror
 };
 
 static_assert(ScannerModel<TwoMirrorScanner>);

@@ -45,6 +45,7 @@ template <int N>
 class SerialChain {
  public:
   static constexpr int kDof = N;  ///< joints
+  static constexpr int kLinks = N + 1;  ///< link frames, the base link included (see link_frames)
   /// A joint vector (rad or m per joint).
   using Joints = Eigen::Matrix<double, N, 1>;
   /// Geometric Jacobian in the base frame at the tip origin: rows 0-2 linear velocity, 3-5 angular velocity.

@@ -5,6 +5,13 @@
 // The table holds atan(k/16) correctly rounded (generated with mpmath at 200 bits).
 
 #include <cmath>
+#if defined(__GNUC__) && !defined(LASERSEQ_NO_VECTOR_EXTENSIONS)
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#elif defined(__aarch64__)
+#include <arm_neon.h>
+#endif
+#endif
 
 namespace laserseq::kinematics::detail {
 
@@ -137,6 +144,76 @@ inline constexpr double kSinThirtySeconds[64] = {
   const double sa = kSinThirtySeconds[idx], ca = kSinThirtySeconds[(idx + 16) & 63];
   s = sa * cr + ca * sr;
   c = ca * cr - sa * sr;
+}
+
+#if defined(__GNUC__) && !defined(LASERSEQ_NO_VECTOR_EXTENSIONS)
+/// Two doubles in one 128-bit vector (GCC/Clang vector extension: SSE2 on x86-64, NEON on AArch64).
+/// Arithmetic on it is lane by lane, each lane rounded as the scalar operation would be.
+using Double2 = double __attribute__((vector_size(16)));
+inline constexpr bool kHaveDouble2 = true;
+
+/// `fast_sincos` of both lanes of x: the same operations in the same order on each lane, so the same bits
+/// as two calls, in about half the instructions. Both lanes must lie in (−1e5, 1e5) (see fast_sincos2).
+[[gnu::always_inline]] inline void fast_sincos_lanes(Double2 x, Double2& s, Double2& c) noexcept {
+  // Constants as whole vectors (one load each, rather than a scalar load and a broadcast).
+  constexpr Double2 kInvPi32 = {0x1.45f306dc9c883p+3, 0x1.45f306dc9c883p+3};
+  constexpr Double2 kPi32Hi = {0x1.921fb54400000p-4, 0x1.921fb54400000p-4};
+  constexpr Double2 kPi32Lo = {0x1.0b4611a626331p-38, 0x1.0b4611a626331p-38};
+  constexpr Double2 kRound = {0x1.8p52, 0x1.8p52};
+  constexpr Double2 kS3 = {-1.0 / 6, -1.0 / 6}, kS5 = {1.0 / 120, 1.0 / 120}, kS7 = {-1.0 / 5040, -1.0 / 5040},
+                    kS9 = {1.0 / 362880, 1.0 / 362880};
+  constexpr Double2 kOne = {1.0, 1.0}, kC2 = {-0.5, -0.5}, kC4 = {1.0 / 24, 1.0 / 24},
+                    kC6 = {-1.0 / 720, -1.0 / 720}, kC8 = {1.0 / 40320, 1.0 / 40320};
+  const Double2 kf = (x * kInvPi32 + kRound) - kRound;
+  const auto i0 = static_cast<unsigned>(static_cast<long long>(kf[0]) & 63);
+  const auto i1 = static_cast<unsigned>(static_cast<long long>(kf[1]) & 63);
+  const Double2 r = (x - kf * kPi32Hi) - kf * kPi32Lo;
+  const Double2 r2 = r * r;
+  const Double2 sr = r + r * r2 * (kS3 + r2 * (kS5 + r2 * (kS7 + r2 * kS9)));
+  const Double2 cr = kOne + r2 * (kC2 + r2 * (kC4 + r2 * (kC6 + r2 * kC8)));
+  const Double2 sa = {kSinThirtySeconds[i0], kSinThirtySeconds[i1]};
+  const Double2 ca = {kSinThirtySeconds[(i0 + 16) & 63], kSinThirtySeconds[(i1 + 16) & 63]};
+  s = sa * cr + ca * sr;
+  c = ca * cr - sa * sr;
+}
+/// The square roots of both lanes, correctly rounded (as std::sqrt) — for arguments that are not negative
+/// (a negative one gives NaN without setting errno).
+[[gnu::always_inline]] inline Double2 sqrt_lanes(Double2 x) noexcept {
+#if defined(__SSE2__)
+  return _mm_sqrt_pd(x);
+#elif defined(__aarch64__)
+  return vsqrtq_f64(x);
+#else
+  return Double2{std::sqrt(x[0]), std::sqrt(x[1])};
+#endif
+}
+/// |x| of both lanes.
+[[gnu::always_inline]] inline Double2 abs_lanes(Double2 x) noexcept { return x < 0.0 ? -x : x; }
+#else
+inline constexpr bool kHaveDouble2 = false;
+#endif
+
+/// `fast_sincos` of two angles at once (on the two lanes of a vector where the compiler has them): the
+/// same bits as two calls, in about half the instructions. Falls back to two calls when either angle is
+/// outside (−1e5, 1e5) or not finite.
+[[gnu::always_inline]] inline void fast_sincos2(double x0, double x1, double& s0, double& c0, double& s1,
+                                                double& c1) noexcept {
+#if defined(__GNUC__) && !defined(LASERSEQ_NO_VECTOR_EXTENSIONS)
+  if (!(std::abs(x0) < 1e5 && std::abs(x1) < 1e5)) {
+    fast_sincos(x0, s0, c0);
+    fast_sincos(x1, s1, c1);
+    return;
+  }
+  Double2 s, c;
+  fast_sincos_lanes(Double2{x0, x1}, s, c);
+  s0 = s[0];
+  s1 = s[1];
+  c0 = c[0];
+  c1 = c[1];
+#else
+  fast_sincos(x0, s0, c0);
+  fast_sincos(x1, s1, c1);
+#endif
 }
 
 }  // namespace laserseq::kinematics::detail
