@@ -4,6 +4,8 @@
 /// and `is_symmetric`, how a metric says whether m(a, b) == m(b, a).
 
 #include <concepts>
+#include <string>
+#include <string_view>
 
 namespace laserseq::cost {
 
@@ -11,9 +13,11 @@ namespace laserseq::cost {
 /// configuration b.
 ///
 /// Contract:
-/// - `m(a, b)` is `const`, returns a `double` and does not throw (mark it `noexcept`); it is called for
-///   every pair of sampled configurations when the E-GTSP is built, so it should be cheap: inline, no
-///   allocation, no virtual call.
+/// - `m(a, b)` is `const` and returns a `double`; it is called for every pair of sampled configurations the
+///   E-GTSP solver looks at, so it should be cheap: inline, no allocation, no virtual call. It should not
+///   throw: an exception ends a planning run with an error naming the metric.
+/// - An optional `name()` (convertible to std::string_view) names it in reports and in the plan file's
+///   objective (see `metric_name`).
 /// - Pure and thread-safe: the same arguments give the same value, from any number of threads at once on
 ///   one shared metric (no mutable scratch inside).
 /// - Non-negative and finite for finite arguments, and `m(a, a) == 0`.
@@ -44,6 +48,18 @@ template <class M, class Config>
 concept CostMetric = std::copy_constructible<M> && requires(const M& m, const Config& a, const Config& b) {
   { m(a, b) } -> std::convertible_to<double>;
 };
+
+/// The metric's `name()`, or "unnamed metric".
+template <class M>
+[[nodiscard]] std::string metric_name(const M& m) {
+  if constexpr (requires {
+                  { m.name() } -> std::convertible_to<std::string_view>;
+                }) {
+    return std::string(std::string_view(m.name()));
+  } else {
+    return "unnamed metric";
+  }
+}
 
 /// True when the metric type declares `static constexpr bool kSymmetric = true`.
 template <class M>

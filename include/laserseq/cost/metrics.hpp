@@ -56,6 +56,8 @@ template <int N>
 class PerJointTime {
  public:
   static constexpr bool kSymmetric = true;     ///< m(a, b) == m(b, a), exactly
+  /// The metric's name in reports and plan files.
+  [[nodiscard]] static constexpr std::string_view name() noexcept { return "per-joint time"; }
   static constexpr bool kMonotone = true;      ///< a non-decreasing function of the |b_j − a_j|
   static constexpr int kDof = N;               ///< joints
   using Vector = Eigen::Matrix<double, N, 1>;  ///< a joint vector
@@ -107,6 +109,8 @@ template <int N>
 class TrapezoidalTime {
  public:
   static constexpr bool kSymmetric = true;     ///< m(a, b) == m(b, a), exactly
+  /// The metric's name in reports and plan files.
+  [[nodiscard]] static constexpr std::string_view name() noexcept { return "trapezoidal time"; }
   static constexpr bool kMonotone = true;      ///< a non-decreasing function of the |b_j − a_j|
   static constexpr int kDof = N;               ///< joints
   using Vector = Eigen::Matrix<double, N, 1>;  ///< a joint vector
@@ -177,6 +181,8 @@ template <int N>
 class WeightedDistance {
  public:
   static constexpr bool kSymmetric = true;     ///< m(a, b) == m(b, a), exactly
+  /// The metric's name in reports and plan files.
+  [[nodiscard]] static constexpr std::string_view name() noexcept { return "weighted distance"; }
   static constexpr bool kMonotone = true;      ///< a non-decreasing function of the |b_j − a_j|
   static constexpr int kDof = N;               ///< joints
   using Vector = Eigen::Matrix<double, N, 1>;  ///< a joint vector
