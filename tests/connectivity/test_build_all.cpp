@@ -147,18 +147,40 @@ TEST(BuildAll, AProgressCallbackThatThrowsStopsTheBuild) {
   }
 }
 
+// A filter that requests the stop at its n-th call, so that the cancellation arrives while builds run.
+struct CancellingFilter {
+  std::shared_ptr<std::stop_source> cancel;
+  std::shared_ptr<std::atomic<long>> calls = std::make_shared<std::atomic<long>>(0);
+  long at = 0;
+  bool operator()(const Config&) const {
+    if (calls->fetch_add(1) == at) cancel->request_stop();
+    return true;
+  }
+};
+
 TEST(BuildAll, CancellationLeavesTheUnbuiltJobsMarked) {
   const Jobs j({"o09", "c04", "o05", "o02", "c12"});
-  const lc::LadderBuilder builder(reference().sys, lc::LadderOptions{});
-  for (const unsigned threads : {1u, 2u, 3u}) {
+  // One thread: a stop requested after the first job's progress report leaves exactly the others unbuilt.
+  {
+    const lc::LadderBuilder builder(reference().sys, lc::LadderOptions{});
     std::stop_source cancel;
-    const laserseq::StopCondition stop(cancel.get_token());
     const auto r = lc::build_all(
-        builder, j.span(), threads,
+        builder, j.span(), 1,
         [&](std::size_t done, std::size_t) {
           if (done == 1) cancel.request_stop();
         },
-        stop);
+        laserseq::StopCondition(cancel.get_token()));
+    std::size_t built = 0;
+    for (const auto& c : r) built += c.report().interrupted == laserseq::Interruption::kNone ? 1 : 0;
+    EXPECT_EQ(built, 1u);
+  }
+  // Several threads: a stop requested from inside the builds (a filter) interrupts the running ones and
+  // leaves the unstarted ones marked; whatever was built to the end is a whole result.
+  for (const unsigned threads : {2u, 3u}) {
+    auto cancel = std::make_shared<std::stop_source>();
+    const ls::FilterChain chain(CancellingFilter{cancel, std::make_shared<std::atomic<long>>(0), 2000});
+    const lc::LadderBuilder builder(reference().sys, lc::LadderOptions{}, chain);
+    const auto r = lc::build_all(builder, j.span(), threads, {}, laserseq::StopCondition(cancel->get_token()));
     ASSERT_EQ(r.size(), j.jobs.size());
     std::size_t built = 0, interrupted = 0;
     for (const auto& c : r) {
@@ -172,11 +194,11 @@ TEST(BuildAll, CancellationLeavesTheUnbuiltJobsMarked) {
         EXPECT_FALSE(c.report().reason.empty());
       }
     }
-    EXPECT_GE(built, 1u) << threads;
-    EXPECT_GE(interrupted, 1u) << threads;
+    EXPECT_GE(interrupted, j.jobs.size() - threads) << threads;
     EXPECT_EQ(built + interrupted, j.jobs.size());
   }
   // A condition that has already stopped builds nothing.
+  const lc::LadderBuilder builder(reference().sys, lc::LadderOptions{});
   std::stop_source cancelled;
   cancelled.request_stop();
   const auto none = lc::build_all(builder, j.span(), 2, {}, laserseq::StopCondition(cancelled.get_token()));

@@ -39,8 +39,8 @@ struct ConnectivityJob {
 
 /// Builds every job with `builder` on `threads` threads (0: the hardware's concurrency) and returns the
 /// results in job order. The results do not depend on the thread count. Contours are shared out one at a
-/// time, longest first; when there are more threads than jobs, a contour's entry and exit sides are swept
-/// at once. `progress(done, total)`, when given, is called once per finished job with `done` counting
+/// time, longest first (shortest first when `stop` has a deadline, so that as many as possible finish); when
+/// there are more threads than jobs, a contour's entry and exit sides are swept at once. `progress(done, total)`, when given, is called once per finished job with `done` counting
 /// 1 … total, on the calling thread only (never concurrently) — keep it short.
 ///
 /// Stopping: `stop` is asked before every job and, inside a build, before every layer; a job it stopped
@@ -63,11 +63,15 @@ std::vector<ContourConnectivity<System>> build_all(const LadderBuilder<System, F
   const unsigned workers = laserseq::detail::worker_count(threads, n);
   const unsigned per_job = workers < threads ? 2u : 1u;
 
-  // Longest contours first, so that a long one does not start last.
+  // Longest contours first, so that a long one does not start last; under a deadline shortest first, so that
+  // as many contours as possible are built by then (the order changes no result, only which finish).
   std::vector<std::size_t> order(n);
   for (std::size_t i = 0; i < n; ++i) order[i] = i;
-  std::stable_sort(order.begin(), order.end(),
-                   [&](std::size_t a, std::size_t b) { return jobs[a].contour->length() > jobs[b].contour->length(); });
+  const bool shortest_first = stop.deadline().has_value();
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    const double la = jobs[a].contour->length(), lb = jobs[b].contour->length();
+    return shortest_first ? la < lb : la > lb;
+  });
   std::size_t done = 0;
   std::vector<char> built(n, 0);  // written by the worker of each job, read after they are joined
   const laserseq::detail::ParallelRun run = laserseq::detail::parallel_for(

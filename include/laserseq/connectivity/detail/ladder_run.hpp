@@ -185,6 +185,7 @@ class LadderRun {
     std::vector<std::uint32_t> hints;
     std::vector<std::pair<std::array<std::int64_t, kRobotDof>, std::uint32_t>> keys;
     std::vector<char> keep;
+    typename Model::EdgeScratch edge;
   };
 
   [[nodiscard]] std::string where() const { return "LadderBuilder::build: contour \"" + contour_.id() + "\""; }
@@ -380,14 +381,21 @@ class LadderRun {
 
   // The bits of every candidate from the source layer: bits(b) = ∪ bits(a) over valid edges a → b, an edge
   // tested only when it would add bits (a candidate's own parent first, then the sources with most bits).
-  // Fills s.bits (cands × words) and s.hints (cands × kHints).
+  // Fills s.bits (cands × words) and s.hints (cands × kHints). With `reasons`, every failed edge is counted
+  // in `fails` by the first reason along it (MotionModel::edge); without, edges are only told valid or not
+  // (MotionModel::edge_ok, cheaper) and `fails` is left alone: the bits, hints and counts are the same
+  // either way, so a caller asks for the reasons only when it needs them (a layer that no edge reaches).
   void propagate(const Layer& src, std::size_t words, const std::vector<Candidate>& cands, std::size_t kb,
-                 std::uint8_t side, Scratch& s, std::size_t& tested, std::size_t& valid, FailureCounts& fails) const {
+                 std::uint8_t side, Scratch& s, std::size_t& tested, std::size_t& valid, FailureCounts& fails,
+                 bool reasons = false) const {
     sorted_sources(src, words, s);
     s.all.assign(words, 0);
     for (const std::uint32_t a : s.order) unite(s.all.data(), &src.bits[a * words], words);
     s.bits.assign(cands.size() * words, 0);
     s.hints.assign(cands.size() * kHints, kNone);
+    // The robot joints' pre-check of every edge (the same comparisons as MotionModel::edge's first ones),
+    // here, where it rejects most edges without a call.
+    const std::array<double, kRobotDof> bound = model_->step_bounds(src.check, kb);
     for (std::size_t t = 0; t < cands.size(); ++t) {
       std::uint64_t* b = &s.bits[t * words];
       std::uint32_t* h = &s.hints[t * kHints];
@@ -395,10 +403,17 @@ class LadderRun {
       const Config& qb = cands[t].q;
       auto try_edge = [&](std::uint32_t a) {
         ++tested;
-        const Verdict v = model_->edge(src.nodes[a], src.check, qb, kb);
-        if (!v.ok) {
-          fails.add(v);
-          return;
+        const Config& qa = src.nodes[a];
+        if (reasons) {
+          const Verdict v = model_->edge(qa, src.check, qb, kb);
+          if (!v.ok) {
+            fails.add(v);
+            return;
+          }
+        } else {
+          for (int j = 0; j < kRobotDof; ++j)
+            if (!(std::abs(qb[j] - qa[j]) <= bound[static_cast<std::size_t>(j)])) return;
+          if (!model_->edge_ok(qa, src.check, qb, kb, s.edge)) return;
         }
         ++valid;
         unite(b, &src.bits[a * words], words);
@@ -442,6 +457,10 @@ class LadderRun {
     l.hints.shrink_to_fit();
     if (l.nodes.empty()) {
       side.died = g;
+      if (!s.cands.empty()) {  // why every edge failed: the same tests again, with their reasons
+        std::size_t tested = 0, valid = 0;
+        propagate(src, side.words, s.cands, kb, 0, s, tested, valid, edge_fails, true);
+      }
       side.reason = (side.dir > 0 ? "no entry reaches " : "no exit is reachable from ") + at_layer(g) + ": " +
                     (s.cands.empty() ? no_node_reason(st, node_fails, src.nodes.size())
                                      : no_edge_reason(side.dir > 0 ? g - 1 : g + 1, g, edge_fails));
@@ -533,9 +552,13 @@ class LadderRun {
                      no_node_reason(st, node_fails, fs.nodes.size() + bs.nodes.size());
       } else if (with_f == 0) {
         fwd.died = m;
+        std::size_t tested = 0, valid = 0;  // why every edge failed: the same tests again, with their reasons
+        propagate(fs, wf, cands, km, 0, s, tested, valid, fails_f, true);
         fwd.reason = "no entry reaches " + at_layer(m) + ": " + no_edge_reason(m - 1, m, fails_f);
       } else if (with_b == 0) {
         bwd.died = m;
+        std::size_t tested = 0, valid = 0;
+        propagate(bs, wb, cands, km, 1, sb, tested, valid, fails_b, true);
         bwd.reason = "no exit is reachable from " + at_layer(m) + ": " + no_edge_reason(m, m + 1, fails_b);
       } else {
         meet_reason_ = "entries reach " + std::to_string(with_f) + " configurations of " + at_layer(m) +
@@ -566,7 +589,7 @@ class LadderRun {
         const std::uint64_t* bb = &bs.bits[b * wb];
         bool adds = false;
         for (std::size_t e = 0; e < ne && !adds; ++e) adds = test(fa, e) && !subset(bb, &rows[e * wb], wb);
-        if (!adds || !model_->edge(fs.nodes[a], fs.check, bs.nodes[b], bs.check).ok) continue;
+        if (!adds || !model_->edge_ok(fs.nodes[a], fs.check, bs.nodes[b], bs.check, s0.edge)) continue;
         ++fwd.edges_valid;
         ++found;
         for (std::size_t e = 0; e < ne; ++e)
