@@ -1,17 +1,28 @@
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
-set(_laserseq_targets laserseq)
-if(TARGET laserseq_collision)
-  list(APPEND _laserseq_targets laserseq_collision)
-endif()
-install(TARGETS ${_laserseq_targets} EXPORT laserseqTargets
+# One export set per component, so that find_package(laserseq) without components needs neither FCL nor
+# libccd: laserseq (the core), collision (FCL), planning (the compiled cell pipeline, needs collision).
+install(TARGETS laserseq EXPORT laserseqTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(DIRECTORY include/laserseq DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT laserseqTargets NAMESPACE laserseq:: FILE laserseqTargets.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/laserseq)
+foreach(_component collision planning)
+  if(TARGET laserseq_${_component})
+    string(SUBSTRING ${_component} 0 1 _first)
+    string(TOUPPER ${_first} _first)
+    string(SUBSTRING ${_component} 1 -1 _rest)
+    install(TARGETS laserseq_${_component} EXPORT laserseq${_first}${_rest}Targets
+      ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+      LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+      RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+    install(EXPORT laserseq${_first}${_rest}Targets NAMESPACE laserseq:: FILE laserseq${_first}${_rest}Targets.cmake
+      DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/laserseq)
+  endif()
+endforeach()
+install(DIRECTORY include/laserseq DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 configure_package_config_file(cmake/laserseqConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/laserseqConfig.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/laserseq)

@@ -1,7 +1,9 @@
-// End-to-end benchmark of `laserseq plan` (issue 7): the reference workpiece plateaus38 at the paper's
-// sizes (100 entry candidates, 100 configurations per point, 1 mm resolution), and a dense variant of 380
-// contours on the same footprint. Prints the wall time per step, peak memory, the E-GTSP size and the
-// Table 2 metrics next to the paper's. Run in Release:  bench_plan [--threads 2] [--time-limit 3] [--dense] [--dense-samples K]
+// End-to-end benchmark of `laserseq plan`: the reference workpiece plateaus38 at the paper's sizes (100 entry
+// candidates, 100 configurations per point, 1 mm resolution) through the compiled CellPlanning with its
+// default options, and a dense variant of 380 contours on the same footprint. Prints the wall time per step,
+// peak memory, the E-GTSP size and the Table 2 metrics next to the paper's; with several seeds, one row per
+// seed (steps, end to end, intertask time). Run in Release:
+//   bench_plan [--threads 2] [--seeds 1,2,3] [--stall N] [--entry-stall N] [--population N] [--time-limit S] [--dense] [--dense-samples K]
 #include <sys/resource.h>
 
 #include <chrono>
@@ -10,8 +12,10 @@
 #include <cstring>
 #include <laserseq/geometry.hpp>
 #include <laserseq/io.hpp>
-#include <laserseq/sequencing.hpp>
+#include <laserseq/planning.hpp>
+#include <limits>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -23,28 +27,64 @@ double peak_rss_mb() {
 
 struct Args {
   unsigned threads = 2;
-  double time_limit = 3.0;
+  double time_limit = std::numeric_limits<double>::infinity();
+  std::int64_t stall = -1, entry_stall = -1;  // -1: the default options'
+  int population = -1;                        // -1: the default options'
   bool dense = false;
   bool reference = true;
-  std::uint64_t seed = 1;
+  std::vector<std::uint64_t> seeds{1};
   std::size_t dense_samples = 100;
 };
+
+laserseq::sequencing::PlanOptions options_of(const Args& a, std::uint64_t seed, std::size_t samples) {
+  laserseq::sequencing::PlanOptions o;  // the paper's sizes are the defaults
+  o.threads = a.threads;
+  o.time_limit = a.time_limit;
+  o.seed = seed;
+  o.skip_unreachable = true;
+  o.samples_per_point = samples;
+  if (a.stall >= 0) o.stall_limit = a.stall;
+  if (a.entry_stall >= 0) o.entry_stall = a.entry_stall;
+  if (a.population >= 0) o.population_size = a.population;
+  return o;
+}
+
+// One row per seed: the steps, end to end, and the plan's figures.
+void seed_table(laserseq::geometry::Workpiece w, const Args& a) {
+  w.name = "plateaus38";
+  const laserseq::io::CellDescription cell = laserseq::io::example_cell(w);
+  std::printf("\n== plateaus38, default options, %u threads: one run per seed ==\n", a.threads);
+  std::printf("%5s %8s %8s %8s %8s %8s %9s %12s %10s %6s %6s\n", "seed", "entry", "configs", "conn", "solve",
+              "decode", "end2end", "intertask s", "objective", "gens", "check");
+  double sum_wall = 0, sum_inter = 0;
+  for (const std::uint64_t seed : a.seeds) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const laserseq::planning::CellPlanning planning(cell, w.contours, options_of(a, seed, 100));
+    const laserseq::sequencing::PlanResult r = planning.plan();
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const bool ok = r.ok() && laserseq::sequencing::check_plan(r.plan, w.contours, cell).ok();
+    std::printf("%5llu %8.3f %8.3f %8.3f %8.3f %8.3f %9.3f %12.4f %10.4f %6lld %6s\n",
+                static_cast<unsigned long long>(seed), r.times.seconds[0], r.times.seconds[1], r.times.seconds[2],
+                r.times.seconds[3], r.times.seconds[4], wall, r.plan.metrics.intertask_time, r.tour_cost,
+                static_cast<long long>(r.solver.iterations), ok ? "ok" : "FAIL");
+    std::fflush(stdout);
+    sum_wall += wall;
+    sum_inter += r.plan.metrics.intertask_time;
+  }
+  const double n = static_cast<double>(a.seeds.size());
+  std::printf("%5s %8s %8s %8s %8s %8s %9.3f %12.4f\n", "mean", "", "", "", "", "", sum_wall / n, sum_inter / n);
+}
 
 void run(const char* name, laserseq::geometry::Workpiece w, const Args& a, std::size_t samples = 100) {
   w.name = "plateaus38";
   const laserseq::io::CellDescription cell = laserseq::io::example_cell(w);
-  laserseq::sequencing::PlanOptions o;  // the paper's sizes are the defaults
-  o.threads = a.threads;
-  o.time_limit = a.time_limit;
-  o.seed = a.seed;
-  o.skip_unreachable = true;
-  o.samples_per_point = samples;
+  const std::uint64_t seed = a.seeds.front();
   const auto t0 = std::chrono::steady_clock::now();
-  laserseq::sequencing::CellPlanning planning(cell, w.contours, o);
+  const laserseq::planning::CellPlanning planning(cell, w.contours, options_of(a, seed, samples));
   const laserseq::sequencing::PlanResult r = planning.plan();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::printf("\n== %s: %zu contours, %zu configurations per point, %u threads, solver time limit %.1f s, seed %llu ==\n",
-              name, w.contours.size(), samples, a.threads, a.time_limit, static_cast<unsigned long long>(a.seed));
+  std::printf("\n== %s: %zu contours, %zu configurations per point, %u threads, seed %llu ==\n", name,
+              w.contours.size(), samples, a.threads, static_cast<unsigned long long>(seed));
   std::printf("%-18s %9s\n", "step", "wall s");
   for (int s = 0; s < 5; ++s)
     std::printf("%-18s %9.3f\n", laserseq::sequencing::to_string(static_cast<laserseq::sequencing::Step>(s)),
@@ -67,7 +107,8 @@ void run(const char* name, laserseq::geometry::Workpiece w, const Args& a, std::
       hi = std::max(hi, d->finite_pairs);
     }
   }
-  std::printf("E-GTSP             %zu nodes (paper: 10,400 for 38 contours), %zu clusters\n", r.nodes, r.clusters);
+  std::printf("E-GTSP             %zu nodes (paper: 10,400 for 38 contours), %zu clusters\n", r.graph.nodes,
+              r.graph.clusters);
   std::printf("configurations     %zu, %.1f %% of draws valid\n", configs, 100.0 * r.sampling.valid_draw_fraction());
   std::printf("reachable pairs    %zu of %zu; per contour and direction %zu … %zu (paper: 86 … 9,771 of 10,000)\n",
               finite, pairs, lo, hi);
@@ -88,14 +129,11 @@ void run(const char* name, laserseq::geometry::Workpiece w, const Args& a, std::
               ladders, layers, nodes, edges, ladders ? 1e3 * ladder_s / static_cast<double>(ladders) : 0.0);
   std::printf("skipped            %zu\n", r.plan.skipped.size());
   for (const auto& sk : r.plan.skipped) std::printf("  %s: %s\n", sk.contour.c_str(), sk.reason.c_str());
-  std::printf("solver             %lld generations, best after %.3f s\n", static_cast<long long>(r.solver.iterations),
-              r.solver.time_to_best);
-  auto extra = [&r](const char* key) {
-    const auto it = r.plan.metrics.extra.find(key);
-    return it == r.plan.metrics.extra.end() ? 0.0 : it->second;
-  };
-  std::printf("verification       %.0f rounds, %.0f pairs removed\n", extra("verification_rounds"),
-              extra("pairs_removed_by_verification"));
+  std::printf("solver             %lld generations, best after %.3f s of %.3f s (%s)\n",
+              static_cast<long long>(r.solver.iterations), r.solver.time_to_best, r.solver.time_total,
+              laserseq::gtsp::to_string(r.solver.stop_reason));
+  std::printf("verification       %zu rounds, %zu pairs removed, %zu moves forbidden\n", r.verification.rounds,
+              r.verification.pairs_removed, r.verification.moves_forbidden);
   const auto& m = r.plan.metrics;
   std::printf("%-30s %10s %10s %9s %14s\n", "metric", "total", "intertask", "share", "paper share");
   std::printf("%-30s %10.3f %10.3f %8.1f%% %13.1f%%\n", "flange travel, m", m.flange_travel,
@@ -124,8 +162,21 @@ int main(int argc, char** argv) {
       a.threads = static_cast<unsigned>(std::atoi(value()));
     } else if (s == "--time-limit") {
       a.time_limit = std::atof(value());
-    } else if (s == "--seed") {
-      a.seed = std::strtoull(value(), nullptr, 10);
+    } else if (s == "--stall") {
+      a.stall = std::atoll(value());
+    } else if (s == "--entry-stall") {
+      a.entry_stall = std::atoll(value());
+    } else if (s == "--population") {
+      a.population = std::atoi(value());
+    } else if (s == "--seed" || s == "--seeds") {
+      a.seeds.clear();
+      std::string list = value();
+      for (std::size_t p = 0; p <= list.size();) {
+        const std::size_t q = std::min(list.find(',', p), list.size());
+        if (q > p) a.seeds.push_back(std::strtoull(list.substr(p, q - p).c_str(), nullptr, 10));
+        p = q + 1;
+      }
+      if (a.seeds.empty()) a.seeds.push_back(1);
     } else if (s == "--dense") {
       a.dense = true;
     } else if (s == "--dense-samples") {
@@ -134,11 +185,16 @@ int main(int argc, char** argv) {
       a.dense = true;
       a.reference = false;
     } else {
-      std::fprintf(stderr, "usage: bench_plan [--threads N] [--time-limit S] [--seed N] [--dense | --dense-only] [--dense-samples K]\n");
+      std::fprintf(stderr,
+                   "usage: bench_plan [--threads N] [--seeds 1,2,…] [--stall N] [--entry-stall N] [--population N] [--time-limit S] "
+                   "[--dense | --dense-only] [--dense-samples K]\n");
       return 2;
     }
   }
-  if (a.reference) run("plateaus38 (reference, paper sizes)", laserseq::geometry::make_plateaus_workpiece(), a);
+  if (a.reference) {
+    run("plateaus38 (reference, paper sizes)", laserseq::geometry::make_plateaus_workpiece(), a);
+    if (a.seeds.size() > 1) seed_table(laserseq::geometry::make_plateaus_workpiece(), a);
+  }
   std::fflush(stdout);
   if (a.dense) {
     laserseq::geometry::PlateausOptions d;

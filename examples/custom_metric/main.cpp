@@ -2,9 +2,10 @@
 // a1…a3 move is charged extra (they carry the arm's mass: more energy, more wear), so that the planner
 // prefers reconfigurations done with the wrist and the scanner. It is a plain struct satisfying
 // laserseq::cost::CostMetric — no base class, no virtual call — and it goes wherever a built-in metric
-// goes (e.g. laserseq::sequencing::Planner's Metric parameter). The program checks its contract with
-// laserseq::cost::check_metric_properties (what the GoogleTest suites of
-// laserseq/testing/metric_conformance.hpp run) and compares a few costs with the built-in metrics.
+// goes. The program checks its contract with laserseq::cost::check_metric_properties (what the GoogleTest
+// suites of laserseq/testing/metric_conformance.hpp run), compares a few costs with the built-in metrics,
+// then plans the sheet example with it through laserseq::planning::BasicCellPlanning — every check of the
+// cell kept — and shows that the plan reports the metric as its objective while its times stay physical.
 
 #include <Eigen/Core>
 #include <algorithm>
@@ -12,7 +13,11 @@
 #include <cstdio>
 #include <laserseq/core/random.hpp>
 #include <laserseq/cost.hpp>
+#include <laserseq/geometry.hpp>
 #include <laserseq/io.hpp>
+#include <laserseq/planning/basic_cell_planning.hpp>
+#include <laserseq/sequencing/check.hpp>
+#include <string_view>
 
 namespace {
 
@@ -24,9 +29,13 @@ using Config = laserseq::io::CellSystem::Config;
 class MainAxisSurcharge {
  public:
   static constexpr bool kSymmetric = true;  // the sequencing module may build a symmetric E-GTSP
+  static constexpr bool kMonotone = true;   // grows with every |Δq_j|: the E-GTSP's penalty bound is O(n)
 
   MainAxisSurcharge(const laserseq::kinematics::JointLimits<9>& limits, double surcharge)
       : time_(limits), surcharge_(surcharge) {}
+
+  /// Its name in the plan's objective.
+  [[nodiscard]] std::string_view name() const noexcept { return "main-axis surcharge"; }
 
   /// The cost of moving from a to b, s.
   double operator()(const Config& a, const Config& b) const noexcept {
@@ -78,5 +87,27 @@ int main() {
   base[0] = 0.5;
   std::printf("\nwrist a5 by 0.5 rad: custom %.4f s, per-joint %.4f s\n", metric(a, wrist), per_joint(a, wrist));
   std::printf("base  a1 by 0.5 rad: custom %.4f s, per-joint %.4f s\n", metric(a, base), per_joint(a, base));
-  return report.ok() ? 0 : 1;
+  if (!report.ok()) return 1;
+
+  // The whole pipeline optimising it, with every check of the sheet's cell.
+  laserseq::geometry::Workpiece sheet = laserseq::geometry::make_sheet_workpiece();
+  const laserseq::io::CellDescription sheet_cell = laserseq::io::example_cell(sheet);
+  laserseq::sequencing::PlanOptions options;
+  options.samples_per_point = 30;
+  options.entry_candidates = 24;
+  options.ladder.samples_per_layer = 20;
+  const laserseq::planning::BasicCellPlanning<MainAxisSurcharge> planning(
+      sheet_cell, sheet.contours, options, MainAxisSurcharge(laserseq::io::make_system(sheet_cell).limits(), 0.5));
+  const laserseq::sequencing::PlanResult r = planning.plan();
+  if (!r.ok()) {
+    std::printf("planning failed (%s): %s\n", laserseq::sequencing::to_string(r.status), r.message.c_str());
+    return 1;
+  }
+  const auto& m = r.plan.metrics;
+  const auto check = laserseq::sequencing::check_plan(r.plan, sheet.contours, sheet_cell);
+  std::printf("\nplanned %zu contours of the sheet: objective (%s) %.4f; physical intertask time %.4f s, "
+              "cycle %.3f s; check: %s\n",
+              r.plan.sequence.size(), m.objective_metric.c_str(), m.objective, m.intertask_time, m.cycle_time,
+              check.ok() ? "plan OK" : check.summary().c_str());
+  return check.ok() ? 0 : 1;
 }

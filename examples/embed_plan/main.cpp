@@ -3,8 +3,8 @@
 #include <cmath>
 #include <cstdio>
 #include <laserseq/geometry.hpp>
-#include <laserseq/io.hpp>
-#include <laserseq/sequencing.hpp>
+#include <laserseq/io/example_cell.hpp>
+#include <laserseq/planning.hpp>
 #include <limits>
 #include <numbers>
 #include <vector>
@@ -44,16 +44,17 @@ int main() {
   laserseq::io::CellDescription cell = laserseq::io::default_cell();
   cell.workpiece.pose.translation() = Vec3(1.4, -0.15, 0.3);
 
-  // Plan with small sizes (this is an example that must run in seconds) and a reproducible solver run.
+  // Plan with small sizes (this is an example that must run in seconds). Every budget that decides the
+  // plan is counted in work, so the plan is the same on any machine; the deadline is a safety net.
   laserseq::sequencing::PlanOptions options;
   options.samples_per_point = 20;
   options.entry_candidates = 24;
   options.ladder.samples_per_layer = 10;
-  options.time_limit = std::numeric_limits<double>::infinity();
-  options.iteration_limit = 50;
   options.seed = 7;
-  laserseq::sequencing::CellPlanning planning(cell, contours, options);
-  const laserseq::sequencing::PlanResult result = planning.plan();
+  const laserseq::planning::CellPlanning planning(cell, contours, options);
+  laserseq::sequencing::PlanControl control;
+  control.stop = laserseq::StopCondition().with_timeout(30.0);
+  const laserseq::sequencing::PlanResult result = planning.plan(control);
   if (!result.ok()) {
     std::fprintf(stderr, "planning failed (%s): %s\n", laserseq::sequencing::to_string(result.status),
                  result.message.c_str());

@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// Umbrella header of the connectivity module: per contour, which exit configurations can be reached from
-/// which entry configurations while the contour is processed (the reachability matrix R of DESIGN.md,
+/// which entry configurations while the contour is processed (the reachability matrix R of docs/design.md,
 /// step 3), and the joint-space trajectory of any reachable pair.
 ///
 /// Design, in brief:

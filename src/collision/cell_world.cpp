@@ -4,10 +4,11 @@
 #include <map>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "laserseq/core/error.hpp"
 #include "laserseq/io/cell_system.hpp"
-#include "laserseq/kinematics/opw_chain.hpp"
+#include "laserseq/kinematics/opw.hpp"
 
 namespace laserseq::collision {
 
@@ -61,40 +62,43 @@ RobotGeometry robot_geometry(const io::CellDescription& cell, const std::filesys
   const auto& described = cell.robot.collision;
   const bool meshes = options.robot == RobotShapes::kMeshes ||
                       (options.robot == RobotShapes::kFromCell && described && !described->capsules());
+  const kinematics::OpwModel robot = io::make_robot(cell);
+  const auto link_names = kinematics::OpwModel::link_names();
+  const std::vector<std::string> names(link_names.begin(), link_names.end());
   if (meshes) {
     if (options.robot == RobotShapes::kMeshes) {
       if (options.mesh_folder.empty()) throw Error("collision::CellWorldOptions: kMeshes needs a mesh_folder");
-      return robot_meshes(options.mesh_folder, options.mesh_metres_per_unit);
+      return robot_meshes(options.mesh_folder, names, options.mesh_metres_per_unit);
     }
-    return robot_meshes((cell_folder / described->meshes).lexically_normal(), io::metres_per(described->mesh_unit));
+    return robot_meshes((cell_folder / described->meshes).lexically_normal(), names,
+                        io::metres_per(described->mesh_unit));
   }
-  const kinematics::OpwParameters p = io::opw_parameters(cell);
-  std::array<double, kLinks> radii{};
+  std::vector<double> radii;
   if (options.capsule_radii) {
     radii = *options.capsule_radii;
   } else if (described && !described->capsule_radii.empty()) {
-    if (described->capsule_radii.size() != static_cast<std::size_t>(kLinks))
-      throw Error("cell robot.collision.radii: expected 7 radii");
-    for (std::size_t i = 0; i < radii.size(); ++i) radii[i] = described->capsule_radii[i];
+    if (described->capsule_radii.size() != names.size())
+      throw Error("cell robot.collision.radii: expected " + std::to_string(names.size()) + " radii");
+    radii = described->capsule_radii;
   } else {
+    const kinematics::OpwParameters& p = robot.parameters();
     const double scale = (p.c2 + p.c3) / 2.15;
-    for (std::size_t i = 0; i < radii.size(); ++i) radii[i] = kKr120CapsuleRadii[i] * scale;
+    for (const double r : kKr120CapsuleRadii) radii.push_back(r * scale);
   }
-  return robot_capsules(kinematics::opw_chain(p, io::robot_limits(cell)), radii);
+  return robot_capsules(robot, radii);
 }
 
 World make_world(const io::CellDescription& cell, const std::filesystem::path& cell_folder,
                  const CellWorldOptions& options) {
-  const kinematics::TwoMirrorScanner scanner = io::make_scanner(cell);
-  const kinematics::SerialChain<6> chain = kinematics::opw_chain(io::opw_parameters(cell), io::robot_limits(cell));
+  const io::CellSystem system = io::make_system(cell);
   HeadHousing housing;
   if (options.housing) {
     housing = *options.housing;
   } else if (cell.scanner.housing) {
     housing.size = *cell.scanner.housing;
   }
-  return World(chain, cell.robot.base, scanner, robot_geometry(cell, cell_folder, options), {housing.shape()},
-               environment_shapes(cell, cell_folder), options.world);
+  return make_world(system, robot_geometry(cell, cell_folder, options), {housing.shape()},
+                    environment_shapes(cell, cell_folder), options.world);
 }
 
 }  // namespace laserseq::collision

@@ -40,7 +40,7 @@ struct Obb {
 
 struct Object {
   std::string name;
-  int body = -1;                 // 0…7 for the robot and head, -1 for the environment
+  int body = -1;                 // a body (links, then the head), or -1 for the environment
   Pose local = Pose::Identity();  // body_T_object, or world_T_object for the environment
   Kind kind = Kind::kBox;
   std::shared_ptr<fcl::CollisionGeometryd> geom;  // the FCL geometry (a BVH for a mesh)
@@ -138,38 +138,74 @@ bool meet(const Aabb& a, const Aabb& b) noexcept {
   return (a.lo.array() <= b.hi.array()).all() && (b.lo.array() <= a.hi.array()).all();
 }
 
+// The box grown by far more than the rounding of any slab test against it (1 nm, plus 1e-12 of its
+// coordinates): a segment's broad phase against it never drops what an exact test would keep, so that the
+// answers are those of the per-object tests alone.
+Aabb padded(const Aabb& b) noexcept {
+  const double pad = 1e-9 + 1e-12 * std::max(b.lo.cwiseAbs().maxCoeff(), b.hi.cwiseAbs().maxCoeff());
+  return {(b.lo.array() - pad).matrix(), (b.hi.array() + pad).matrix()};
+}
+
+// A segment from → to, prepared once for slab tests against many axis-aligned boxes: the reciprocal of
+// its direction instead of a division per box and axis, and no branch. A direction component below 1e-300
+// in magnitude (where segment_hits_box takes the segment as parallel to the slab) gets the reciprocal +∞:
+// the slab then bounds nothing when the start lies strictly inside it (−∞ … +∞) and rejects when it lies
+// outside (both +∞ or both −∞); a start exactly on a face gives 0 · ∞ = NaN and may go either way, which
+// is harmless because the boxes tested are padded: their faces lie outside the objects.
+class SegmentQuery {
+ public:
+  SegmentQuery(const Vec3& from, const Vec3& to) noexcept : a_(from) {
+    const Vec3 d = to - from;
+    for (int i = 0; i < 3; ++i)
+      inv_[i] = std::abs(d[i]) < 1e-300 ? std::numeric_limits<double>::infinity() : 1.0 / d[i];
+  }
+  // Does the segment meet the box? (std::min/max return their first argument when the other is NaN.)
+  [[nodiscard]] bool hits(const Aabb& b) const noexcept {
+    double t0 = 0, t1 = 1;
+    for (int i = 0; i < 3; ++i) {
+      const double lo = (b.lo[i] - a_[i]) * inv_[i], hi = (b.hi[i] - a_[i]) * inv_[i];
+      t0 = std::max(t0, std::min(lo, hi));
+      t1 = std::min(t1, std::max(lo, hi));
+    }
+    return t0 <= t1;
+  }
+
+ private:
+  Vec3 a_, inv_;
+};
+
 // A static bounding-volume tree over the environment's objects (their world AABBs): the broad phase of
 // every query, so that a query costs O(log n + objects nearby) rather than O(n) OBB tests (a workpiece
-// of 380 plateaus is 381 objects). Built once; queries allocate nothing.
+// of 380 plateaus is 381 objects). Built once; queries allocate nothing. Segments are tested against
+// padded copies of the boxes (see padded), down to each object's own box.
 class FixedTree {
  public:
   void build(const std::vector<Aabb>& boxes) {
     boxes_ = boxes;
+    padded_.clear();
+    for (const Aabb& b : boxes) padded_.push_back(padded(b));
     items_.resize(boxes.size());
     std::iota(items_.begin(), items_.end(), 0u);
     nodes_.clear();
     if (!boxes.empty()) make(0, static_cast<std::uint32_t>(boxes.size()));
   }
 
-  // Calls f(object) for every object whose box meets `q`, until f returns true; true when one did.
+  // Calls f(object) for every object in a leaf whose box meets `q`, until f returns true; true when one
+  // did.
   template <class F>
   bool visit_box(const Aabb& q, F&& f) const noexcept {
-    return visit([&q](const Aabb& b) { return meet(b, q); }, f);
+    return visit([&q](const Node& n) { return meet(n.box, q); }, [](std::uint32_t) { return true; }, f);
   }
-  // Calls f(object) for every object whose box the segment a–b meets, until f returns true.
+  // Calls f(object) for every object whose (padded) box the segment meets, until f returns true.
   template <class F>
-  bool visit_segment(const Vec3& a, const Vec3& b, F&& f) const noexcept {
-    return visit(
-        [&a, &b](const Aabb& box) {
-          const Vec3 c = 0.5 * (box.lo + box.hi), h = 0.5 * (box.hi - box.lo);
-          return segment_hits_box(a - c, b - c, h);
-        },
-        f);
+  bool visit_segment(const SegmentQuery& s, F&& f) const noexcept {
+    return visit([&s](const Node& n) { return s.hits(n.padded); },
+                 [&s, this](std::uint32_t item) { return s.hits(padded_[item]); }, f);
   }
 
  private:
   struct Node {
-    Aabb box;
+    Aabb box, padded;
     std::uint32_t first = 0, count = 0;  // a leaf's objects: items_[first .. first + count)
     std::uint32_t right = 0;             // an inner node: its right child (the left one follows it)
   };
@@ -189,6 +225,7 @@ class FixedTree {
       chi = chi.cwiseMax(centre(items_[k]));
     }
     nodes_[id].box = box;
+    nodes_[id].padded = padded(box);
     if (count <= kLeaf || (chi - clo).maxCoeff() <= 0) {  // median splits: at most 32 levels
       nodes_[id].first = first;
       nodes_[id].count = count;
@@ -209,18 +246,19 @@ class FixedTree {
   }
   Vec3 centre(std::uint32_t i) const { return 0.5 * (boxes_[i].lo + boxes_[i].hi); }
 
-  template <class Meets, class F>
-  bool visit(const Meets& meets, F& f) const noexcept {
+  // Depth-first, left child first: `node_meets` prunes subtrees, `item_meets` filters a leaf's objects.
+  template <class NodeMeets, class ItemMeets, class F>
+  bool visit(const NodeMeets& node_meets, const ItemMeets& item_meets, F& f) const noexcept {
     if (nodes_.empty()) return false;
     std::uint32_t stack[kMaxDepth + 2];
     int top = 0;
     stack[top++] = 0;
     while (top > 0) {
       const Node& n = nodes_[stack[--top]];
-      if (!meets(n.box)) continue;
+      if (!node_meets(n)) continue;
       if (n.count > 0) {
         for (std::uint32_t k = n.first; k < n.first + n.count; ++k)
-          if (f(items_[k])) return true;
+          if (item_meets(items_[k]) && f(items_[k])) return true;
         continue;
       }
       const auto self = static_cast<std::uint32_t>(&n - nodes_.data());
@@ -230,7 +268,7 @@ class FixedTree {
     return false;
   }
 
-  std::vector<Aabb> boxes_;
+  std::vector<Aabb> boxes_, padded_;
   std::vector<std::uint32_t> items_;
   std::vector<Node> nodes_;
 };
@@ -417,6 +455,7 @@ std::vector<Vec3> component_probes(const TriangleMesh& mesh) {
 }  // namespace
 
 struct Workspace::Impl {
+  std::vector<Pose> body;  // moving bodies (links, head), world frame
   std::vector<Pose> pose;  // moving objects, world frame
   std::vector<Obb> obb;
   fcl::CollisionRequestd request;
@@ -429,10 +468,11 @@ struct Workspace::Impl {
     distance_request.gjk_solver_type = fcl::GST_INDEP;
     distance_request.enable_nearest_points = false;
   }
-  void prepare(std::size_t n) {
-    if (pose.size() < n) {
-      pose.resize(n);
-      obb.resize(n);
+  void prepare(std::size_t bodies, std::size_t objects) {
+    if (body.size() < bodies) body.resize(bodies);
+    if (pose.size() < objects) {
+      pose.resize(objects);
+      obb.resize(objects);
     }
   }
 };
@@ -457,38 +497,55 @@ void WorldOptions::validate() const {
     throw Error(s.str());
   }
   for (const auto& p : allowed_pairs)
-    if (!(0 <= p.a && p.a < p.b && p.b < kBodies))
+    if (!(0 <= p.a && p.a < p.b))
       throw Error("collision::WorldOptions: allowed pair (" + std::to_string(p.a) + ", " + std::to_string(p.b) +
-                  ") is not two bodies 0 <= a < b < " + std::to_string(kBodies));
+                  ") is not two bodies 0 <= a < b");
 }
 
 struct World::Impl {
-  kinematics::SerialChain<6> chain;
+  RobotLinks robot;
+  ScannerFrames scanner;
   Pose base;
-  kinematics::TwoMirrorScanner scanner;
   WorldOptions options;
+  int links = 0, bodies = 0, dof = 0;
+  bool base_is_identity = false;  // exactly
+  std::vector<std::string> body_names;  // the links', then "head"
   std::vector<Object> moving;  // robot links and head
   std::vector<Object> fixed;   // environment
-  std::vector<Pose> fixed_pose;
+  std::vector<Pose> fixed_pose, fixed_inv;  // world_T_object and its inverse
   std::vector<Obb> fixed_obb;
+  std::vector<Eigen::Matrix3d> fixed_rt;  // the transposed axes of fixed_obb, for segment tests
   FixedTree fixed_tree;                // broad phase over the fixed objects
   std::vector<std::uint32_t> env_order;  // moving objects in the order they are checked against the environment
   std::vector<std::pair<std::uint32_t, std::uint32_t>> self_pairs;  // (moving, moving)
   std::vector<BodyPair> allowed, checked;
 
-  Impl(const kinematics::SerialChain<6>& c, const Pose& b, const kinematics::TwoMirrorScanner& s,
-       const WorldOptions& o)
-      : chain(c), base(b), scanner(s), options(o) {}
-
-  BodyPoses poses(const Config& q) const noexcept {
-    const auto f = chain.link_frames(q.head<6>());
-    BodyPoses p;
-    for (std::size_t i = 0; i < static_cast<std::size_t>(kLinks); ++i) p[i] = base * f[i];
-    p[kHead] = p[kLinks - 1] * chain.tip() * scanner.mount();
-    return p;
+  Impl(RobotLinks r, ScannerFrames s, const Pose& b, const WorldOptions& o)
+      : robot(std::move(r)), scanner(std::move(s)), base(b), options(o) {
+    links = robot.links();
+    bodies = links + 1;
+    dof = robot.dof() + scanner.dof();
+    body_names = robot.link_names();
+    body_names.emplace_back("head");
+    base_is_identity = base.matrix() == Eigen::Matrix4d::Identity();
   }
 
-  void place_moving(const BodyPoses& poses, Workspace::Impl& w) const noexcept {
+  // The body poses (world frame) for the dof joints at q: the links, then the head. A robot standing at
+  // the world's origin (the reference cell's) skips the base's product.
+  void poses(const double* q, Pose* out) const noexcept {
+    if (base_is_identity)
+      robot.frames(q, out);
+    else
+      robot.frames(q, base, out);
+    out[links] = out[links - 1] * robot.tip() * scanner.mount();
+  }
+
+  // The flange in the world frame.
+  [[nodiscard]] Pose flange(const double* q) const noexcept {
+    return base_is_identity ? robot.flange(q) : base * robot.flange(q);
+  }
+
+  void place_moving(const Pose* poses, Workspace::Impl& w) const noexcept {
     for (std::size_t i = 0; i < moving.size(); ++i) {
       w.pose[i] = poses[static_cast<std::size_t>(moving[i].body)] * moving[i].local;
       w.obb[i] = place(moving[i], w.pose[i]);
@@ -535,8 +592,8 @@ struct World::Impl {
     return r.min_distance <= 0;
   }
 
-  std::optional<Contact> first(const BodyPoses& poses, Workspace::Impl& w) const noexcept {
-    w.prepare(moving.size());
+  // The first contact for the body poses `poses` (bodies of them), `w` prepared for this world.
+  std::optional<Contact> first(const Pose* poses, Workspace::Impl& w) const noexcept {
     place_moving(poses, w);
     for (const std::uint32_t m : env_order) {
       std::uint32_t hit = 0;
@@ -565,7 +622,7 @@ struct World::Impl {
   // The first fixed object (in the cell's order) the segment meets, or nothing.
   std::optional<std::string_view> segment(const Vec3& from, const Vec3& to) const noexcept {
     std::size_t first = fixed.size();
-    fixed_tree.visit_segment(from, to, [&](std::uint32_t i) {
+    fixed_tree.visit_segment(SegmentQuery(from, to), [&](std::uint32_t i) {
       if (i < first && segment_hits(i, from, to)) first = i;
       return false;
     });
@@ -576,13 +633,14 @@ struct World::Impl {
   bool segment_hits(std::size_t i, const Vec3& from, const Vec3& to) const noexcept {
     const Object& o = fixed[i];
     const Obb& box = fixed_obb[i];
-    const Eigen::Matrix3d rt = box.r.transpose();
+    const Eigen::Matrix3d& rt = fixed_rt[i];
     if (!segment_hits_box(rt * (from - box.c), rt * (to - box.c), box.h)) return false;
-    const Pose inv = fixed_pose[i].inverse(Eigen::Isometry);
+    if (o.kind == Kind::kBox) return true;  // the bounding box is the box
+    const Pose& inv = fixed_inv[i];
     const Vec3 a = inv * from, b = inv * to;
     switch (o.kind) {
       case Kind::kBox:
-        return true;  // the bounding box is the box
+        return true;  // (answered above)
       case Kind::kSphere:
         return segment_segment_sq(a, b, Vec3::Zero(), Vec3::Zero()) <= o.radius * o.radius;
       case Kind::kCapsule: {
@@ -665,27 +723,36 @@ Object make_object(const Shape& s, int body, const Pose& local, std::map<const T
 
 }  // namespace
 
-World::World(const kinematics::SerialChain<6>& chain, const Pose& base, const kinematics::TwoMirrorScanner& scanner,
-             const RobotGeometry& robot, const std::vector<Shape>& head, const std::vector<Shape>& environment,
-             const WorldOptions& options) {
+World::World(RobotLinks robot, const Pose& base, ScannerFrames scanner, const RobotGeometry& geometry,
+             const std::vector<Shape>& head, const std::vector<Shape>& environment, const WorldOptions& options) {
   options.validate();
   check_rigid(base, "the robot base");
-  auto impl = std::make_shared<Impl>(chain, base, scanner, options);
+  auto impl = std::make_shared<Impl>(std::move(robot), std::move(scanner), base, options);
+  const int links = impl->links, bodies = impl->bodies, head_body = links;
+  for (const auto& p : options.allowed_pairs)
+    if (p.b >= bodies)
+      throw Error("collision::WorldOptions: allowed pair (" + std::to_string(p.a) + ", " + std::to_string(p.b) +
+                  ") is not two bodies 0 <= a < b < " + std::to_string(bodies));
+  if (geometry.links.size() != static_cast<std::size_t>(links))
+    throw Error("collision::World: the robot geometry has " + std::to_string(geometry.links.size()) +
+                " shape lists for a robot of " + std::to_string(links) + " links");
   std::map<const TriangleMesh*, std::shared_ptr<Bvh>> cache;
-  for (int l = 0; l < kLinks; ++l)
-    for (const Shape& s : robot.links[static_cast<std::size_t>(l)])
+  for (int l = 0; l < links; ++l)
+    for (const Shape& s : geometry.links[static_cast<std::size_t>(l)])
       impl->moving.push_back(make_object(s, l, s.pose, cache));
-  for (const Shape& s : head) impl->moving.push_back(make_object(s, kHead, s.pose, cache));
+  for (const Shape& s : head) impl->moving.push_back(make_object(s, head_body, s.pose, cache));
   for (std::size_t i = 0; i < environment.size(); ++i) {
     const Shape& s = environment[i];
     impl->fixed.push_back(make_object(s, -1, s.pose, cache));
     if (impl->fixed.back().name.empty()) impl->fixed.back().name = "environment[" + std::to_string(i) + "]";
   }
   for (auto& o : impl->moving)
-    if (o.name.empty()) o.name = std::string(body_name(o.body));
+    if (o.name.empty()) o.name = impl->body_names[static_cast<std::size_t>(o.body)];
   for (const auto& o : impl->fixed) {
     impl->fixed_pose.push_back(o.local);
+    impl->fixed_inv.push_back(o.local.inverse(Eigen::Isometry));
     impl->fixed_obb.push_back(place(o, o.local));
+    impl->fixed_rt.push_back(impl->fixed_obb.back().r.transpose());
   }
   {
     std::vector<Aabb> boxes;
@@ -693,14 +760,14 @@ World::World(const kinematics::SerialChain<6>& chain, const Pose& base, const ki
     impl->fixed_tree.build(boxes);
   }
   // Against the environment: the head and the wrist first (nearest the workpiece), the base last.
-  for (int body = kHead; body >= 0; --body)
+  for (int body = head_body; body >= 0; --body)
     for (std::uint32_t m = 0; m < impl->moving.size(); ++m)
       if (impl->moving[m].body == body) impl->env_order.push_back(m);
 
   // Self-collision: non-adjacent bodies, minus the user's pairs and the always-colliding ones.
   std::vector<BodyPair> candidates;
-  for (int a = 0; a < kBodies; ++a)
-    for (int b = a + 2; b < kBodies; ++b) {
+  for (int a = 0; a < bodies; ++a)
+    for (int b = a + 2; b < bodies; ++b) {
       const BodyPair p{a, b};
       if (std::find(options.allowed_pairs.begin(), options.allowed_pairs.end(), p) == options.allowed_pairs.end())
         candidates.push_back(p);
@@ -717,14 +784,15 @@ World::World(const kinematics::SerialChain<6>& chain, const Pose& base, const ki
   if (options.compute_allowed_pairs && !candidates.empty()) {
     Workspace ws;
     auto& w = ws.impl();
-    w.prepare(impl->moving.size());
+    w.prepare(static_cast<std::size_t>(bodies), impl->moving.size());
     std::vector<int> hits(candidates.size(), 0);
     Rng rng(options.allowed_seed);
-    const auto& lim = chain.limits();
+    const RobotLinks& r = impl->robot;
+    Eigen::VectorXd q = Eigen::VectorXd::Zero(impl->dof);  // scanner joints at 0: they do not move a body
     for (int s = 0; s < options.allowed_samples; ++s) {
-      Config q = Config::Zero();
-      for (int j = 0; j < 6; ++j) q[j] = rng.uniform(lim.lower[j], lim.upper[j]);
-      impl->place_moving(impl->poses(q), w);
+      for (int j = 0; j < r.dof(); ++j) q[j] = rng.uniform(r.lower_limits()[j], r.upper_limits()[j]);
+      impl->poses(q.data(), w.body.data());
+      impl->place_moving(w.body.data(), w);
       for (std::size_t c = 0; c < candidates.size(); ++c) {
         for (const auto& [i, j] : object_pairs(candidates[c])) {
           if (overlap(w.obb[i], w.obb[j]) && Impl::touch(impl->moving[i], w.pose[i], impl->moving[j], w.pose[j], w)) {
@@ -754,26 +822,61 @@ World::World(const kinematics::SerialChain<6>& chain, const Pose& base, const ki
   impl_ = std::move(impl);
 }
 
-BodyPoses World::body_poses(const Config& q) const noexcept { return impl_->poses(q); }
+int World::dof() const noexcept { return impl_->dof; }
+int World::bodies() const noexcept { return impl_->bodies; }
+int World::head_body() const noexcept { return impl_->links; }
 
-Pose World::focus(const Config& q) const noexcept {
-  return impl_->base * impl_->chain.forward(q.head<6>()) * impl_->scanner.beam(q.tail<3>());
+BodyPoses World::body_poses(JointsRef q) const {
+  if (q.size() != impl_->dof)
+    throw Error("collision::World::body_poses: " + std::to_string(q.size()) + " joints for a world of " +
+                std::to_string(impl_->dof) + " joints");
+  BodyPoses p(static_cast<std::size_t>(impl_->bodies));
+  impl_->poses(q.data(), p.data());
+  return p;
 }
 
-std::optional<Contact> World::first_contact(const Config& q, Workspace& ws) const noexcept {
+namespace {
+Pose nan_pose() noexcept {
+  Pose p;
+  p.matrix().setConstant(std::numeric_limits<double>::quiet_NaN());
+  return p;
+}
+}  // namespace
+
+Pose World::flange(JointsRef q) const noexcept {
+  if (q.size() != impl_->dof) return nan_pose();
+  return impl_->flange(q.data());
+}
+
+Pose World::focus(JointsRef q) const noexcept {
+  if (q.size() != impl_->dof) return nan_pose();
+  return impl_->flange(q.data()) * impl_->scanner.beam(q.data() + impl_->robot.dof());
+}
+
+std::optional<Contact> World::first_contact(JointsRef q, Workspace& ws) const noexcept {
+  if (q.size() != impl_->dof) return Contact{"configuration", "wrong number of joints"};
   if (!q.allFinite()) return Contact{"configuration", "not finite"};
-  return impl_->first(impl_->poses(q), ws.impl());
+  auto& w = ws.impl();
+  w.prepare(static_cast<std::size_t>(impl_->bodies), impl_->moving.size());
+  impl_->poses(q.data(), w.body.data());
+  return impl_->first(w.body.data(), w);
 }
 
-std::optional<Contact> World::first_contact(const BodyPoses& poses, Workspace& ws) const noexcept {
-  return impl_->first(poses, ws.impl());
+std::optional<Contact> World::first_contact(std::span<const Pose> poses, Workspace& ws) const noexcept {
+  if (poses.size() != static_cast<std::size_t>(impl_->bodies)) return Contact{"body poses", "wrong number of bodies"};
+  auto& w = ws.impl();
+  w.prepare(0, impl_->moving.size());
+  return impl_->first(poses.data(), w);
 }
 
-std::vector<Contact> World::contacts(const Config& q) const {
+std::vector<Contact> World::contacts(JointsRef q) const {
+  if (q.size() != impl_->dof) return {Contact{"configuration", "wrong number of joints"}};
+  if (!q.allFinite()) return {Contact{"configuration", "not finite"}};
   Workspace ws;
   auto& w = ws.impl();
-  w.prepare(impl_->moving.size());
-  impl_->place_moving(impl_->poses(q), w);
+  w.prepare(static_cast<std::size_t>(impl_->bodies), impl_->moving.size());
+  impl_->poses(q.data(), w.body.data());
+  impl_->place_moving(w.body.data(), w);
   std::vector<Contact> out;
   const auto& I = *impl_;
   for (const std::uint32_t m : I.env_order)
@@ -786,16 +889,18 @@ std::vector<Contact> World::contacts(const Config& q) const {
   return out;
 }
 
-std::optional<std::string_view> World::beam_obstruction(const Config& q) const noexcept {
+std::optional<std::string_view> World::beam_obstruction(JointsRef q) const noexcept {
+  if (q.size() != impl_->dof) return std::string_view("configuration with the wrong number of joints");
   if (!q.allFinite()) return std::string_view("configuration not finite");
-  // The head frame is the flange's (base · forward) times the mount: one forward pass, not the link frames.
-  const Pose head = impl_->base * impl_->chain.forward(q.head<6>()) * impl_->scanner.mount();
-  return impl_->beam(head.translation(), head * impl_->scanner.head_beam(q.tail<3>()).translation());
+  // The head frame is the flange's times the mount: one pass of the robot model, no body poses.
+  const Pose head = impl_->flange(q.data()) * impl_->scanner.mount();
+  return impl_->beam(head.translation(), head * impl_->scanner.head_beam(q.data() + impl_->robot.dof()).translation());
 }
 
 std::optional<std::string_view> World::beam_obstruction(const Pose& flange, const Vec3& spot) const noexcept {
   if (!flange.matrix().allFinite() || !spot.allFinite()) return std::string_view("configuration not finite");
-  return impl_->beam((flange * impl_->scanner.mount()).translation(), spot);
+  // Only the head's origin is needed: flange · mount's translation (what (flange · mount).translation() is).
+  return impl_->beam(flange * impl_->scanner.mount().translation(), spot);
 }
 
 std::optional<std::string_view> World::segment_obstruction(const Vec3& from, const Vec3& to) const noexcept {
@@ -805,19 +910,16 @@ std::optional<std::string_view> World::segment_obstruction(const Vec3& from, con
 const std::vector<BodyPair>& World::allowed_pairs() const noexcept { return impl_->allowed; }
 const std::vector<BodyPair>& World::checked_pairs() const noexcept { return impl_->checked; }
 
-std::string_view World::body_name(int body) noexcept {
-  if (body >= 0 && body < kLinks) return kLinkNames[static_cast<std::size_t>(body)];
-  if (body == kHead) return "head";
-  return "environment";
+std::string_view World::body_name(int body) const noexcept {
+  if (body >= 0 && body < impl_->bodies) return impl_->body_names[static_cast<std::size_t>(body)];
+  return {};
 }
 
 std::size_t World::environment_size() const noexcept { return impl_->fixed.size(); }
 const WorldOptions& World::options() const noexcept { return impl_->options; }
-const kinematics::SerialChain<6>& World::chain() const noexcept { return impl_->chain; }
-
-}  // namespace laserseq::collision
-
-namespace laserseq::collision {
+const RobotLinks& World::robot() const noexcept { return impl_->robot; }
+const ScannerFrames& World::scanner() const noexcept { return impl_->scanner; }
+const Pose& World::base() const noexcept { return impl_->base; }
 
 Workspace& thread_workspace() noexcept {
   thread_local Workspace ws;

@@ -7,24 +7,19 @@
 
 namespace laserseq::io {
 
-namespace {
-
-Pose translation(double x, double y, double z) {
-  Pose p = Pose::Identity();
-  p.translation() = Vec3(x, y, z);
-  return p;
+CellDescription default_cell() {
+  CellDescription c;
+  c.name = "KR 120 R2500 pro with a two-mirror scanner";
+  c.robot.kind = "opw";
+  c.robot.model = kDefaultRobotModel;
+  c.robot.limits = describe_limits(kinematics::kr120r2500pro_limits());
+  const kinematics::TwoMirrorScannerParameters p;
+  c.scanner.mount = p.mount;
+  c.scanner.mirror_spacing = p.mirror_spacing;
+  c.scanner.working_distance = p.working_distance;
+  c.scanner.limits = describe_limits(p.limits);
+  return c;
 }
-
-CollisionObject box(const std::string& name, const Pose& pose, const Vec3& size) {
-  CollisionObject o;
-  o.name = name;
-  o.shape = CollisionObject::Shape::kBox;
-  o.pose = pose;
-  o.size = size;
-  return o;
-}
-
-}  // namespace
 
 CellDescription example_cell(const geometry::Workpiece& w) {
   CellDescription c = default_cell();
@@ -36,15 +31,17 @@ CellDescription example_cell(const geometry::Workpiece& w) {
   for (const auto& p : w.plateaus) {
     // A 20 mm plate under each face; a flat sheet is 2 mm thick.
     const double t = w.plateaus.size() == 1 ? 0.002 : 0.02;
-    c.workpiece.collision.push_back(box(p.name, p.frame * translation(0, 0, -t / 2), Vec3(p.size_x, p.size_y, t)));
+    c.workpiece.collision.push_back(
+        CollisionObject::box(p.name, p.frame * translation(0, 0, -t / 2), Vec3(p.size_x, p.size_y, t)));
   }
   if (w.plateaus.size() > 1) {
-    c.workpiece.collision.push_back(box("base", translation(w.footprint_x / 2, w.footprint_y / 2, 0.025),
-                                        Vec3(w.footprint_x, w.footprint_y, 0.05)));
+    c.workpiece.collision.push_back(CollisionObject::box(
+        "base", translation(w.footprint_x / 2, w.footprint_y / 2, 0.025), Vec3(w.footprint_x, w.footprint_y, 0.05)));
   }
   const Pose centre = c.workpiece.pose * translation(w.footprint_x / 2, w.footprint_y / 2, 0);
-  c.obstacles.push_back(box("table", translation(centre.translation().x(), centre.translation().y(), kTable / 2),
-                            Vec3(w.footprint_y + 0.1, w.footprint_x + 0.1, kTable)));
+  c.obstacles.push_back(
+      CollisionObject::box("table", translation(centre.translation().x(), centre.translation().y(), kTable / 2),
+                           Vec3(w.footprint_y + 0.1, w.footprint_x + 0.1, kTable)));
   return c;
 }
 

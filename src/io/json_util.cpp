@@ -162,15 +162,18 @@ Json parse_document(std::string_view text, const Context& ctx) {
   }
 }
 
-void check_header(const Node& root, std::string_view format) {
+std::int64_t check_header(const Node& root, std::string_view format, std::int64_t newest) {
   if (!root.json().is_object()) root.fail("expected a JSON object at the top level, got " + describe(root.json()));
   const Node f = root.at("format");
   if (f.string() != format) f.fail("expected \"" + std::string(format) + "\", got " + describe(f.json()));
   const Node v = root.at("version");
   const std::int64_t version = v.integer();
-  if (version > 1)
-    v.fail("version " + std::to_string(version) + " is newer than this laserseq reads (1): update laserseq");
-  if (version < 1) v.fail("expected 1, got " + std::to_string(version));
+  if (version > newest)
+    v.fail("version " + std::to_string(version) + " is newer than this laserseq reads (" + std::to_string(newest) +
+           "): update laserseq");
+  if (version < 1) v.fail("expected 1" + (newest > 1 ? " … " + std::to_string(newest) : std::string()) + ", got " +
+                          std::to_string(version));
+  return version;
 }
 
 LengthUnit read_unit(const Node& root) {

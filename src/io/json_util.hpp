@@ -73,8 +73,8 @@ class Node {
 std::string describe(const Json& j);
 // Parses text; a syntax error names the line and column.
 Json parse_document(std::string_view text, const Context& ctx);
-// Checks "format" and "version" (1) of a document's root object.
-void check_header(const Node& root, std::string_view format);
+// Checks "format" and "version" (1 … newest) of a document's root object; returns the version.
+std::int64_t check_header(const Node& root, std::string_view format, std::int64_t newest = 1);
 // Reads the root's "unit" into the context and returns it.
 LengthUnit read_unit(const Node& root);
 

@@ -1,5 +1,6 @@
-// Plan files. Configurations are written a1…a6, φ1, φ2 in degrees and δ in the file's unit, like every
-// other angle and length in laserseq's files; trajectories are rows [t, q…].
+// Plan files. Configurations are written with revolute joints in degrees and prismatic ones in the file's
+// unit (for the reference cell a1…a6, φ1, φ2 in degrees and δ in the unit), like every other angle and
+// length in laserseq's files; trajectories are rows [t, q…].
 #include "laserseq/io/plan_file.hpp"
 
 #include <cinttypes>
@@ -25,32 +26,73 @@ namespace {
 constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// q from `count` numbers of `n` starting at `first`.
-PlanConfig read_q(const Node& n, std::size_t first) {
-  PlanConfig q;
-  for (std::size_t j = 0; j < 9; ++j) {
+// How to read and write one joint's value: a factor from the file's numbers to SI.
+struct JointScale {
+  std::vector<bool> prismatic;  // per joint
+  double metres_per_unit = 1.0;
+  [[nodiscard]] std::size_t size() const noexcept { return prismatic.size(); }
+};
+
+JointScale scale_of(const std::vector<kinematics::JointInfo>& joints, double metres_per_unit) {
+  JointScale s;
+  for (const auto& j : joints) s.prismatic.push_back(j.type == kinematics::JointType::kPrismatic);
+  s.metres_per_unit = metres_per_unit;
+  return s;
+}
+
+// q from numbers of `n` starting at `first`.
+PlanConfig read_q(const Node& n, std::size_t first, const JointScale& js) {
+  PlanConfig q(static_cast<Eigen::Index>(js.size()));
+  for (std::size_t j = 0; j < js.size(); ++j) {
     const double v = n[first + j].number();
-    q[static_cast<Eigen::Index>(j)] = j < 8 ? v * kDeg : v * n.context().metres_per_unit;
+    q[static_cast<Eigen::Index>(j)] = js.prismatic[j] ? v * js.metres_per_unit : v * kDeg;
   }
   return q;
 }
 
-PlanConfig read_config(const Node& n) {
-  n.expect_size(9);
-  return read_q(n, 0);
+PlanConfig read_config(const Node& n, const JointScale& js) {
+  n.expect_size(js.size());
+  return read_q(n, 0, js);
 }
 
-std::vector<TrajectoryPoint> read_trajectory(const Node& n) {
+std::vector<TrajectoryPoint> read_trajectory(const Node& n, const JointScale& js) {
   std::vector<TrajectoryPoint> v(n.size());
   for (std::size_t i = 0; i < v.size(); ++i) {
     const Node row = n[i];
-    if (row.size() != 10) row.fail("expected a row [t, q1, …, q9] of 10 numbers, got " + std::to_string(row.size()));
+    if (row.size() != js.size() + 1)
+      row.fail("expected a row [t, q1, …, q" + std::to_string(js.size()) + "] of " + std::to_string(js.size() + 1) +
+               " numbers, got " + std::to_string(row.size()));
     v[i].t = row[0].number();
     if (v[i].t < 0) row[0].fail("time must be >= 0 (value " + detail::describe(row[0].json()) + ")");
     if (i > 0 && v[i].t < v[i - 1].t) row[0].fail("times must not decrease (previous row has a later time)");
-    v[i].q = read_q(row, 1);
+    v[i].q = read_q(row, 1, js);
   }
   return v;
+}
+
+std::vector<kinematics::JointInfo> read_joints(const Node& n) {
+  std::vector<kinematics::JointInfo> joints;
+  if (n.size() == 0) n.fail("must name at least one joint");
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    const Node j = n[i];
+    j.expect_fields({"name", "type"});
+    kinematics::JointInfo info;
+    info.name = j.at("name").string();
+    if (info.name.empty()) j.at("name").fail("must not be empty");
+    for (const auto& other : joints)
+      if (other.name == info.name) j.at("name").fail("two joints are named \"" + info.name + "\"");
+    const Node t = j.at("type");
+    const std::string type = t.string();
+    if (type == "revolute") {
+      info.type = kinematics::JointType::kRevolute;
+    } else if (type == "prismatic") {
+      info.type = kinematics::JointType::kPrismatic;
+    } else {
+      t.fail("expected \"revolute\" or \"prismatic\", got " + detail::describe(t.json()));
+    }
+    joints.push_back(std::move(info));
+  }
+  return joints;
 }
 
 double nonnegative(const Node& n) {
@@ -68,11 +110,24 @@ void read_file_ref(const Node& n, std::string& path, std::string& digest) {
 }
 
 PlanDescription read_plan_node(const Node& root) {
-  detail::check_header(root, "laserseq/plan");
-  root.expect_fields({"format", "version", "unit", "cell", "cell_file", "contours_file", "sequence", "skipped",
-                      "intertask", "metrics", "solver"});
+  const std::int64_t version = detail::check_header(root, "laserseq/plan", 2);
+  if (version == 1)
+    root.expect_fields({"format", "version", "unit", "cell", "cell_file", "contours_file", "sequence", "skipped",
+                        "intertask", "metrics", "solver"});
+  else
+    root.expect_fields({"format", "version", "unit", "joints", "complete", "incomplete_reason", "cell", "cell_file",
+                        "contours_file", "sequence", "skipped", "intertask", "metrics", "solver"});
   detail::read_unit(root);
   PlanDescription p;
+  if (version >= 2) {
+    p.joints = read_joints(root.at("joints"));
+    if (const auto c = root.find("complete")) {
+      if (!c->json().is_boolean()) c->fail("expected true or false, got " + detail::describe(c->json()));
+      p.complete = c->json().get<bool>();
+    }
+    if (const auto r = root.find("incomplete_reason")) p.incomplete_reason = r->string();
+  }
+  const JointScale js = scale_of(plan_joints(p), root.context().metres_per_unit);
   const auto cell = root.find("cell");
   const auto cell_file = root.find("cell_file");
   if (cell && cell_file) cell_file->fail("give either \"cell\" (embedded) or \"cell_file\", not both");
@@ -105,9 +160,9 @@ PlanDescription read_plan_node(const Node& root) {
     task.entry_sigma = s.number();
     if (!(task.entry_sigma >= 0 && task.entry_sigma <= 1))
       s.fail("must lie in [0, 1] (value " + detail::describe(s.json()) + ")");
-    task.entry = read_config(t.at("entry"));
-    task.exit = read_config(t.at("exit"));
-    if (const auto tr = t.find("trajectory")) task.trajectory = read_trajectory(*tr);
+    task.entry = read_config(t.at("entry"), js);
+    task.exit = read_config(t.at("exit"), js);
+    if (const auto tr = t.find("trajectory")) task.trajectory = read_trajectory(*tr, js);
     p.sequence.push_back(std::move(task));
   }
 
@@ -140,14 +195,19 @@ PlanDescription read_plan_node(const Node& root) {
         m.at("to").fail("expected \"" + p.sequence[i + 1].contour + "\", the contour of sequence[" +
                         std::to_string(i + 1) + "]");
       mv.time = nonnegative(m.at("time"));
-      if (const auto tr = m.find("trajectory")) mv.trajectory = read_trajectory(*tr);
+      if (const auto tr = m.find("trajectory")) mv.trajectory = read_trajectory(*tr, js);
       p.intertask.push_back(std::move(mv));
     }
   }
 
   if (const auto m = root.find("metrics")) {
-    m->expect_fields({"process_time", "intertask_time", "reconfiguration_time", "intertask_share", "flange_travel",
-                      "intertask_flange_travel", "cycle_time", "extra"});
+    m->expect_fields({"objective", "process_time", "intertask_time", "reconfiguration_time", "intertask_share",
+                      "flange_travel", "intertask_flange_travel", "cycle_time", "extra"});
+    if (const auto o = m->find("objective")) {
+      o->expect_fields({"metric", "value"});
+      p.metrics.objective_metric = o->at("metric").string();
+      p.metrics.objective = nonnegative(o->at("value"));
+    }
     auto metric = [&](const char* key, bool length) {
       const auto v = m->find(key);
       if (!v) return kNaN;
@@ -182,16 +242,22 @@ PlanDescription read_plan_node(const Node& root) {
   return p;
 }
 
-OJson q_json(const PlanConfig& q, const WriteOptions& o) {
+OJson q_json(const PlanConfig& q, const JointScale& js, const WriteOptions& o, const std::string& where) {
+  if (static_cast<std::size_t>(q.size()) != js.size())
+    throw Error("format_plan: " + where + " has " + std::to_string(q.size()) + " joint values, the plan has " +
+                std::to_string(js.size()) + " joints");
   OJson a = OJson::array();
-  for (Eigen::Index j = 0; j < 9; ++j) a.push_back(j < 8 ? detail::out_angle(q[j], o) : detail::out_length(q[j], o));
+  for (Eigen::Index j = 0; j < q.size(); ++j)
+    a.push_back(js.prismatic[static_cast<std::size_t>(j)] ? detail::out_length(q[j], o) : detail::out_angle(q[j], o));
   return a;
 }
 
-OJson trajectory_json(const std::vector<TrajectoryPoint>& v, const WriteOptions& o) {
+OJson trajectory_json(const std::vector<TrajectoryPoint>& v, const JointScale& js, const WriteOptions& o,
+                      const std::string& where) {
   OJson a = OJson::array();
-  for (const auto& p : v) {
-    OJson row = q_json(p.q, o);
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    const auto& p = v[i];
+    OJson row = q_json(p.q, js, o, where + " sample " + std::to_string(i));
     row.insert(row.begin(), detail::out_number(p.t, o.decimals < 0 ? -1 : o.decimals + 3));
     a.push_back(std::move(row));
   }
@@ -210,11 +276,24 @@ PlanDescription read_plan(const std::filesystem::path& file, Warnings* warnings)
   return parse_plan(detail::read_text_file(file), file.string(), warnings);
 }
 
+std::vector<kinematics::JointInfo> plan_joints(const PlanDescription& plan) {
+  return plan.joints.empty() ? kinematics::reference_joints() : plan.joints;
+}
+
 std::string format_plan(const PlanDescription& p, const WriteOptions& o) {
   OJson j = OJson::object();
   j["format"] = "laserseq/plan";
-  j["version"] = 1;
+  j["version"] = 2;
   j["unit"] = unit_name(o.unit);
+  const std::vector<kinematics::JointInfo> joints = plan_joints(p);
+  const JointScale js = scale_of(joints, 1.0);
+  OJson jn = OJson::array();
+  for (const auto& info : joints)
+    jn.push_back(OJson{{"name", info.name},
+                       {"type", info.type == kinematics::JointType::kPrismatic ? "prismatic" : "revolute"}});
+  j["joints"] = std::move(jn);
+  j["complete"] = p.complete;
+  if (!p.incomplete_reason.empty()) j["incomplete_reason"] = p.incomplete_reason;
   if (p.cell.cell) {
     detail::validate_cell(*p.cell.cell, "format_plan: cell");
     j["cell"] = detail::cell_json(*p.cell.cell, o);
@@ -235,12 +314,13 @@ std::string format_plan(const PlanDescription& p, const WriteOptions& o) {
   OJson seq = OJson::array();
   for (const auto& t : p.sequence) {
     OJson e = OJson::object();
+    const std::string where = "task \"" + t.contour + "\"";
     e["contour"] = t.contour;
     e["direction"] = t.direction == geometry::Direction::kForward ? "forward" : "reverse";
     e["entry_sigma"] = t.entry_sigma;
-    e["entry"] = q_json(t.entry, o);
-    e["exit"] = q_json(t.exit, o);
-    if (!t.trajectory.empty()) e["trajectory"] = trajectory_json(t.trajectory, o);
+    e["entry"] = q_json(t.entry, js, o, where + " entry");
+    e["exit"] = q_json(t.exit, js, o, where + " exit");
+    if (!t.trajectory.empty()) e["trajectory"] = trajectory_json(t.trajectory, js, o, where);
     seq.push_back(std::move(e));
   }
   j["sequence"] = std::move(seq);
@@ -255,7 +335,8 @@ std::string format_plan(const PlanDescription& p, const WriteOptions& o) {
     e["from"] = m.from;
     e["to"] = m.to;
     e["time"] = m.time;
-    if (!m.trajectory.empty()) e["trajectory"] = trajectory_json(m.trajectory, o);
+    if (!m.trajectory.empty())
+      e["trajectory"] = trajectory_json(m.trajectory, js, o, "the move from \"" + m.from + "\" to \"" + m.to + "\"");
     moves.push_back(std::move(e));
   }
   j["intertask"] = std::move(moves);
@@ -263,6 +344,8 @@ std::string format_plan(const PlanDescription& p, const WriteOptions& o) {
   auto put = [&](const char* key, double v, bool length) {
     if (std::isfinite(v)) met[key] = length ? detail::out_length(v, o) : v;
   };
+  if (!p.metrics.objective_metric.empty() && std::isfinite(p.metrics.objective))
+    met["objective"] = OJson{{"metric", p.metrics.objective_metric}, {"value", p.metrics.objective}};
   put("process_time", p.metrics.process_time, false);
   put("intertask_time", p.metrics.intertask_time, false);
   put("reconfiguration_time", p.metrics.reconfiguration_time, false);

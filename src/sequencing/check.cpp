@@ -1,6 +1,6 @@
 // The independent plan checker: forward kinematics, contour geometry and joint limits only — nothing of
 // the planner — so that a plan can be trusted without trusting the code that made it.
-#include "laserseq/sequencing/check.hpp"
+#include "laserseq/sequencing/check_system.hpp"
 
 #include <algorithm>
 #include <array>
@@ -14,7 +14,6 @@
 #include <utility>
 
 #include "laserseq/core/error.hpp"
-#include "laserseq/cost/metrics.hpp"
 #include "laserseq/io/cell_system.hpp"
 #include "laserseq/kinematics/incidence.hpp"
 
@@ -23,12 +22,10 @@ namespace laserseq::sequencing {
 namespace {
 
 using Config = io::PlanConfig;
-using System = io::CellSystem;
 constexpr std::size_t npos = Violation::npos;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kDeg = 180.0 / std::numbers::pi;
-constexpr std::size_t kKinds = static_cast<std::size_t>(ViolationKind::kMetrics) + 1;
-constexpr std::array<const char*, 9> kJoint{"a1", "a2", "a3", "a4", "a5", "a6", "phi1", "phi2", "delta"};
+constexpr std::size_t kKinds = static_cast<std::size_t>(ViolationKind::kJoints) + 1;
 
 // A number for a message: 4 significant digits.
 std::string num(double v) {
@@ -36,10 +33,21 @@ std::string num(double v) {
   std::snprintf(buf, sizeof buf, "%.4g", v);
   return buf;
 }
-// A joint value with its unit (degrees for the angles, m for the focus).
-std::string joint_value(Eigen::Index j, double v) { return j < 8 ? num(v * kDeg) + "°" : num(v) + " m"; }
-std::string joint_speed(Eigen::Index j, double v) { return j < 8 ? num(v * kDeg) + "°/s" : num(v) + " m/s"; }
-std::string joint_name(Eigen::Index j) { return kJoint[static_cast<std::size_t>(j)]; }
+// The joints being checked (names and kinds for messages), set once per check_plan call.
+struct JointText {
+  const PlanKinematics* k = nullptr;
+  [[nodiscard]] bool prismatic(Eigen::Index j) const {
+    return k->joints[static_cast<std::size_t>(j)].type == kinematics::JointType::kPrismatic;
+  }
+  // A joint value with its unit (degrees for revolute joints, m for prismatic ones).
+  [[nodiscard]] std::string value(Eigen::Index j, double v) const {
+    return prismatic(j) ? num(v) + " m" : num(v * kDeg) + "°";
+  }
+  [[nodiscard]] std::string speed(Eigen::Index j, double v) const {
+    return prismatic(j) ? num(v) + " m/s" : num(v * kDeg) + "°/s";
+  }
+  [[nodiscard]] const std::string& name(Eigen::Index j) const { return k->joints[static_cast<std::size_t>(j)].name; }
+};
 
 bool close_rel(double a, double b, double tol) {
   return std::abs(a - b) <= tol * std::max(std::abs(a), std::abs(b)) + 1e-12;
@@ -97,10 +105,10 @@ class Tally {
 };
 
 // The largest excess of q beyond the limits (<= tol when inside), and the joint.
-std::pair<double, Eigen::Index> limit_excess(const kinematics::JointLimits<9>& l, const Config& q) {
+std::pair<double, Eigen::Index> limit_excess(const PlanKinematics& l, const Config& q) {
   double worst = -kInf;
   Eigen::Index at = 0;
-  for (Eigen::Index j = 0; j < 9; ++j) {
+  for (Eigen::Index j = 0; j < q.size(); ++j) {
     const double e = std::max(l.lower[j] - q[j], q[j] - l.upper[j]);
     if (e > worst) {
       worst = e;
@@ -110,17 +118,17 @@ std::pair<double, Eigen::Index> limit_excess(const kinematics::JointLimits<9>& l
   return {worst, at};
 }
 
-std::string limit_message(const kinematics::JointLimits<9>& l, const Config& q, Eigen::Index j) {
+std::string limit_message(const JointText& jt, const PlanKinematics& l, const Config& q, Eigen::Index j) {
   const bool low = q[j] < l.lower[j];
-  return "joint " + joint_name(j) + " = " + joint_value(j, q[j]) +
-         (low ? " below its lower limit " : " above its upper limit ") + joint_value(j, low ? l.lower[j] : l.upper[j]);
+  return "joint " + jt.name(j) + " = " + jt.value(j, q[j]) +
+         (low ? " below its lower limit " : " above its upper limit ") + jt.value(j, low ? l.lower[j] : l.upper[j]);
 }
 
 // Checks joint speeds between two samples; returns the largest ratio |Δq_j| / (v_j Δt).
-double speed_ratio(const kinematics::JointLimits<9>& l, const Config& a, const Config& b, double dt, Eigen::Index& at) {
+double speed_ratio(const PlanKinematics& l, const Config& a, const Config& b, double dt, Eigen::Index& at) {
   double worst = 0;
   at = 0;
-  for (Eigen::Index j = 0; j < 9; ++j) {
+  for (Eigen::Index j = 0; j < a.size(); ++j) {
     const double d = std::abs(b[j] - a[j]);
     const double r = dt > 0 ? d / (l.max_velocity[j] * dt) : (d > 0 ? kInf : 0.0);
     if (r > worst) {
@@ -135,7 +143,8 @@ double speed_ratio(const kinematics::JointLimits<9>& l, const Config& a, const C
 std::pair<double, Eigen::Index> config_difference(const Config& a, const Config& b) {
   double worst = -1;
   Eigen::Index at = 0;
-  for (Eigen::Index j = 0; j < 9; ++j) {
+  if (a.size() != b.size()) return {std::numeric_limits<double>::quiet_NaN(), 0};
+  for (Eigen::Index j = 0; j < a.size(); ++j) {
     const double d = std::abs(a[j] - b[j]);
     if (std::isnan(d)) return {d, j};
     if (d > worst) {
@@ -146,8 +155,24 @@ std::pair<double, Eigen::Index> config_difference(const Config& a, const Config&
   return {worst, at};
 }
 
-std::string difference_message(const Config& a, const Config& b, Eigen::Index j) {
-  return "joint " + joint_name(j) + " " + joint_value(j, a[j]) + " vs " + joint_value(j, b[j]);
+std::string difference_message(const JointText& jt, const Config& a, const Config& b, Eigen::Index j) {
+  if (a.size() != b.size()) return std::to_string(a.size()) + " vs " + std::to_string(b.size()) + " joint values";
+  return "joint " + jt.name(j) + " " + jt.value(j, a[j]) + " vs " + jt.value(j, b[j]);
+}
+
+// The per-joint time max_j |b_j − a_j| / v_j of a move, and its limiting joint.
+std::pair<double, Eigen::Index> per_joint_time(const PlanKinematics& l, const Config& a, const Config& b) {
+  double worst = 0;
+  Eigen::Index at = 0;
+  for (Eigen::Index j = 0; j < a.size(); ++j) {
+    const double t = std::abs(b[j] - a[j]) / l.max_velocity[j];
+    if (t > worst || std::isnan(t)) {
+      worst = t;
+      at = j;
+      if (std::isnan(t)) break;
+    }
+  }
+  return {worst, at};
 }
 
 // The contour as processed: from the entry point, in the task's direction.
@@ -237,8 +262,9 @@ bool rotation_admitted(double r, double lo, double hi, double tol) {
 struct Checker {
   const io::PlanDescription& plan;
   const CheckOptions& o;
-  const System sys;
-  const std::vector<geometry::Contour> world;
+  const PlanKinematics& sys;
+  const std::vector<geometry::Contour>& world;
+  JointText jt;
   CheckReport& r;
   Sink sink;
   std::map<std::string, std::size_t> index;  // contour id → index in `world`
@@ -290,10 +316,19 @@ struct Checker {
   }
 
   // Joint limits, finiteness and speeds of a trajectory; shared by tasks and moves.
+  // True when q has one value per joint.
+  [[nodiscard]] bool sized(const Config& q) const { return q.size() == sys.lower.size(); }
+
   void joints(const std::vector<io::TrajectoryPoint>& traj, Tally& tally) {
-    const auto& l = sys.limits();
+    const PlanKinematics& l = sys;
     for (std::size_t k = 0; k < traj.size(); ++k) {
       const Config& q = traj[k].q;
+      if (!sized(q)) {
+        tally.note(ViolationKind::kBadConfiguration, k, 1.0, [&] {
+          return std::to_string(q.size()) + " joint values, not one per joint (" + std::to_string(sys.lower.size()) + ")";
+        });
+        continue;
+      }
       if (!q.allFinite() || !std::isfinite(traj[k].t)) {
         tally.note(ViolationKind::kBadConfiguration, k, 1.0,
                    [] { return std::string("configuration or time is not finite"); });
@@ -301,8 +336,8 @@ struct Checker {
       }
       const auto [excess, j] = limit_excess(l, q);
       if (excess > o.joint_tolerance)
-        tally.note(ViolationKind::kJointLimit, k, excess, [&, jj = j] { return limit_message(l, q, jj); });
-      if (k == 0 || !traj[k - 1].q.allFinite() || !std::isfinite(traj[k - 1].t)) continue;
+        tally.note(ViolationKind::kJointLimit, k, excess, [&, jj = j] { return limit_message(jt, l, q, jj); });
+      if (k == 0 || !sized(traj[k - 1].q) || !traj[k - 1].q.allFinite() || !std::isfinite(traj[k - 1].t)) continue;
       const double dt = traj[k].t - traj[k - 1].t;
       if (dt < 0) {
         tally.note(ViolationKind::kTiming, k, -dt, [&] {
@@ -316,9 +351,9 @@ struct Checker {
       if (ratio > 1 + o.speed_tolerance)
         tally.note(ViolationKind::kJointSpeed, k, ratio, [&] {
           const double d = std::abs(q[at] - traj[k - 1].q[at]);
-          return "joint " + joint_name(at) + " moves " + joint_value(at, d) + " in " + num(dt) + " s since sample " +
-                 std::to_string(k - 1) + ": " + (dt > 0 ? joint_speed(at, d / dt) : std::string("infinitely fast")) +
-                 ", " + num(ratio) + " × its limit " + joint_speed(at, l.max_velocity[at]);
+          return "joint " + jt.name(at) + " moves " + jt.value(at, d) + " in " + num(dt) + " s since sample " +
+                 std::to_string(k - 1) + ": " + (dt > 0 ? jt.speed(at, d / dt) : std::string("infinitely fast")) +
+                 ", " + num(ratio) + " × its limit " + jt.speed(at, l.max_velocity[at]);
         });
     }
   }
@@ -330,6 +365,12 @@ struct Checker {
     const geometry::Contour& contour = world[it->second];
     const std::string name = task_name(i);
     ++r.tasks;
+    if (!sized(t.entry) || !sized(t.exit)) {
+      sink.add(ViolationKind::kBadConfiguration, i, npos,
+               name + ": the entry or exit configuration does not have one value per joint (" +
+                   std::to_string(sys.lower.size()) + ")");
+      return;
+    }
     if (!t.entry.allFinite() || !t.exit.allFinite())
       sink.add(ViolationKind::kBadConfiguration, i, npos, name + ": the entry or exit configuration is not finite");
     if (!contour.closed()) {
@@ -354,11 +395,11 @@ struct Checker {
     if (const auto [d, j] = config_difference(traj.front().q, t.entry); !(d <= o.joint_tolerance))
       sink.add(ViolationKind::kEntry, i, 0,
                name + ", sample 0: differs from the entry configuration (" +
-                   difference_message(traj.front().q, t.entry, j) + ")");
+                   difference_message(jt, traj.front().q, t.entry, j) + ")");
     if (const auto [d, j] = config_difference(traj.back().q, t.exit); !(d <= o.joint_tolerance))
       sink.add(ViolationKind::kExit, i, traj.size() - 1,
                name + ", sample " + std::to_string(traj.size() - 1) + ": differs from the exit configuration (" +
-                   difference_message(traj.back().q, t.exit, j) + ")");
+                   difference_message(jt, traj.back().q, t.exit, j) + ")");
     if (std::abs(traj.front().t) > 1e-9)
       sink.add(ViolationKind::kTiming, i, 0,
                name + ", sample 0: at t = " + num(traj.front().t) + " s (times count from the task's start: 0)");
@@ -375,11 +416,11 @@ struct Checker {
     Vec3 p_prev = Vec3::Zero();
     for (std::size_t k = 0; k < traj.size(); ++k) {
       const Config& q = traj[k].q;
-      if (!q.allFinite()) {
+      if (!sized(q) || !q.allFinite()) {
         have_prev = false;
         continue;
       }
-      const Pose beam = sys.forward(q);
+      const Pose beam = sys.spot(q);
       const Vec3 p = beam.translation();
       if (k == 0) {
         const double d0 = (p - path.a(0)).norm();
@@ -476,7 +517,6 @@ struct Checker {
       sink.add(ViolationKind::kIntertask, npos, npos,
                "the plan has " + std::to_string(plan.intertask.size()) + " intertask moves for " + std::to_string(n) +
                    " tasks (expected " + std::to_string(expected) + ")");
-    const cost::PerJointTime<9> min_time(sys.limits());
     const std::size_t m = std::min(plan.intertask.size(), expected);
     for (std::size_t i = 0; i < m; ++i) {
       const io::IntertaskMove& mv = plan.intertask[i];
@@ -492,17 +532,16 @@ struct Checker {
       if (!std::isfinite(mv.time) || mv.time < 0) {
         sink.add(ViolationKind::kIntertaskTime, i, npos, name + ": time " + num(mv.time) + " s is not a duration",
                  true);
-      } else if (from.exit.allFinite() && to.entry.allFinite()) {
-        const double tmin = min_time(from.exit, to.entry);
+      } else if (sized(from.exit) && sized(to.entry) && from.exit.allFinite() && to.entry.allFinite()) {
+        const auto [tmin, j] = per_joint_time(sys, from.exit, to.entry);
         if (tmin > 0) r.min_intertask_margin = std::min(r.min_intertask_margin, mv.time / tmin);
         if (mv.time < tmin * (1 - o.speed_tolerance) - 1e-12) {
-          const int j = min_time.limiting_joint(from.exit, to.entry);
           const double d = std::abs(to.entry[j] - from.exit[j]);
           sink.add(ViolationKind::kIntertaskTime, i, npos,
                    name + ": takes " + num(mv.time) + " s, less than the per-joint time " + num(tmin) +
                        " s from the exit of task " + std::to_string(i) + " to the entry of task " +
-                       std::to_string(i + 1) + " (joint " + joint_name(j) + " moves " + joint_value(j, d) +
-                       " at most " + joint_speed(j, min_time.max_velocity()[j]) + ")",
+                       std::to_string(i + 1) + " (joint " + jt.name(j) + " moves " + jt.value(j, d) +
+                       " at most " + jt.speed(j, sys.max_velocity[j]) + ")",
                    true);
         }
       }
@@ -515,12 +554,12 @@ struct Checker {
       if (const auto [d, j] = config_difference(traj.front().q, from.exit); !(d <= o.joint_tolerance))
         sink.add(ViolationKind::kIntertask, i, 0,
                  name + ", sample 0: differs from the exit of task " + std::to_string(i) + " (" +
-                     difference_message(traj.front().q, from.exit, j) + ")",
+                     difference_message(jt, traj.front().q, from.exit, j) + ")",
                  true);
       if (const auto [d, j] = config_difference(traj.back().q, to.entry); !(d <= o.joint_tolerance))
         sink.add(ViolationKind::kIntertask, i, traj.size() - 1,
                  name + ", sample " + std::to_string(traj.size() - 1) + ": differs from the entry of task " +
-                     std::to_string(i + 1) + " (" + difference_message(traj.back().q, to.entry, j) + ")",
+                     std::to_string(i + 1) + " (" + difference_message(jt, traj.back().q, to.entry, j) + ")",
                  true);
       if (std::abs(traj.front().t) > 1e-9)
         sink.add(ViolationKind::kTiming, i, 0,
@@ -622,6 +661,8 @@ std::string_view to_string(ViolationKind kind) noexcept {
       return "intertask time";
     case ViolationKind::kMetrics:
       return "metrics";
+    case ViolationKind::kJoints:
+      return "joints";
   }
   return "unknown";
 }
@@ -637,7 +678,7 @@ std::string CheckReport::summary() const {
   std::ostringstream s;
   const std::size_t total = violations.size() + omitted;
   if (ok()) {
-    s << "plan OK";
+    s << (complete ? "plan OK" : "plan OK (incomplete: it leaves out contours not planned before the run stopped)");
   } else {
     s << "plan FAILED: " << total << (total == 1 ? " violation" : " violations");
   }
@@ -664,28 +705,44 @@ std::string CheckReport::summary() const {
   return s.str();
 }
 
-CheckReport check_plan(const io::PlanDescription& plan, const std::vector<geometry::Contour>& contours,
-                       const io::CellDescription& cell, const CheckOptions& options) {
+CheckReport check_plan(const io::PlanDescription& plan, const std::vector<geometry::Contour>& world_contours,
+                       const PlanKinematics& kinematics, const CheckOptions& options) {
   validate(options);
+  const auto n = static_cast<Eigen::Index>(kinematics.joints.size());
+  if (n == 0 || kinematics.lower.size() != n || kinematics.upper.size() != n || kinematics.max_velocity.size() != n ||
+      !kinematics.spot)
+    throw Error("check_plan: the kinematics need one name, limit and speed per joint and a spot function");
   CheckReport report;
   report.options = options;
-  report.contours = contours.size();
+  report.contours = world_contours.size();
   report.skipped = plan.skipped;
-  Checker c{plan,
-            options,
-            io::make_system(cell),
-            io::contours_in_world(cell, contours),
-            report,
-            Sink(report, options.max_violations),
-            {}};
+  report.complete = plan.complete;
+  Checker c{plan, options, kinematics, world_contours, JointText{&kinematics}, report, Sink(report, options.max_violations), {}};
   for (std::size_t i = 0; i < c.world.size(); ++i)
     if (!c.index.emplace(c.world[i].id(), i).second)
       throw Error("check_plan: two contours have the id \"" + c.world[i].id() + "\" (ids must be unique)");
+  // The plan's joints must be the system's: their count, names and kinds.
+  const std::vector<kinematics::JointInfo> joints = io::plan_joints(plan);
+  if (joints != kinematics.joints) {
+    std::string a, b;
+    for (const auto& j : joints) a += (a.empty() ? "" : ", ") + j.name;
+    for (const auto& j : kinematics.joints) b += (b.empty() ? "" : ", ") + j.name;
+    c.sink.add(ViolationKind::kJoints, npos, npos,
+               "the plan's joints (" + a + ") are not the system's (" + b + ")" +
+                   (joints.size() == kinematics.joints.size() ? " (names or kinds differ)" : ""));
+    if (joints.size() != kinematics.joints.size()) return report;
+  }
   c.coverage();
   for (std::size_t i = 0; i < plan.sequence.size(); ++i) c.task(i);
   c.moves();
   c.metrics();
   return report;
+}
+
+CheckReport check_plan(const io::PlanDescription& plan, const std::vector<geometry::Contour>& contours,
+                       const io::CellDescription& cell, const CheckOptions& options) {
+  const io::CellSystem system = io::make_system(cell);
+  return check_plan(plan, io::contours_in_world(cell, contours), plan_kinematics(system), options);
 }
 
 }  // namespace laserseq::sequencing

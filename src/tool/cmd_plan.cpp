@@ -1,20 +1,29 @@
 // `laserseq plan`: contours and a cell in, a checked plan out (the tool's main job). With no arguments it
-// plans the built-in reference workpiece (examples/plateaus38, made in memory by its generator).
+// plans the built-in reference workpiece (examples/plateaus38, made in memory by its generator). SIGINT and
+// SIGTERM cancel the run cleanly: the best checked plan so far is written (marked incomplete), exit 130.
 
+#include <pthread.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <laserseq/geometry.hpp>
-#include <laserseq/gtsp.hpp>
+#include <laserseq/gtsp/tsplib.hpp>
 #include <laserseq/io.hpp>
-#include <laserseq/sequencing.hpp>
+#include <laserseq/planning.hpp>
+#include <laserseq/sequencing/plan_svg.hpp>
 #include <memory>
+#include <stop_token>
 #include <string>
+#include <thread>
 
 #include "commands.hpp"
 
@@ -31,6 +40,7 @@ struct PlanArgs {
   std::string import_tour;
   std::string write_tour;
   std::string unit = "mm";
+  double deadline = std::numeric_limits<double>::infinity();
   sequencing::PlanOptions options;
   bool quiet = false;
   bool no_check = false;
@@ -75,8 +85,8 @@ class ProgressPrinter {
     if (lead) std::fputc(lead, stderr);
     const char* clear = tty_ ? "\033[K" : "";
     if (last_.step == sequencing::Step::kSolve) {
-      std::fprintf(stderr, "[%d/5] %-15s [%s] %5.1f s  %s%s", step_ + 1, sequencing::to_string(last_.step),
-                   bar.c_str(), t, detail_.c_str(), clear);
+      std::fprintf(stderr, "[%d/5] %-15s generation %zu  %5.2f s  %s%s", step_ + 1, sequencing::to_string(last_.step),
+                   last_.done, t, detail_.c_str(), clear);
     } else {
       std::fprintf(stderr, "[%d/5] %-15s [%s] %zu/%zu  %5.2f s%s", step_ + 1, sequencing::to_string(last_.step),
                    bar.c_str(), last_.done, last_.total, t, clear);
@@ -87,6 +97,46 @@ class ProgressPrinter {
   sequencing::PlanProgress last_;
   std::string detail_;
   Clock::time_point start_ = Clock::now(), drawn_{};
+};
+
+// SIGINT and SIGTERM, waited for on a thread of their own (they are blocked everywhere else), turned into a
+// stop request: the pipeline stops at its next check, on whichever thread it is.
+class SignalStop {
+ public:
+  SignalStop() {
+    sigemptyset(&set_);
+    sigaddset(&set_, SIGINT);
+    sigaddset(&set_, SIGTERM);
+    // Blocked before any worker thread starts, so that they inherit the mask.
+    pthread_sigmask(SIG_BLOCK, &set_, &old_);
+    watcher_ = std::thread([this] {
+      const timespec tick{0, 50'000'000};
+      while (!done_.load()) {
+        const int sig = sigtimedwait(&set_, nullptr, &tick);
+        if (sig == SIGINT || sig == SIGTERM) {
+          signal_.store(sig);
+          source_.request_stop();
+          return;
+        }
+      }
+    });
+  }
+  ~SignalStop() {
+    done_.store(true);
+    watcher_.join();
+    pthread_sigmask(SIG_SETMASK, &old_, nullptr);
+  }
+  SignalStop(const SignalStop&) = delete;
+  SignalStop& operator=(const SignalStop&) = delete;
+  [[nodiscard]] std::stop_token token() const { return source_.get_token(); }
+  [[nodiscard]] int signal() const { return signal_.load(); }
+
+ private:
+  sigset_t set_{}, old_{};
+  std::stop_source source_;
+  std::atomic<bool> done_{false};
+  std::atomic<int> signal_{0};
+  std::thread watcher_;
 };
 
 void print_summary(const sequencing::PlanResult& r, double wall) {
@@ -110,11 +160,11 @@ void print_summary(const sequencing::PlanResult& r, double wall) {
   std::printf("  configurations    %zu  (%.1f %% of draws valid)\n", configs, 100.0 * r.sampling.valid_draw_fraction());
   std::printf("  reachable pairs   %zu of %zu (per contour %zu … %zu)\n", finite, pairs,
               min_finite == static_cast<std::size_t>(-1) ? 0 : min_finite, max_finite);
-  std::printf("  E-GTSP            %zu nodes, %zu clusters, tour cost %.4f s, penalty %.1f\n", r.nodes, r.clusters,
-              r.tour_cost, r.penalty);
-  std::printf("  solver            %lld generations, best after %.3f s of %.3f s (%s)\n",
+  std::printf("  E-GTSP            %zu nodes, %zu clusters, objective (%s) %.4f, penalty %.1f\n", r.graph.nodes,
+              r.graph.clusters, r.graph.metric.c_str(), r.tour_cost, r.graph.penalty);
+  std::printf("  solver            %lld generations, best after %.3f s of %.3f s (%s), %zu verification round%s\n",
               static_cast<long long>(r.solver.iterations), r.solver.time_to_best, r.solver.time_total,
-              gtsp::to_string(r.solver.stop_reason));
+              gtsp::to_string(r.solver.stop_reason), r.verification.rounds, r.verification.rounds == 1 ? "" : "s");
   const auto& m = r.plan.metrics;
   std::printf("\nplan metrics (reference paper, Table 2)\n");
   std::printf("  %-28s %10s %10s %8s\n", "", "total", "intertask", "share");
@@ -130,9 +180,11 @@ int run_plan(PlanArgs& a) {
   const auto wall0 = std::chrono::steady_clock::now();
   if (a.contours.empty() != a.cell.empty())
     throw Error("plan: give both --contours and --cell, or neither (the built-in reference workpiece)");
+  if (!(a.deadline > 0)) throw Error("plan: --deadline must be positive (seconds; inf for none)");
   io::CellDescription cell;
   std::vector<geometry::Contour> contours;
   std::string source;
+  planning::CellPlanningOptions checks;
   if (a.contours.empty()) {
     geometry::Workpiece w = geometry::make_plateaus_workpiece();
     w.name = "plateaus38";
@@ -145,26 +197,40 @@ int run_plan(PlanArgs& a) {
     cell = io::read_cell(a.cell, &warnings);
     for (const auto& w : warnings) std::fprintf(stderr, "laserseq: warning: %s\n", w.c_str());
     source = a.contours;
+    // Mesh paths in a cell are relative to the cell file's folder, not to the working directory.
+    checks.cell_folder = std::filesystem::absolute(a.cell).parent_path();
   }
   if (!a.quiet) std::fprintf(stderr, "planning %zu contours of %s\n", contours.size(), source.c_str());
-  sequencing::CellPlanning planning(cell, contours, a.options);
+  const SignalStop signals;
+  const planning::CellPlanning planning(cell, contours, a.options, checks);
   ProgressPrinter printer(a.quiet);
-  auto progress = [&printer](const sequencing::PlanProgress& p) { printer(p); };
-  const auto prepared = planning.prepare(progress);
-  if (prepared.status != sequencing::PlanStatus::kOk) {
+  sequencing::PlanControl control;
+  control.progress = [&printer](const sequencing::PlanProgress& p) { printer(p); };
+  control.stop = StopCondition(signals.token()).with_timeout(a.deadline);
+  auto stopped = [&](Interruption why, const std::optional<sequencing::Step>& in) {
+    if (why == Interruption::kNone) return;
+    const char* step = in ? sequencing::to_string(*in) : "?";
+    if (signals.signal() != 0)
+      std::fprintf(stderr, "laserseq: plan: interrupted by %s during the %s step\n",
+                   signals.signal() == SIGINT ? "SIGINT" : "SIGTERM", step);
+    else
+      std::fprintf(stderr, "laserseq: plan: the deadline of %g s passed during the %s step\n", a.deadline, step);
+  };
+  const auto prepared = planning.prepare(control);
+  if (prepared.status() != sequencing::PlanStatus::kOk) {
     printer.finish();
-    std::fprintf(stderr, "laserseq: plan: %s: %s\n", sequencing::to_string(prepared.status), prepared.message.c_str());
-    std::fprintf(stderr, "laserseq: plan: use --skip-unreachable to plan the other contours\n");
-    return 2;
+    stopped(prepared.interrupted(), prepared.interrupted_in());
+    std::fprintf(stderr, "laserseq: plan: %s: %s\n", sequencing::to_string(prepared.status()), prepared.message().c_str());
+    if (prepared.status() == sequencing::PlanStatus::kUnreachable)
+      std::fprintf(stderr, "laserseq: plan: use --skip-unreachable to plan the other contours\n");
+    if (prepared.status() == sequencing::PlanStatus::kCancelled && signals.signal() != 0) return 130;
+    return prepared.status() == sequencing::PlanStatus::kError ? 1 : 2;
   }
   if (!a.export_gtsp.empty()) {
-    const auto inst = prepared.instance();
-    gtsp::GtsplibWriteOptions wo;
-    wo.scale = gtsp::gtsplib_scale_to_fit(inst);
-    wo.comment = "laserseq configuration E-GTSP of " + source + "; costs in s times " + std::to_string(wo.scale);
-    gtsp::write_gtsplib(a.export_gtsp, inst, wo);
-    if (!a.quiet) std::fprintf(stderr, "wrote %s (%d nodes, %d sets, scale %g)\n", a.export_gtsp.c_str(),
-                               inst.node_count(), inst.cluster_count(), wo.scale);
+    const double scale = planning.write_gtsplib(prepared, a.export_gtsp, "laserseq configuration E-GTSP of " + source);
+    if (!a.quiet)
+      std::fprintf(stderr, "wrote %s (%zu nodes, %zu sets, scale %g)\n", a.export_gtsp.c_str(), prepared.nodes(),
+                   prepared.clusters(), scale);
   }
   sequencing::PlanResult r;
   if (!a.import_tour.empty()) {
@@ -172,22 +238,27 @@ int run_plan(PlanArgs& a) {
     const std::vector<int> tour = gtsp::read_tour(a.import_tour);
     r = planning.decode(prepared, tour);
   } else {
-    r = planning.solve(prepared, progress);
+    r = planning.solve(prepared, control);
   }
   printer.finish();
+  stopped(r.interrupted, r.interrupted_in);
+  const bool cancelled = signals.signal() != 0;
   if (!a.write_tour.empty() && !r.tour.empty()) gtsp::write_tour(a.write_tour, r.tour, "laserseq", r.tour_cost);
-  if (!r.ok()) {
+  if (!r.ok() && !r.has_plan()) {
     std::fprintf(stderr, "laserseq: plan: %s: %s\n", sequencing::to_string(r.status), r.message.c_str());
-    return 2;
+    if (cancelled) return 130;
+    return r.status == sequencing::PlanStatus::kError ? 1 : 2;
   }
+  if (!r.ok()) std::fprintf(stderr, "laserseq: plan: %s: %s\n", sequencing::to_string(r.status), r.message.c_str());
   io::WriteOptions wo;
   wo.unit = a.unit == "m" ? io::LengthUnit::kMetre : io::LengthUnit::kMillimetre;
   if (!a.out.empty()) io::write_plan(a.out, r.plan, wo);
   if (!a.svg.empty()) {
     sequencing::PlanSvgOptions so;
     so.canvas.title = "laserseq plan of " + source + ": " + std::to_string(r.plan.sequence.size()) +
-                      " contours, cycle " + std::to_string(r.plan.metrics.cycle_time).substr(0, 6) + " s";
-    sequencing::write_plan_svg(a.svg, planning.system(), r.plan, planning.world_contours(), so);
+                      " contours, cycle " + std::to_string(r.plan.metrics.cycle_time).substr(0, 6) + " s" +
+                      (r.plan.complete ? "" : " (incomplete)");
+    sequencing::write_plan_svg(a.svg, io::make_system(planning.cell()), r.plan, planning.world_contours(), so);
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   print_summary(r, wall);
@@ -203,7 +274,9 @@ int run_plan(PlanArgs& a) {
   }
   if (!a.out.empty()) std::printf("\nwrote %s", a.out.c_str());
   if (!a.svg.empty()) std::printf("%s%s", a.out.empty() ? "\nwrote " : " and ", a.svg.c_str());
-  if (!a.out.empty() || !a.svg.empty()) std::printf("\n");
+  if (!a.out.empty() || !a.svg.empty()) std::printf("%s\n", r.plan.complete ? "" : " (incomplete plan)");
+  if (cancelled) return 130;
+  if (rc == 0 && !r.plan.complete) return 2;  // a deadline left contours out
   return rc;
 }
 
@@ -221,13 +294,24 @@ Command add_plan_command(CLI::App& app) {
   sub->add_option("--unit", a.unit, "Length unit of the plan file")->check(CLI::IsMember({"mm", "m"}))->capture_default_str();
   sub->add_option("--seed", a.options.seed, "Seed of every randomised step")->capture_default_str();
   sub->add_option("--threads", a.options.threads, "Worker threads (0: all cores)")->capture_default_str();
-  sub->add_option("--time-limit", a.options.time_limit, "E-GTSP solver time limit, s")->capture_default_str();
-  sub->add_option("--iterations", a.options.iteration_limit,
-                  "E-GTSP solver generation limit (0: none); with --time-limit inf the plan is reproducible on any machine")
+  sub->add_option("--deadline", a.deadline,
+                  "Wall-clock bound of the whole run, s: the best checked plan found by then is written (inf: none)")
       ->capture_default_str();
-  sub->add_option("--stall", a.options.stall_limit, "Stop the solver after this many generations without improvement (0: never)")
+  sub->add_option("--time-limit", a.options.time_limit,
+                  "Wall-clock safety net per E-GTSP solve, s (inf: none; when it bites the plan depends on the machine)")
+      ->capture_default_str();
+  sub->add_option("--iterations", a.options.iteration_limit, "E-GTSP solver generation limit per solve (0: none)")
+      ->capture_default_str();
+  sub->add_option("--stall", a.options.stall_limit,
+                  "Stop the solver after this many generations without improvement (0: never)")
+      ->capture_default_str();
+  sub->add_option("--population", a.options.population_size,
+                  "Tours in the E-GTSP solver's population (0: picked from the instance size)")
       ->capture_default_str();
   sub->add_option("--entry-candidates", a.options.entry_candidates, "Candidate entry points per closed contour")
+      ->capture_default_str();
+  sub->add_option("--entry-stall", a.options.entry_stall,
+                  "Stop the entry-point solver after this many generations without improvement")
       ->capture_default_str();
   sub->add_option("--standoff", a.options.standoff, "Projection of the entry candidates along the normal, m")
       ->capture_default_str();

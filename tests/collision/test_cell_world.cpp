@@ -41,7 +41,7 @@ TEST(CellWorld, HoldsTheCellsObjects) {
   EXPECT_EQ(w.allowed_pairs().size(), 4u);
   // The chain is the OPW robot's: the world's focus is the system's.
   const io::CellSystem sys = io::make_system(cell);
-  const Config q = testing::config_deg({10, -80, 100, 20, 40, -30}, 3, -4, 0.02);
+  const testing::Config q = testing::config_deg({10, -80, 100, 20, 40, -30}, 3, -4, 0.02);
   EXPECT_LE((w.focus(q).matrix() - sys.forward(q).matrix()).cwiseAbs().maxCoeff(), 1e-12);
   Workspace ws;
   EXPECT_FALSE(w.first_contact(testing::home(), ws).has_value());
@@ -78,7 +78,7 @@ TEST(CellWorld, RobotGeometryAndHousingFromTheCell) {
   EXPECT_TRUE(std::holds_alternative<Mesh>(robot_geometry(cell, kCellFolder, mesh_options()).links[1][0].geometry));
   // A box 5 mm beyond the default housing's +x face, at home: touched only by a 0.3 m wide housing.
   const World probe = make_world(reference_cell(), kCellFolder);
-  const Pose head = probe.body_poses(testing::home())[kHead];
+  const Pose head = probe.body_poses(testing::home())[probe.head_body()];
   io::CollisionObject box;
   box.name = "box";
   box.size = Vec3::Constant(0.05);
@@ -96,7 +96,8 @@ TEST(CellWorld, RobotGeometryAndHousingFromTheCell) {
   io::CellDescription kr16 = reference_cell();
   kr16.robot.model = "KUKA KR 16-2";
   const World small = make_world(kr16, kCellFolder);
-  EXPECT_EQ(small.chain().joints()[2].origin.translation().x(), 0.68);
+  EXPECT_EQ(small.robot().rest_offsets()[2].x(), 0.68);  // link 2 → joint 3: c2 of the KR 16-2
+  EXPECT_EQ(small.robot().link_names()[0], "base_link");
 }
 
 TEST(CellWorld, MeshObstaclesAreReadOnceAndNamedWhenMissing) {

@@ -43,6 +43,7 @@ void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 namespace laserseq::collision {
 namespace {
 
+using testing::Config;
 using testing::kr120_capsules;
 using testing::kr120_meshes;
 using testing::kr120_world;
@@ -132,6 +133,58 @@ TEST(Checkers, NoAllocationAfterWarmUp) {
     EXPECT_EQ(g_allocations.load() - before, 0);
     EXPECT_EQ(sum, 0);
   }
+}
+
+// The checkers on a 10-joint cell (a KR 120 on a linear track): they take its joint vectors, agree with its
+// world, reject a vector of another size, and allocate nothing, also when given an expression.
+TEST(Checkers, WorkForTenJoints) {
+  const RobotLinks robot(testing::kr120_on_track(), testing::track_link_names());
+  const World w(robot, Pose::Identity(), kinematics::TwoMirrorScanner{}, robot_capsules(robot, testing::track_radii()),
+                {HeadHousing{}.shape()}, cell_environment());
+  const CollisionChecker collision(w);
+  const BeamChecker beam(w);
+  using Q10 = testing::Config10;
+  static_assert(sampling::ValidityChecker<CollisionChecker, Q10>);
+  static_assert(sampling::PoseAwareChecker<BeamChecker, Q10>);
+  const auto lim = testing::kr120_on_track().limits();
+  Rng rng(4);
+  std::vector<Q10> qs(1000);
+  for (auto& q : qs) {
+    for (int j = 0; j < 7; ++j) q[j] = rng.uniform(lim.lower[j], lim.upper[j]);
+    for (int j = 7; j < 9; ++j) q[j] = rng.uniform(-0.17, 0.17);
+    q[9] = rng.uniform(-0.05, 0.05);
+  }
+  int colliding = 0, blocked = 0;
+  Workspace ws;
+  for (const Q10& q : qs) {
+    const bool free = w.contacts(q).empty();
+    EXPECT_EQ(collision(q), free);
+    EXPECT_EQ(collision(q, ws), free);
+    EXPECT_EQ(collision(Eigen::VectorXd(q)), free);
+    EXPECT_EQ(collision(q + 0.0 * q), free);  // an expression: evaluated on the stack
+    EXPECT_EQ(beam(q), w.beam_clear(q));
+    EXPECT_EQ(beam(q, sampling::KnownPoses{w.flange(q), w.focus(q).translation()}), w.beam_clear(q));
+    colliding += !free;
+    blocked += !beam(q);
+  }
+  EXPECT_GT(colliding, 10);
+  EXPECT_LT(colliding, 990);
+  EXPECT_GT(blocked, 3);
+  // Another size is never accepted: the 6-axis cell's 9 joints, or 11.
+  const Q10 home = testing::track_config(-0.8, {0, -90, 90, 0, 0, 0});  // clear of the table
+  ASSERT_TRUE(collision(home));
+  ASSERT_TRUE(beam(home));
+  EXPECT_FALSE(collision(home.tail<9>()));
+  EXPECT_FALSE(beam(home.tail<9>()));
+  EXPECT_FALSE(collision(Eigen::VectorXd::Zero(11)));
+  EXPECT_FALSE(collision(Eigen::VectorXd::Zero(100) + Eigen::VectorXd::Zero(100)));  // too long for the stack copy
+  // No allocation once the thread's workspace has grown, whatever the vector.
+  int sum = 0;
+  for (const Q10& q : qs) sum += collision(q) + beam(q);
+  const long before = g_allocations.load();
+  for (const Q10& q : qs) sum -= collision(q) + beam(q) + collision(2.0 * q - q) - collision(q.reverse().reverse());
+  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(sum, 0);
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include <laserseq/core/error.hpp>
 #include <laserseq/core/random.hpp>
 #include <limits>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -17,15 +18,16 @@
 namespace laserseq::collision {
 namespace {
 
+using testing::Config;
 using testing::config_deg;
 using testing::home;
 using testing::kr120_capsules;
 using testing::kr120_meshes;
 using testing::kr120_world;
 
-bool is_robot_part(std::string_view name) {
-  for (int b = 0; b < kBodies; ++b)
-    if (World::body_name(b) == name) return true;
+bool is_robot_part(const World& w, std::string_view name) {
+  for (int b = 0; b < w.bodies(); ++b)
+    if (w.body_name(b) == name) return true;
   return false;
 }
 
@@ -117,7 +119,7 @@ TEST(World, FoldedRobotCollidesWithItself) {
   for (const World& w : {kr120_world(kr120_meshes(), {}), kr120_world(kr120_capsules(), {})}) {
     const auto c = w.first_contact(folded, ws);
     ASSERT_TRUE(c.has_value());
-    EXPECT_TRUE(is_robot_part(c->first) && is_robot_part(c->second)) << c->first << " " << c->second;
+    EXPECT_TRUE(is_robot_part(w, c->first) && is_robot_part(w, c->second)) << c->first << " " << c->second;
     const auto all = w.contacts(folded);
     EXPECT_NE(std::find_if(all.begin(), all.end(),
                            [](const Contact& x) { return x.first == "link_2" && x.second == "head"; }),
@@ -164,7 +166,7 @@ TEST(World, AllowedPairsAreTheAlwaysCollidingOnes) {
 TEST(World, PrimitivesOneMillimetreIntoOrOffTheHead) {
   // The head housing at home: 0.25 × 0.2 × 0.2 m, its +x face 0.125 m from the head axis.
   const World probe = kr120_world(kr120_capsules(), {});
-  const Pose head = probe.body_poses(home())[kHead];
+  const Pose head = probe.body_poses(home())[probe.head_body()];
   Workspace ws;
   for (const double gap : {-0.001, 0.001}) {
     const Vec3 face = head * Vec3(0.125 + gap, 0, -0.1);
@@ -200,7 +202,7 @@ TEST(World, CapsulesAgainstTheHeadMatchSampledDistances) {
   // Random capsules and spheres near the head housing (a box): contact iff the distance of their axis
   // segment to the box is at most the radius, the distance found by dense sampling of the segment.
   const World probe = kr120_world(kr120_capsules(), {});
-  const Pose head = probe.body_poses(home())[kHead];
+  const Pose head = probe.body_poses(home())[probe.head_body()];
   const Pose box = head * Pose(Eigen::Translation3d(0, 0, -0.1));  // the housing's centre
   const Vec3 h(0.125, 0.1, 0.1);
   Rng rng(21);
@@ -233,7 +235,7 @@ TEST(World, CapsulesAgainstTheHeadMatchSampledDistances) {
 TEST(World, BeamThroughAPlateWithAndWithoutAHole) {
   const World probe = kr120_world(kr120_capsules(), {});
   const Config q = home();
-  const Vec3 exit = probe.body_poses(q)[kHead].translation();
+  const Vec3 exit = probe.body_poses(q)[probe.head_body()].translation();
   const Vec3 focus = probe.focus(q).translation();
   EXPECT_NEAR((focus - exit).norm(), 0.5, 1e-12);  // working distance at u = 0
   const Pose mid = frame_along(0.5 * (exit + focus), focus - exit);
@@ -274,7 +276,7 @@ TEST(World, BeamThroughAPlateWithAndWithoutAHole) {
 TEST(World, BeamStopsShortOfTheSpot) {
   const World probe = kr120_world(kr120_capsules(), {});
   const Config q = config_deg({10, -80, 100, 20, 40, -30}, 3, -4, 0.02);
-  const Vec3 exit = probe.body_poses(q)[kHead].translation();
+  const Vec3 exit = probe.body_poses(q)[probe.head_body()].translation();
   const Pose spot = probe.focus(q);
   const Vec3 dir = spot.linear().col(2);
   EXPECT_LE((dir - (spot.translation() - exit).normalized()).norm(), 1e-2);  // the beam leaves near the pivot
@@ -445,7 +447,7 @@ TEST(World, ManyObjectsAnswerAsOneByOne) {
     q[6] = rng.uniform(-0.3, 0.3);
     q[7] = rng.uniform(-0.3, 0.3);
     q[8] = rng.uniform(-0.05, 0.05);
-    const Pose flange = w.body_poses(q)[kLinks - 1] * w.chain().tip();
+    const Pose flange = w.body_poses(q)[static_cast<std::size_t>(w.head_body()) - 1] * w.robot().tip();
     const auto from_q = w.beam_obstruction(q);
     const auto known = w.beam_obstruction(flange, w.focus(q).translation());
     beams_blocked += from_q.has_value();
@@ -496,6 +498,280 @@ TEST(World, InvalidInputIsAnError) {
   o = WorldOptions{};
   o.beam_margin = -1;
   expect_error([&] { return kr120_world(kr120_capsules(), {}, o); }, "beam_margin must be >= 0");
+}
+
+// ---- Any robot that exposes its link frames: a KR 120 on a linear track (7 robot joints, 8 links, 10
+// joints with the scanner).
+
+using testing::Config10;
+using testing::kr120_arm;
+using testing::kr120_on_track;
+using testing::track_config;
+
+// The track robot's world: its capsules (named "rail", "carriage", "link_1" … "link_6"), the default head.
+World track_world(const std::vector<Shape>& environment, const WorldOptions& options = {}) {
+  const RobotLinks robot(kr120_on_track(), testing::track_link_names());
+  return World(robot, Pose::Identity(), kinematics::TwoMirrorScanner{}, robot_capsules(robot, testing::track_radii()),
+               {HeadHousing{}.shape()}, environment, options);
+}
+
+// The carriage's pose (= the arm's base) for a track position, written independently of the chain.
+Pose carriage(double track) { return Pose(Eigen::Translation3d(track, 0, testing::kCarriageHeight)); }
+
+// Random configurations of the track cell within the joint limits, and boxes and spheres around its reach.
+std::vector<Config10> track_configurations(std::uint64_t seed, std::size_t n) {
+  const auto lim = kr120_on_track().limits();
+  Rng rng(seed);
+  std::vector<Config10> qs(n);
+  for (auto& q : qs) {
+    for (int j = 0; j < 7; ++j) q[j] = rng.uniform(lim.lower[j], lim.upper[j]);
+    q[7] = rng.uniform(-0.17, 0.17);
+    q[8] = rng.uniform(-0.17, 0.17);
+    q[9] = rng.uniform(-0.05, 0.05);
+  }
+  return qs;
+}
+std::vector<Shape> obstacles(std::uint64_t seed, int n) {
+  Rng rng(seed);
+  std::vector<Shape> env;
+  for (int k = 0; k < n; ++k) {
+    const Pose p = testing::pose(rng.uniform(-1.5, 5.0), rng.uniform(-2.5, 2.5), rng.uniform(-0.2, 2.8),
+                                 rng.uniform(-3, 3), rng.uniform(-3, 3), rng.uniform(-3, 3));
+    if (k % 3 == 2)
+      env.push_back(make_shape("ball" + std::to_string(k), Sphere{rng.uniform(0.05, 0.3)}, p));
+    else
+      env.push_back(make_shape("box" + std::to_string(k),
+                               Box{Vec3(rng.uniform(0.05, 0.6), rng.uniform(0.05, 0.6), rng.uniform(0.05, 0.6))}, p));
+  }
+  return env;
+}
+
+TEST(TrackWorld, BodiesNamesAndPairs) {
+  const World w = track_world({});
+  EXPECT_EQ(w.dof(), 10);
+  EXPECT_EQ(w.bodies(), 9);
+  EXPECT_EQ(w.head_body(), 8);
+  const auto names = testing::track_link_names();
+  for (int b = 0; b < 8; ++b) EXPECT_EQ(w.body_name(b), names[static_cast<std::size_t>(b)]);
+  EXPECT_EQ(w.body_name(8), "head");
+  EXPECT_EQ(w.body_name(9), "");
+  EXPECT_EQ(w.body_name(-1), "");
+  // Without names, the links are "link_0" … "link_7".
+  const World unnamed(kr120_on_track(), Pose::Identity(), kinematics::TwoMirrorScanner{},
+                      robot_capsules(kr120_on_track(), testing::track_radii()), {HeadHousing{}.shape()}, {});
+  EXPECT_EQ(unnamed.body_name(0), "link_0");
+  EXPECT_EQ(unnamed.body_name(7), "link_7");
+  EXPECT_EQ(unnamed.body_name(8), "head");
+  // Every non-adjacent pair of the 9 bodies is either checked or allowed; the computed ones are
+  // deterministic; the adjacent ones (the head next to link_6) never appear.
+  EXPECT_EQ(w.allowed_pairs().size() + w.checked_pairs().size(), 28u);
+  EXPECT_EQ(track_world({}).allowed_pairs(), w.allowed_pairs());
+  for (const auto& p : w.checked_pairs()) EXPECT_GE(p.b - p.a, 2);
+  for (const auto& p : w.allowed_pairs()) EXPECT_GE(p.b - p.a, 2);
+  // The carriage's capsule holds the shoulder as the KR 120's base capsule does: carriage–link_2 is allowed.
+  EXPECT_NE(std::find(w.allowed_pairs().begin(), w.allowed_pairs().end(), BodyPair{1, 3}), w.allowed_pairs().end());
+  // A user's pair beyond the 9 bodies is an error naming the count.
+  WorldOptions o;
+  o.allowed_pairs = {{2, 9}};
+  try {
+    (void)track_world({}, o);
+    ADD_FAILURE();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("allowed pair (2, 9) is not two bodies 0 <= a < b < 9"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(TrackWorld, TheHeadFollowsTheFlange) {
+  const World w = track_world({});
+  const kinematics::OpwModel arm = kinematics::kuka_kr120r2500pro();  // the closed form, not the chain
+  const kinematics::TwoMirrorScanner scanner;
+  for (const Config10& q : track_configurations(31, 200)) {
+    const Pose flange = carriage(q[0]) * arm.forward(q.segment<6>(1));
+    const auto poses = w.body_poses(q);
+    ASSERT_EQ(poses.size(), 9u);
+    EXPECT_LE((w.flange(q).matrix() - flange.matrix()).cwiseAbs().maxCoeff(), 1e-12);
+    EXPECT_LE((poses[8].matrix() - (flange * scanner.mount()).matrix()).cwiseAbs().maxCoeff(), 1e-12);
+    EXPECT_LE((w.focus(q).matrix() - (flange * scanner.beam(q.tail<3>())).matrix()).cwiseAbs().maxCoeff(), 1e-12);
+    // The rail stays put, the carriage rides the track, the arm's links are its chain's moved with it.
+    EXPECT_TRUE(poses[0].isApprox(Pose::Identity(), 1e-15));
+    EXPECT_LE((poses[1].matrix() - carriage(q[0]).matrix()).cwiseAbs().maxCoeff(), 1e-15);
+    const auto links = kr120_arm().link_frames(q.segment<6>(1));
+    for (std::size_t i = 1; i < 7; ++i)
+      EXPECT_LE((poses[i + 1].matrix() - (carriage(q[0]) * links[i]).matrix()).cwiseAbs().maxCoeff(), 1e-12) << i;
+  }
+}
+
+// Oracle 1: the arm's part of the track world is the KR 120's 6-axis world with its base on the carriage.
+// With no pairs allowed, the contacts of the track world that do not involve the rail are exactly (same
+// pairs, same order) those of a 6-axis world built on the arm's chain at the carriage's pose.
+TEST(TrackWorld, ContactsAreThoseOfTheArmOnItsCarriage) {
+  const std::vector<Shape> env = obstacles(41, 25);
+  const std::vector<std::string> names = testing::track_link_names();
+  const std::vector<double> track_radii = testing::track_radii();
+  const RobotLinks arm(kr120_arm(), std::vector<std::string>(names.begin() + 1, names.end()));
+  const std::vector<double> radii(track_radii.begin() + 1, track_radii.end());
+  // The arm's computed allowed pairs, given to both worlds (shifted by the rail for the track's).
+  const World probe(arm, Pose::Identity(), kinematics::TwoMirrorScanner{}, robot_capsules(arm, radii),
+                    {HeadHousing{}.shape()}, {});
+  WorldOptions arm_options, track_options;
+  arm_options.compute_allowed_pairs = track_options.compute_allowed_pairs = false;
+  arm_options.allowed_pairs = probe.allowed_pairs();
+  for (const BodyPair& p : probe.allowed_pairs()) track_options.allowed_pairs.push_back({p.a + 1, p.b + 1});
+  ASSERT_FALSE(arm_options.allowed_pairs.empty());
+  const World track = track_world(env, track_options);
+  int with_env = 0, with_self = 0, free = 0;
+  for (const Config10& q : track_configurations(42, 150)) {
+    const World on_carriage(arm, carriage(q[0]), kinematics::TwoMirrorScanner{}, robot_capsules(arm, radii),
+                            {HeadHousing{}.shape()}, env, arm_options);
+    const std::vector<Contact> expect = on_carriage.contacts(q.tail<9>().eval());
+    std::vector<Contact> got;
+    for (const Contact& c : track.contacts(q))
+      if (c.first != "rail" && c.second != "rail") got.push_back(c);
+    ASSERT_EQ(describe(got), describe(expect)) << q.transpose();
+    for (const Contact& c : got) ++(c.second.starts_with("box") || c.second.starts_with("ball") ? with_env : with_self);
+    free += got.empty();
+  }
+  EXPECT_GT(with_env, 20);
+  EXPECT_GT(with_self, 5);
+  EXPECT_GT(free, 20);
+}
+
+// Oracle 2: every part of the robot (the rail, the carriage, the links, the head) placed by hand as a fixed
+// shape, the obstacles made the moving part (on a one-joint probe): the same robot–obstacle contacts.
+TEST(TrackWorld, EnvironmentContactsEqualIndependentlyPlacedShapes) {
+  const std::vector<Shape> env = obstacles(51, 30);
+  const World track = track_world(env);
+  const RobotGeometry caps = robot_capsules(RobotLinks(kr120_on_track(), testing::track_link_names()),
+                                            testing::track_radii());
+  const kinematics::OpwModel opw = kinematics::kuka_kr120r2500pro();
+  // The probe: one prismatic joint that does not move at 0, the obstacles on its link.
+  std::array<kinematics::ChainJoint, 1> pj;
+  pj[0].type = kinematics::JointType::kPrismatic;
+  const kinematics::SerialChain<1> probe(pj, Pose::Identity(), kinematics::JointLimits<1>::symmetric(1.0, 1.0));
+  RobotGeometry probe_geometry;
+  probe_geometry.links = {{}, env};
+  WorldOptions o;
+  o.compute_allowed_pairs = false;
+  int touching = 0, total = 0;
+  for (const Config10& q : track_configurations(52, 120)) {
+    // The parts by hand: the rail at the origin, the carriage on the track, the links by the arm's chain
+    // from the carriage, the head from the closed-form flange.
+    const Pose base = carriage(q[0]);
+    const auto arm_frames = kr120_arm().link_frames(q.segment<6>(1));
+    std::vector<Shape> parts;
+    auto place = [&](const std::vector<Shape>& shapes, const Pose& at) {
+      for (const Shape& s : shapes) parts.push_back(make_shape(s.name, s.geometry, at * s.pose));
+    };
+    place(caps.links[0], Pose::Identity());
+    place(caps.links[1], base);
+    for (std::size_t i = 1; i < 7; ++i) place(caps.links[i + 1], base * arm_frames[i]);
+    place({HeadHousing{}.shape()}, base * opw.forward(q.segment<6>(1)) * kinematics::TwoMirrorScanner{}.mount());
+    const World oracle(probe, Pose::Identity(), kinematics::TwoMirrorScanner{}, probe_geometry, {}, parts, o);
+    std::vector<std::string> expect, got;
+    for (const Contact& c : oracle.contacts(Eigen::Vector4d::Zero()))
+      expect.push_back(std::string(c.second) + "|" + std::string(c.first));
+    for (const Contact& c : track.contacts(q))
+      if (c.second.starts_with("box") || c.second.starts_with("ball"))
+        got.push_back(std::string(c.first) + "|" + std::string(c.second));
+    std::sort(expect.begin(), expect.end());
+    std::sort(got.begin(), got.end());
+    EXPECT_EQ(got, expect) << q.transpose();
+    touching += !got.empty();
+    total += static_cast<int>(got.size());
+    // first_contact reports one of them (or a self-contact) exactly when there is any.
+    Workspace ws;
+    const auto first = track.first_contact(q, ws);
+    if (!got.empty()) {
+      ASSERT_TRUE(first.has_value());
+    }
+  }
+  EXPECT_GT(touching, 20);
+  EXPECT_LT(touching, 115);
+  EXPECT_GT(total, 40);
+}
+
+TEST(TrackWorld, TheBeamFromKnownPosesIsTheBeamFromQ) {
+  // A plate under the track cell's reach, hit by some beams.
+  std::vector<Shape> env = obstacles(61, 40);
+  const World w = track_world(env);
+  int blocked = 0;
+  for (const Config10& q : track_configurations(62, 2000)) {
+    const auto from_q = w.beam_obstruction(q);
+    const auto known = w.beam_obstruction(w.flange(q), w.focus(q).translation());
+    ASSERT_EQ(from_q.has_value(), known.has_value());
+    if (from_q) {
+      EXPECT_EQ(*from_q, *known);
+    }
+    blocked += from_q.has_value();
+  }
+  EXPECT_GT(blocked, 20);
+}
+
+TEST(TrackWorld, AWrongSizeJointVectorIsAContactNotAnAccident) {
+  const World w = track_world(obstacles(71, 10));
+  Workspace ws;
+  const Config10 q = track_config(1.0, {0, -90, 90, 0, 0, 0});
+  ASSERT_FALSE(w.first_contact(q, ws).has_value()) << describe(w.contacts(q));
+  // Through any size and kind of vector: 9 joints (the 6-axis cell's), 11, dynamic, a block.
+  const Eigen::Matrix<double, 9, 1> nine = q.tail<9>();
+  const Eigen::Matrix<double, 11, 1> eleven = (Eigen::Matrix<double, 11, 1>() << q, 0.0).finished();
+  const Eigen::VectorXd dynamic = q;
+  for (const auto& c :
+       {w.first_contact(nine, ws), w.first_contact(eleven, ws), w.first_contact(eleven.head<9>(), ws)}) {
+    ASSERT_TRUE(c.has_value());
+    EXPECT_EQ(c->first, "configuration");
+    EXPECT_EQ(c->second, "wrong number of joints");
+  }
+  EXPECT_FALSE(w.first_contact(dynamic, ws).has_value());
+  EXPECT_FALSE(w.first_contact(eleven.head<10>(), ws).has_value());
+  EXPECT_EQ(w.beam_obstruction(nine).value_or(""), "configuration with the wrong number of joints");
+  EXPECT_FALSE(w.beam_clear(eleven));
+  ASSERT_EQ(w.contacts(nine).size(), 1u);
+  EXPECT_EQ(w.contacts(nine)[0].second, "wrong number of joints");
+  EXPECT_FALSE(w.focus(nine).matrix().allFinite());
+  EXPECT_FALSE(w.flange(nine).matrix().allFinite());
+  EXPECT_THROW((void)w.body_poses(nine), Error);
+  // Body poses of the wrong count.
+  const auto poses = w.body_poses(q);
+  EXPECT_FALSE(w.first_contact(std::span<const Pose>(poses), ws).has_value());
+  const auto c = w.first_contact(std::span<const Pose>(poses).first(8), ws);
+  ASSERT_TRUE(c.has_value());
+  EXPECT_EQ(c->second, "wrong number of bodies");
+  // Not finite.
+  Config10 nan = q;
+  nan[0] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(w.first_contact(nan, ws).value_or(Contact{}).second, "not finite");
+  EXPECT_EQ(w.beam_obstruction(nan).value_or(""), "configuration not finite");
+}
+
+TEST(TrackWorld, AGeometryOfTheWrongLinkCountIsAnError) {
+  try {
+    (void)World(kr120_on_track(), Pose::Identity(), kinematics::TwoMirrorScanner{}, kr120_capsules(),
+                {HeadHousing{}.shape()}, {});
+    ADD_FAILURE();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("7 shape lists for a robot of 8 links"), std::string::npos) << e.what();
+  }
+}
+
+// A system with robot(), scanner() and base(): make_world places the robot where the system does.
+TEST(TrackWorld, MakeWorldFromASystem) {
+  struct TrackSystem {
+    kinematics::SerialChain<7> r = kr120_on_track();
+    kinematics::TwoMirrorScanner s;
+    Pose b = testing::pose(0.5, -1.0, 0.1, 0, 0, 0.3);
+    const kinematics::SerialChain<7>& robot() const { return r; }
+    const kinematics::TwoMirrorScanner& scanner() const { return s; }
+    const Pose& base() const { return b; }
+  } sys;
+  const World w = make_world(sys, robot_capsules(sys.robot(), testing::track_radii()), {HeadHousing{}.shape()}, {});
+  EXPECT_EQ(w.dof(), 10);
+  const Config10 q = track_config(2.0, {20, -70, 80, 10, 30, 40}, 2, -3, 0.01);
+  const Pose flange = sys.b * sys.r.forward(q.head<7>());
+  EXPECT_LE((w.flange(q).matrix() - flange.matrix()).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LE((w.focus(q).matrix() - (flange * sys.s.beam(q.tail<3>())).matrix()).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_EQ(w.base().matrix(), sys.b.matrix());
 }
 
 }  // namespace

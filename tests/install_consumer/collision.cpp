@@ -14,7 +14,7 @@ int main() {
   pillar.pose = Pose(Eigen::Translation3d(1.7, 0, 1.784));  // where the head is at the home pose
   cell.obstacles.push_back(pillar);
   const collision::World world = collision::make_world(cell, ".");
-  collision::Config home = collision::Config::Zero();
+  io::CellSystem::Config home = io::CellSystem::Config::Zero();
   home[1] = -1.5707963267948966;
   home[2] = 1.5707963267948966;
   collision::Workspace ws;

@@ -17,7 +17,7 @@ using laserseq::io::PlanConfig;
 using laserseq::io::PlanDescription;
 
 PlanConfig random_q(laserseq::Rng& rng) {
-  PlanConfig q;
+  PlanConfig q(9);
   for (int j = 0; j < 8; ++j) q[j] = rng.uniform(-3, 3);
   q[8] = rng.uniform(-0.05, 0.05);
   return q;
@@ -46,6 +46,8 @@ PlanDescription sample_plan(bool embed_cell) {
   p.metrics.intertask_flange_travel = 1.1;
   p.metrics.cycle_time = 13.65;
   p.metrics.extra["lower_bound"] = 1.0;
+  p.metrics.objective_metric = "per-joint time + settle";
+  p.metrics.objective = 1.65;
   p.solver.name = "memetic";
   p.solver.seed = 18446744073709551615ULL;
   p.solver.stats = {{"time_total", 2.5}, {"iterations", 1234}};
@@ -62,7 +64,8 @@ PlanDescription sample_plan(bool embed_cell) {
 }
 
 void expect_q(const PlanConfig& a, const PlanConfig& b) {
-  for (int j = 0; j < 9; ++j) EXPECT_NEAR(a[j], b[j], 1e-13) << j;
+  ASSERT_EQ(a.size(), b.size());
+  for (Eigen::Index j = 0; j < a.size(); ++j) EXPECT_NEAR(a[j], b[j], 1e-13) << j;
 }
 
 void expect_same(const PlanDescription& a, const PlanDescription& b) {
@@ -115,6 +118,11 @@ void expect_same(const PlanDescription& a, const PlanDescription& b) {
   EXPECT_EQ(a.cell.digest, b.cell.digest);
   EXPECT_EQ(a.contours_path, b.contours_path);
   EXPECT_EQ(a.contours_digest, b.contours_digest);
+  EXPECT_EQ(laserseq::io::plan_joints(a), laserseq::io::plan_joints(b));
+  EXPECT_EQ(a.complete, b.complete);
+  EXPECT_EQ(a.incomplete_reason, b.incomplete_reason);
+  EXPECT_EQ(a.metrics.objective_metric, b.metrics.objective_metric);
+  EXPECT_TRUE(same(a.metrics.objective, b.metrics.objective));
 }
 
 TEST(PlanFile, RoundTrips) {
@@ -130,6 +138,48 @@ TEST(PlanFile, RoundTrips) {
   laserseq::io::write_plan(file, sample_plan(true));
   expect_same(sample_plan(true), laserseq::io::read_plan(file));
   std::filesystem::remove(file);
+}
+
+// A plan of a 10-joint system (a track, then the arm and the scanner): the joints are written with their
+// names and kinds, the prismatic ones in the file's unit, and read back; an incomplete plan says so.
+TEST(PlanFile, AnyJointCountWithNamesAndUnits) {
+  PlanDescription p = sample_plan(true);
+  p.joints = laserseq::kinematics::reference_joints();
+  p.joints.insert(p.joints.begin(), {"track", laserseq::kinematics::JointType::kPrismatic});
+  laserseq::Rng rng(5);
+  auto ten = [&] {
+    PlanConfig q(10);
+    q << rng.uniform(0, 4), random_q(rng);
+    return q;
+  };
+  for (auto& t : p.sequence) {
+    t.entry = ten();
+    t.exit = ten();
+    for (auto& s : t.trajectory) s.q = ten();
+  }
+  for (auto& m : p.intertask)
+    for (auto& s : m.trajectory) s.q = ten();
+  p.complete = false;
+  p.incomplete_reason = "not planned: the deadline passed before its connectivity was built";
+  for (LengthUnit u : {LengthUnit::kMetre, LengthUnit::kMillimetre}) {
+    const std::string text = laserseq::io::format_plan(p, {u, -1});
+    EXPECT_NE(text.find("\"name\": \"track\""), std::string::npos);
+    EXPECT_NE(text.find("\"complete\": false"), std::string::npos);
+    expect_same(p, laserseq::io::parse_plan(text));
+  }
+  p.sequence[0].entry << 1.5, 3.141592653589793, 0, 0, 0, 0, 0, 0, 0, 0.01;
+  const std::string mm = laserseq::io::format_plan(p, {LengthUnit::kMillimetre, 6});
+  EXPECT_NE(mm.find("\"entry\": [1500.0, 180.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 10.0]"), std::string::npos) << mm;
+  // A configuration of the wrong size cannot be written, and names where.
+  p.sequence[1].exit = PlanConfig::Zero(9);
+  try {
+    (void)laserseq::io::format_plan(p);
+    ADD_FAILURE() << "no throw";
+  } catch (const laserseq::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("task \"o02\" exit has 9 joint values, the plan has 10 joints"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(PlanFile, ConfigurationsAreDegreesAndFileUnits) {
@@ -182,6 +232,29 @@ TEST(PlanFile, MalformedFilesNameTheJsonPath) {
   std::string embedded = laserseq::io::format_plan(sample_plan(true), {LengthUnit::kMillimetre, 3});
   embedded.replace(embedded.find("\"mirror_spacing\": 40.0"), 22, "\"mirror_spacing\": -4.0");
   expect_error(embedded, "cell.scanner.mirror_spacing: mirror_spacing must be positive");
+}
+
+// A version 1 file (no "joints") is a plan of the reference cell's nine joints.
+TEST(PlanFile, VersionOneIsTheReferenceCellsNineJoints) {
+  std::string text = base_text();
+  const auto a = text.find("\"version\": 2");
+  ASSERT_NE(a, std::string::npos);
+  text.replace(a, 12, "\"version\": 1");
+  const auto j = text.find("\"joints\": [");
+  const auto e = text.find("],", j);
+  ASSERT_NE(j, std::string::npos);
+  text.erase(j, e + 2 - j);
+  const auto c = text.find("\"complete\": true,");
+  ASSERT_NE(c, std::string::npos);
+  text.erase(c, std::string("\"complete\": true,").size());
+  const PlanDescription p = laserseq::io::parse_plan(text);
+  EXPECT_TRUE(p.joints.empty());
+  EXPECT_EQ(laserseq::io::plan_joints(p), laserseq::kinematics::reference_joints());
+  EXPECT_EQ(p.sequence[0].entry.size(), 9);
+  // Version 2 fields are unknown to version 1.
+  expect_error(edited("\"version\": 2", "\"version\": 1"), "complete: unknown field");
+  expect_error(edited("\"version\": 2", "\"version\": 3"), "version: version 3 is newer than this laserseq reads (2)");
+  expect_error(edited("\"type\": \"prismatic\"", "\"type\": \"linear\""), "joints[8].type: expected \"revolute\" or \"prismatic\"");
 }
 
 TEST(PlanFile, FormatRejectsInconsistentPlans) {

@@ -1,4 +1,5 @@
 laserseq_add_test(test_sequencing_check test_check.cpp)
 laserseq_add_test(test_sequencing_entry_points test_entry_points.cpp)
+laserseq_add_test(test_sequencing_control test_control.cpp)
 laserseq_add_test(test_sequencing_planner test_planner.cpp)
-target_link_libraries(test_sequencing_planner PRIVATE laserseq::collision)
+target_link_libraries(test_sequencing_planner PRIVATE laserseq::planning)

@@ -10,6 +10,7 @@
 #include <laserseq/geometry.hpp>
 #include <laserseq/gtsp.hpp>
 #include <laserseq/io.hpp>
+#include <laserseq/planning/basic_cell_planning.hpp>
 #include <laserseq/sequencing.hpp>
 #include <limits>
 #include <map>
@@ -23,7 +24,8 @@ namespace {
 
 using laserseq::Vec3;
 using laserseq::geometry::Contour;
-using laserseq::sequencing::CellPlanning;
+// The template (the tests look inside what prepare found); the compiled facade has a test of its own.
+using CellPlanning = laserseq::planning::BasicCellPlanning<>;
 using laserseq::sequencing::PlanOptions;
 using laserseq::sequencing::PlanResult;
 using laserseq::sequencing::PlanStatus;
@@ -36,8 +38,6 @@ PlanOptions small_options(std::uint64_t seed = 1, unsigned threads = 1) {
   o.max_draws_per_point = 20'000;
   o.ladder.samples_per_layer = 30;
   o.ladder.layer_spacing = 0.02;
-  o.time_limit = std::numeric_limits<double>::infinity();
-  o.entry_time_limit = 1.0;
   o.iteration_limit = 40;
   o.seed = seed;
   o.threads = threads;
@@ -98,8 +98,12 @@ TEST(Planner, SheetPlanPassesTheCheckerAndIsConsistent) {
   double inter = 0;
   for (const auto& m : r.plan.intertask) inter += m.time;
   EXPECT_NEAR(r.tour_cost, inter, 1e-9);
+  // The objective is the tour's cost under the metric, named; here the metric is the physical time.
+  EXPECT_EQ(r.plan.metrics.objective_metric, "per-joint time");
+  EXPECT_NEAR(r.plan.metrics.objective, r.tour_cost, 1e-12);
+  EXPECT_EQ(r.plan.joints, laserseq::kinematics::reference_joints());
   EXPECT_NEAR(r.plan.metrics.intertask_time, inter, 1e-9);
-  EXPECT_LT(r.tour_cost, r.penalty);
+  EXPECT_LT(r.tour_cost, r.graph.penalty);
   // The penalty's bound (the metric is monotone: the metric across the per-joint bounds) is at least the
   // largest allowed exit → entry metric, found here over every pair.
   {
@@ -116,12 +120,12 @@ TEST(Planner, SheetPlanPassesTheCheckerAndIsConsistent) {
     EXPECT_GE(g.max_metric, worst);
     EXPECT_DOUBLE_EQ(g.penalty, static_cast<double>(s.w.contours.size() + 1) * g.max_metric + 1.0);
   }
-  EXPECT_EQ(r.nodes, static_cast<std::size_t>(inst.node_count()));
+  EXPECT_EQ(r.graph.nodes, static_cast<std::size_t>(inst.node_count()));
   // Nodes: 2K per closed contour, 4K per open one (fewer where a point has fewer valid configurations), +1.
   std::size_t expect_nodes = 1;
   for (const auto& c : r.contours) expect_nodes += c.closed ? c.configs_a + c.configs_b : 2 * (c.configs_a + c.configs_b);
-  EXPECT_EQ(r.nodes, expect_nodes);
-  EXPECT_EQ(r.clusters, 2 * s.w.contours.size() + 1);
+  EXPECT_EQ(r.graph.nodes, expect_nodes);
+  EXPECT_EQ(r.graph.clusters, 2 * s.w.contours.size() + 1);
 
   // Metrics add up.
   const auto& m = r.plan.metrics;
@@ -165,7 +169,7 @@ TEST(Planner, IntertaskMovesAvoidAnObstacleOnTheirPath) {
   ASSERT_TRUE(r0.ok()) << r0.message;
   // The move whose head passes farthest from both of its ends, halfway.
   const col::World w0 = col::make_world(s.cell, ".", {});
-  auto head = [&](const Q& q) -> laserseq::Vec3 { return w0.body_poses(q)[col::kHead].translation(); };
+  auto head = [&](const Q& q) -> laserseq::Vec3 { return w0.body_poses(q)[static_cast<std::size_t>(w0.head_body())].translation(); };
   std::size_t longest = 0;
   double away = 0;
   for (std::size_t k = 0; k + 1 < r0.plan.sequence.size(); ++k) {
@@ -208,9 +212,9 @@ TEST(Planner, IntertaskMovesAvoidAnObstacleOnTheirPath) {
   };
   // Collision while processing too: the processing trajectories near the plate must avoid it in the ladder
   // (their verification alone removes one pair per round), so that only the moves are left to check.
-  laserseq::sequencing::CellPlanningOptions checked;
+  laserseq::planning::CellPlanningOptions checked;
   checked.collision_while_processing = true;
-  laserseq::sequencing::CellPlanningOptions unchecked = checked;
+  laserseq::planning::CellPlanningOptions unchecked = checked;
   unchecked.check_moves = false;
   PlanOptions o = small_options();
   o.skip_unreachable = true;  // the plate shades part of a contour at these small sizes
@@ -220,9 +224,9 @@ TEST(Planner, IntertaskMovesAvoidAnObstacleOnTheirPath) {
   const PlanResult r = CellPlanning(cell, s.w.contours, o, checked).plan();
   ASSERT_TRUE(r.ok()) << r.message;
   EXPECT_EQ(colliding_moves(r), 0u);
-  EXPECT_GE(r.plan.metrics.extra.at("moves_forbidden_by_verification"), 1.0);
+  EXPECT_GE(r.verification.moves_forbidden, 1u);
   EXPECT_TRUE(laserseq::sequencing::check_plan(r.plan, s.w.contours, cell).ok());
-  laserseq::sequencing::CellPlanningOptions bad;
+  laserseq::planning::CellPlanningOptions bad;
   bad.move_step = 0;
   EXPECT_THROW(CellPlanning(cell, s.w.contours, small_options(), bad), laserseq::Error);
 }

@@ -96,3 +96,19 @@ laserseq_add_cli_test(cli_plan_builtin_reference 0 "check: plan OK.*planning 38 
   plan --samples 20 --samples-per-layer 20 --entry-candidates 10 --time-limit 1 --out ${plandir}/reference.json
   --svg ${plandir}/reference.svg)
 set_tests_properties(cli_plan_builtin_reference PROPERTIES TIMEOUT 300)
+
+# Bounded time and cancellation from the command line: --deadline bounds the whole run (the built-in
+# reference workpiece at default sizes takes longer than 0.5 s: an incomplete plan, exit 2); SIGINT and
+# SIGTERM end it cleanly with exit code 130.
+laserseq_add_cli_test(cli_plan_deadline 2 "deadline of 0\\.5 s passed during the [a-z -]+ step"
+  plan --deadline 0.5 --out ${plandir}/deadline.json)
+# SIGINT after 1 s (usually before any contour's connectivity is complete: no plan), SIGTERM after 2.5 s
+# (usually a partial plan); the script accepts either outcome and checks what each must say.
+foreach(sig_delay INT:1 TERM:2.5)
+  string(REPLACE ":" ";" sd ${sig_delay})
+  list(GET sd 0 sig)
+  list(GET sd 1 delay)
+  add_test(NAME cli_plan_sig${sig}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/interrupt.sh $<TARGET_FILE:laserseq_tool> ${plandir} ${sig} ${delay})
+  set_tests_properties(cli_plan_sig${sig} PROPERTIES TIMEOUT 120 PASS_REGULAR_EXPRESSION "PASS: SIG${sig}")
+endforeach()

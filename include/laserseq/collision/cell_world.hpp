@@ -1,7 +1,8 @@
 #pragma once
 /// @file
-/// The collision world of a cell file: the robot (OPW, placed by its equivalent chain), its link geometry
-/// (meshes or capsules), the scanner head's housing, the workpiece's collision objects and the fixtures.
+/// The collision world of a cell file: the robot (an OPW model, its links placed by its equivalent chain),
+/// its link geometry (meshes or capsules), the scanner head's housing, the workpiece's collision objects and
+/// the fixtures.
 ///
 /// Example:
 /// @code
@@ -12,7 +13,6 @@
 /// const laserseq::collision::World world = laserseq::collision::make_world(cell, "examples/plateaus38", o);
 /// @endcode
 
-#include <array>
 #include <filesystem>
 #include <optional>
 #include <vector>
@@ -28,7 +28,7 @@ namespace laserseq::collision {
 enum class RobotShapes {
   kFromCell,  ///< what the cell's `robot.collision` says; capsules when it says nothing
   kMeshes,    ///< the meshes of `CellWorldOptions::mesh_folder` (base_link.stl, link_1.stl … link_6.stl)
-  kCapsules,  ///< capsules derived from the chain (robot_capsules)
+  kCapsules,  ///< capsules derived from the robot's link frames (robot_capsules)
 };
 
 /// How make_world builds a cell's world.
@@ -36,9 +36,9 @@ struct CellWorldOptions {
   RobotShapes robot = RobotShapes::kFromCell;  ///< link geometry
   std::filesystem::path mesh_folder;           ///< for kMeshes (absolute, or relative to the working folder)
   double mesh_metres_per_unit = 1.0;           ///< unit of those meshes
-  /// Capsule radii (m, base link first); when absent, the cell's, else kKr120CapsuleRadii scaled by the
-  /// robot's arm length (c2 + c3) / 2.15 m.
-  std::optional<std::array<double, kLinks>> capsule_radii;
+  /// Capsule radii (m, base link first, one per link: 7 for an OPW robot); when absent, the cell's, else
+  /// kKr120CapsuleRadii scaled by the robot's arm length (c2 + c3) / 2.15 m.
+  std::optional<std::vector<double>> capsule_radii;
   /// The head housing; when absent, the cell's `scanner.housing` size, else HeadHousing{}.
   std::optional<HeadHousing> housing;
   WorldOptions world;  ///< allowed pairs, beam margin
@@ -54,8 +54,9 @@ std::vector<Shape> environment_shapes(const io::CellDescription& cell, const std
 RobotGeometry robot_geometry(const io::CellDescription& cell, const std::filesystem::path& cell_folder,
                              const CellWorldOptions& options = {});
 
-/// The collision world of a cell whose file lives in `cell_folder`. Throws laserseq::Error for a cell
-/// that cannot be built (see io::make_system), a missing or invalid mesh, or invalid options.
+/// The collision world of a cell whose file lives in `cell_folder`: make_world(io::make_system(cell), …),
+/// links named as the OPW model names them ("base_link", "link_1" … "link_6"). Throws laserseq::Error for a
+/// cell that cannot be built (see io::make_system), a missing or invalid mesh, or invalid options.
 World make_world(const io::CellDescription& cell, const std::filesystem::path& cell_folder,
                  const CellWorldOptions& options = {});
 

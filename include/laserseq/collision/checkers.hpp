@@ -11,6 +11,7 @@
 ///     laserseq::collision::BeamChecker(world)));
 /// @endcode
 
+#include <Eigen/Core>
 #include <string_view>
 #include <utility>
 
@@ -20,17 +21,27 @@
 namespace laserseq::collision {
 
 /// Accepts the configurations that are collision-free: no robot part in another non-adjacent one (except
-/// the world's allowed pairs) nor in the environment. Holds the world (shared, immutable); one shared
-/// checker is safe from several threads: each uses its own `thread_workspace()`. No allocation per call
-/// after a thread's first.
+/// the world's allowed pairs) nor in the environment. Takes any Eigen joint vector of the world's dof()
+/// (robot joints, then scanner joints; another size is rejected). Holds the world (shared, immutable); one
+/// shared checker is safe from several threads: each uses its own `thread_workspace()`. No allocation per
+/// call after a thread's first.
 class CollisionChecker {
  public:
+  /// The scanner joints move no body (the head housing is fixed to the flange): the connectivity step may
+  /// pass them to within a few ulp (see connectivity::detail::ignores_scanner_joints).
+  static constexpr bool kIgnoresScannerJoints = true;
   /// A checker of `world`.
   explicit CollisionChecker(World world) : world_(std::move(world)) {}
-  /// True when q is finite and collision-free.
-  bool operator()(const Config& q) const noexcept { return !world_.in_collision(q, thread_workspace()); }
+  /// True when q has the world's size, is finite and collision-free.
+  template <class Derived>
+  bool operator()(const Eigen::MatrixBase<Derived>& q) const noexcept {
+    return (*this)(q, thread_workspace());
+  }
   /// The same with an explicit workspace (one per thread).
-  bool operator()(const Config& q, Workspace& ws) const noexcept { return !world_.in_collision(q, ws); }
+  template <class Derived>
+  bool operator()(const Eigen::MatrixBase<Derived>& q, Workspace& ws) const noexcept {
+    return detail::with_joints(q, [&](const auto& v) { return !world_.in_collision(v, ws); });
+  }
   /// "collision".
   [[nodiscard]] std::string_view name() const noexcept { return "collision"; }
   /// The world.
@@ -41,15 +52,22 @@ class CollisionChecker {
 };
 
 /// Accepts the configurations whose beam reaches its focus through no environment object (see
-/// World::beam_obstruction). Stateless apart from the shared world: thread-safe, allocation-free.
+/// World::beam_obstruction). Takes any Eigen joint vector of the world's dof(). Stateless apart from the
+/// shared world: thread-safe, allocation-free.
 class BeamChecker {
  public:
+  /// Asked with known poses it reads only the flange and the spot, never the joints.
+  static constexpr bool kIgnoresScannerJoints = true;
   /// A checker of `world`.
   explicit BeamChecker(World world) : world_(std::move(world)) {}
   /// True when the beam of q is clear.
-  bool operator()(const Config& q) const noexcept { return world_.beam_clear(q); }
+  template <class Derived>
+  bool operator()(const Eigen::MatrixBase<Derived>& q) const noexcept {
+    return detail::with_joints(q, [&](const auto& v) { return world_.beam_clear(v); });
+  }
   /// True when the beam of q is clear, from its known flange pose and spot (no forward kinematics).
-  bool operator()(const Config& /*q*/, const sampling::KnownPoses& known) const noexcept {
+  template <class Derived>
+  bool operator()(const Eigen::MatrixBase<Derived>& /*q*/, const sampling::KnownPoses& known) const noexcept {
     return !world_.beam_obstruction(known.flange, known.spot).has_value();
   }
   /// "beam line of sight".
@@ -61,8 +79,11 @@ class BeamChecker {
   World world_;
 };
 
-static_assert(sampling::ValidityChecker<CollisionChecker, Config>);
-static_assert(sampling::ValidityChecker<BeamChecker, Config>);
-static_assert(sampling::PoseAwareChecker<BeamChecker, Config>);
+static_assert(sampling::ValidityChecker<CollisionChecker, Eigen::Matrix<double, 9, 1>>);
+static_assert(sampling::ValidityChecker<CollisionChecker, Eigen::Matrix<double, 10, 1>>);
+static_assert(sampling::ValidityChecker<BeamChecker, Eigen::Matrix<double, 9, 1>>);
+static_assert(sampling::ValidityChecker<BeamChecker, Eigen::Matrix<double, 10, 1>>);
+static_assert(sampling::PoseAwareChecker<BeamChecker, Eigen::Matrix<double, 9, 1>>);
+static_assert(sampling::PoseAwareChecker<BeamChecker, Eigen::Matrix<double, 10, 1>>);
 
 }  // namespace laserseq::collision

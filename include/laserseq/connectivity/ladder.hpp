@@ -25,7 +25,7 @@
 /// Only nodes, bit sets and two parent hints per node are kept, never edges; a pair's trajectory is extracted
 /// by walking the layers back from where the sides meet, re-checking edges.
 ///
-/// Cost of a finite pair: 0 — moves made while a contour is processed cost no cycle time (DESIGN.md, step 3).
+/// Cost of a finite pair: 0 — moves made while a contour is processed cost no cycle time (docs/design.md, step 3).
 ///
 /// Example:
 /// @code

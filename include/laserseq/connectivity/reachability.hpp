@@ -19,7 +19,7 @@ namespace laserseq::connectivity {
 /// processed: a dense entries × exits matrix, row-major, of costs (+inf = unreachable).
 ///
 /// The ladder builder stores cost 0 for every reachable pair: moves made while the contour is being processed
-/// cost no cycle time (DESIGN.md, step 3), so the sequencing module treats finite pairs as free.
+/// cost no cycle time (docs/design.md, step 3), so the sequencing module treats finite pairs as free.
 ///
 /// A plain value type: safe to read from several threads at once.
 class Reachability {

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The exception type of laserseq, thrown for invalid input only (see DESIGN.md, Errors).
+/// The exception type of laserseq, thrown for invalid input only (see docs/design.md, Errors).
 
 #include <stdexcept>
 #include <string>

@@ -13,4 +13,11 @@ using Vec3 = Eigen::Vector3d;
 /// A joint vector of run-time size (rad for revolute joints, m for prismatic ones).
 using JointVector = Eigen::VectorXd;
 
+/// A pure translation: the pose of a frame at (x, y, z) with its axes parallel to the parent's.
+inline Pose translation(double x, double y, double z) {
+  Pose p = Pose::Identity();
+  p.translation() = Vec3(x, y, z);
+  return p;
+}
+
 }  // namespace laserseq

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The built-in reconfiguration metrics (DESIGN.md, cost/): the per-joint time max_j |Δq_j| / v_j (the
+/// The built-in reconfiguration metrics (docs/design.md, cost/): the per-joint time max_j |Δq_j| / v_j (the
 /// default), the rest-to-rest trapezoidal time from joint speeds and accelerations, and a weighted joint
 /// distance. Each is a `CostMetric` over N-joint Eigen vectors, symmetric, allocation-free and `noexcept`.
 ///

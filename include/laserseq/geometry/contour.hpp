@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// A contour: the ordered points of a processing path, each with its kerf frame (DESIGN.md, Conventions:
+/// A contour: the ordered points of a processing path, each with its kerf frame (docs/design.md, Conventions:
 /// z = surface normal out of the material, x = cutting direction, y = z × x), closed or open, with the
 /// normalised arc-length parameter σ ∈ [0, 1].
 

@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// Process data of a contour: speed, incidence-angle limits and the range of the rotation about the beam.
-/// Angles follow DESIGN.md (Conventions): travel angle α about the kerf y axis, work angle β about the
+/// Angles follow docs/design.md (Conventions): travel angle α about the kerf y axis, work angle β about the
 /// tilted kerf x axis, Z_R about the beam.
 
 #include <cmath>

@@ -9,6 +9,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "laserseq/core/types.hpp"
@@ -94,6 +95,35 @@ struct CollisionObject {
   double length = 0;                          ///< cylinder length, m
   std::string path;                           ///< mesh file as written (relative to the cell file's folder)
   LengthUnit mesh_unit = LengthUnit::kMetre;  ///< unit of the mesh's coordinates
+
+  /// A box of full side lengths `size` centred on `pose`.
+  static CollisionObject box(std::string name, const Pose& pose, const Vec3& size) {
+    CollisionObject o;
+    o.name = std::move(name);
+    o.shape = Shape::kBox;
+    o.pose = pose;
+    o.size = size;
+    return o;
+  }
+  /// A sphere of `radius` centred on `pose`.
+  static CollisionObject sphere(std::string name, const Pose& pose, double radius) {
+    CollisionObject o;
+    o.name = std::move(name);
+    o.shape = Shape::kSphere;
+    o.pose = pose;
+    o.radius = radius;
+    return o;
+  }
+  /// A cylinder of `radius` and `length` along the pose's z axis, centred on `pose`.
+  static CollisionObject cylinder(std::string name, const Pose& pose, double radius, double length) {
+    CollisionObject o;
+    o.name = std::move(name);
+    o.shape = Shape::kCylinder;
+    o.pose = pose;
+    o.radius = radius;
+    o.length = length;
+    return o;
+  }
 };
 
 /// The workpiece: where it is and what it is made of.

@@ -17,6 +17,7 @@
 #include "laserseq/core/error.hpp"
 #include "laserseq/geometry/contour.hpp"
 #include "laserseq/io/cell_file.hpp"
+#include "laserseq/io/example_cell.hpp"  // default_cell()
 #include "laserseq/kinematics.hpp"
 
 namespace laserseq::io {
@@ -121,22 +122,6 @@ inline kinematics::TwoMirrorScanner make_scanner(const CellDescription& cell) {
 /// The cell's 9-DOF system, the robot on its base pose.
 inline CellSystem make_system(const CellDescription& cell) {
   return CellSystem(make_robot(cell), make_scanner(cell), cell.robot.base);
-}
-
-/// The reference cell without a workpiece: the KR 120 R2500 pro (model name, limits written out) at the
-/// world origin, carrying the default scanner head.
-inline CellDescription default_cell() {
-  CellDescription c;
-  c.name = "KR 120 R2500 pro with a two-mirror scanner";
-  c.robot.kind = "opw";
-  c.robot.model = kDefaultRobotModel;
-  c.robot.limits = describe_limits(kinematics::kr120r2500pro_limits());
-  const kinematics::TwoMirrorScannerParameters p;
-  c.scanner.mount = p.mount;
-  c.scanner.mirror_spacing = p.mirror_spacing;
-  c.scanner.working_distance = p.working_distance;
-  c.scanner.limits = describe_limits(p.limits);
-  return c;
 }
 
 /// The contours in the world frame (they are given in the workpiece frame).

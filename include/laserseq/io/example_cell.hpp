@@ -8,6 +8,10 @@
 
 namespace laserseq::io {
 
+/// The reference cell without a workpiece: the KR 120 R2500 pro (model name, limits written out) at the
+/// world origin, carrying the default scanner head. Compiled (the kinematics stay out of this header).
+CellDescription default_cell();
+
 /// The example cell of a workpiece made by geometry::make_plateaus_workpiece or make_sheet_workpiece: the
 /// default robot at the world origin facing +x; the workpiece on a table 0.3 m high, its long side across
 /// the robot (workpiece x along world y), from 1.0 m in front of axis 1 and centred on it; a 20 mm plate

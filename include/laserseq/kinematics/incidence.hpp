@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Incidence angles of the beam relative to a kerf frame (DESIGN.md, Conventions).
+/// Incidence angles of the beam relative to a kerf frame (docs/design.md, Conventions).
 ///
 /// Kerf frame K: z = surface normal out of the material, x = cutting direction, y = z × x. Beam frame B:
 /// z along the beam (into the material). With all angles zero the beam frame is K turned by π about x

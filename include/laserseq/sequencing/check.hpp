@@ -1,10 +1,15 @@
 #pragma once
 /// @file
-/// The independent plan checker: re-verifies a plan from scratch against its contours and cell, without
-/// any of the planner's code — the kinematics, the contour geometry and the joint limits only. It is what
-/// `laserseq check` runs, and what the planning pipeline's tests hold every plan to.
+/// The independent plan checker: re-verifies a plan from scratch against its contours and its system,
+/// without any of the planner's code — the forward kinematics, the contour geometry and the joint limits
+/// only. It is what `laserseq check` runs, and what the planning pipeline's tests hold every plan to. It
+/// works for any system (any joint count): `check_plan(plan, world_contours, system)` for a type that
+/// models sequencing::PlanningSystem (sequencing/check_system.hpp), or with the run-time `PlanKinematics`
+/// of any other; and for a cell
+/// description (`check_plan(plan, contours, cell)`).
 ///
-/// What it verifies (DESIGN.md: "a plan that laserseq outputs must be checkable"):
+/// What it verifies (docs/design.md, "The pipeline": every plan laserseq outputs is checkable):
+/// - the joints: the plan's (count, names, kinds) are the system's;
 /// - the contour set: every contour is processed exactly once or listed as skipped (not both); every id
 ///   in the sequence and the skipped list is a contour of the set;
 /// - per task, its trajectory: every sample puts the focus (forward kinematics) on the contour polyline
@@ -38,9 +43,15 @@
 #include <string_view>
 #include <vector>
 
+#include <Eigen/Core>
+#include <functional>
+#include <memory>
+
+#include "laserseq/core/types.hpp"
 #include "laserseq/geometry/contour.hpp"
 #include "laserseq/io/cell_file.hpp"
 #include "laserseq/io/plan_file.hpp"
+#include "laserseq/kinematics/joint_info.hpp"
 
 namespace laserseq::sequencing {
 
@@ -79,6 +90,7 @@ enum class ViolationKind {
   kIntertask,         ///< a missing move, or one whose from/to ids do not match the tasks
   kIntertaskTime,     ///< a move shorter than the per-joint time between exit and entry
   kMetrics,           ///< a metric that does not match the plan
+  kJoints,            ///< the plan's joints are not the system's
 };
 
 /// A short name of a kind ("off contour", …).
@@ -104,6 +116,7 @@ struct CheckReport {
   std::size_t samples = 0;                  ///< trajectory samples checked (tasks and moves)
   std::size_t contours = 0;                 ///< contours in the contour set
   std::vector<io::SkippedContour> skipped;  ///< the plan's skipped contours, with their reasons
+  bool complete = true;                     ///< the plan says it covers every contour it could
   double max_position_error = 0;            ///< m, largest focus-to-contour distance over all task samples
   double max_speed_ratio = 0;               ///< largest |Δq_j| / (v_j Δt) over all samples (1 = at the limit)
   double max_incidence = 0;                 ///< rad, largest total incidence angle (beam to inward normal)
@@ -123,6 +136,22 @@ struct CheckReport {
   /// and the violations.
   [[nodiscard]] std::string summary() const;
 };
+
+/// What the checker needs of a system, at run time: its joints (names, kinds, position limits, speed limits)
+/// and the focal-spot frame of a configuration in the world frame. `plan_kinematics(system)` makes it for
+/// any PlanningSystem (sequencing/check_system.hpp); fill it by hand for any other model.
+struct PlanKinematics {
+  std::vector<kinematics::JointInfo> joints;  ///< the joints, in configuration order
+  Eigen::VectorXd lower, upper;               ///< position limits (rad or m)
+  Eigen::VectorXd max_velocity;               ///< speed limits (rad/s or m/s)
+  std::function<Pose(const Eigen::VectorXd&)> spot;  ///< forward kinematics: the spot frame (z along the beam)
+};
+
+/// Re-verifies `plan` against `world_contours` (world frame) on the system of `kinematics` (see the file
+/// comment). Throws laserseq::Error only when the check cannot run: contours with duplicate ids, invalid
+/// options or kinematics.
+CheckReport check_plan(const io::PlanDescription& plan, const std::vector<geometry::Contour>& world_contours,
+                       const PlanKinematics& kinematics, const CheckOptions& options = {});
 
 /// Re-verifies `plan` against `contours` (in the workpiece frame, as read from the contour file) on `cell`
 /// (the system from io::make_system, the workpiece pose from the cell). Expected failures are violations

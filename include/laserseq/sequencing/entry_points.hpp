@@ -2,7 +2,9 @@
 /// @file
 /// Step 1 of the pipeline: one entry point per closed contour. N evenly spaced candidates per closed
 /// contour and the two ends of an open one are projected along the surface normal by the stand-off; an
-/// E-GTSP over those projected points, on Cartesian distance, picks one candidate per contour.
+/// E-GTSP over those projected points, on Cartesian distance, picks one candidate per contour. Then the
+/// contours as they will be processed (`process_contours`): a closed one started at its entry point, an
+/// open one in both directions, resampled at the trajectory step.
 
 #include <cstddef>
 #include <cstdint>
@@ -15,17 +17,9 @@
 #include "laserseq/geometry/contour.hpp"
 #include "laserseq/gtsp/instance.hpp"
 #include "laserseq/gtsp/solver.hpp"
+#include "laserseq/sequencing/result.hpp"
 
 namespace laserseq::sequencing {
-
-/// The chosen entry points.
-struct EntryPoints {
-  std::vector<double> sigma;        ///< per contour: σ of the entry (closed), 0 (open: decided in step 4)
-  std::vector<std::size_t> order;   ///< the contours in the order of the Cartesian tour
-  double length = 0;                ///< length of that tour (stand-off points, no return), m
-  gtsp::SolverStats stats;          ///< the solver's run
-  std::size_t nodes = 0;            ///< nodes of the E-GTSP
-};
 
 namespace detail {
 
@@ -116,6 +110,38 @@ inline EntryPoints choose_entry_points(std::span<const geometry::Contour> contou
     if (contours[c].closed()) r.sigma[c] = nodes->sigma[v];
   }
   return r;
+}
+
+/// The contours as processed: per contour, the path from end A (a closed contour started at its entry
+/// point; an open one as given) and, for an open contour, the reverse, each resampled at `resolution` with
+/// every vertex kept (corner angle 0) — so that the processed path is the given polyline itself, its kerf
+/// frames the contour's own, and a plan can be checked against the contour as given.
+struct ProcessedContours {
+  std::vector<geometry::Contour> forward;   ///< per contour, processed from end A
+  std::vector<geometry::Contour> backward;  ///< per contour: the reverse (open), the forward path again (closed)
+};
+
+/// `contours` (world frame) as processed from the entry points of step 1 (see ProcessedContours).
+/// Throws laserseq::Error when `entry.sigma` does not hold one value per contour.
+inline ProcessedContours process_contours(std::span<const geometry::Contour> contours, const EntryPoints& entry,
+                                          double resolution) {
+  if (entry.sigma.size() != contours.size())
+    throw Error("process_contours: " + std::to_string(entry.sigma.size()) + " entry points for " +
+                std::to_string(contours.size()) + " contours");
+  ProcessedContours p;
+  p.forward.reserve(contours.size());
+  p.backward.reserve(contours.size());
+  for (std::size_t c = 0; c < contours.size(); ++c) {
+    const geometry::Contour& k = contours[c];
+    if (k.closed()) {
+      p.forward.push_back(k.rotated_start(entry.sigma[c]).resampled(resolution, 0.0));
+      p.backward.push_back(p.forward.back());
+    } else {
+      p.forward.push_back(k.resampled(resolution, 0.0));
+      p.backward.push_back(p.forward.back().reversed());
+    }
+  }
+  return p;
 }
 
 }  // namespace laserseq::sequencing

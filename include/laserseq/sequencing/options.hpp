@@ -1,20 +1,22 @@
 #pragma once
 /// @file
-/// Options of the planning pipeline (DESIGN.md, "The pipeline"): entry points, configurations,
-/// connectivity, the E-GTSP and its solver.
+/// Options of the planning pipeline (docs/design.md, "The pipeline"): entry points, configurations,
+/// connectivity, the E-GTSP and its solver, and how a run is controlled (progress, cancellation, deadline).
+/// Light: no template of the pipeline is included, so that a facade's header can hold them.
 
+#include <Eigen/Core>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <optional>
-
-#include <Eigen/Core>
 #include <string>
 #include <string_view>
 
-#include "laserseq/connectivity.hpp"
+#include "laserseq/connectivity/options.hpp"
 #include "laserseq/core/error.hpp"
+#include "laserseq/core/stop.hpp"
 
 namespace laserseq::sequencing {
 
@@ -23,8 +25,8 @@ enum class Step {
   kEntryPoints,     ///< 1. one entry point per closed contour (an E-GTSP on Cartesian distance)
   kConfigurations,  ///< 2. K configurations at every entry and exit point
   kConnectivity,    ///< 3. entry × exit reachability per contour
-  kSolve,           ///< 4. the configuration E-GTSP: build and solve
-  kDecode,          ///< 5. the tour into a plan, with trajectories and metrics
+  kSolve,           ///< 4. the configuration E-GTSP: build and solve (and re-solve after verification)
+  kDecode,          ///< 5. the tour into a plan, with trajectories, metrics and verification
 };
 
 /// Name of a step ("entry points", …).
@@ -45,13 +47,28 @@ enum class Step {
 }
 
 /// What the pipeline reports while it runs: the step, how much of it is done (`done` of `total` units:
-/// points, contours, …) and a short detail. Called on the calling thread of `Planner::plan` (never
-/// concurrently); keep it cheap.
+/// points, contours, …) and a short detail. Called on the thread that runs the pipeline (never
+/// concurrently); keep it cheap. An exception it throws ends the run with status kError naming it.
 struct PlanProgress {
   Step step = Step::kEntryPoints;  ///< the running step
   std::size_t done = 0;            ///< units done
   std::size_t total = 0;           ///< units in the step
-  std::string_view detail;         ///< e.g. "contour c07" or "best cost 12.4 s"
+  std::string_view detail;         ///< e.g. "contour c07" or "best 0.7333"
+};
+
+/// Progress callback of the pipeline (see PlanProgress).
+using PlanProgressFn = std::function<void(const PlanProgress&)>;
+
+/// How a planning run is controlled from outside: progress reports, a cancellation token and a deadline
+/// (both in `stop`). Cancelling stops every step and worker thread at its next check (milliseconds); the
+/// result then carries the best checked plan found so far, when there is one. A deadline stops the search
+/// steps early enough to leave `finish_share` of the time for decoding and verifying what they found.
+struct PlanControl {
+  PlanProgressFn progress;  ///< may be empty
+  StopCondition stop;       ///< cancellation token and deadline (default: never)
+  /// Of the time from the start of a run to its deadline, the share reserved for building the E-GTSP from
+  /// what steps 1–3 finished, solving it briefly, decoding and verifying the plan; in [0, 0.5].
+  double finish_share = 0.1;
 };
 
 /// Which of a draw's IK solutions (elbow, shoulder and wrist branches, ±2π copies of the wide joints) become
@@ -64,20 +81,24 @@ enum class Postures {
   kAll,  ///< every valid solution of every draw (K configurations may come from a few draws)
 };
 
-/// Options of `Planner`. Plain data; check with `validate`.
+/// Options of the pipeline. Plain data; check with `validate`. Every budget that decides the plan is
+/// counted in work (draws, generations, rounds), never in seconds, so that the same input and seed give the
+/// same plan on any machine and under any load; wall-clock limits are safety nets (`time_limit`, and the
+/// deadline of PlanControl) that the result reports when they bite.
 struct PlanOptions {
   // 1. Entry points.
-  std::size_t entry_candidates = 100;  ///< N evenly spaced candidate entry points per closed contour
-  double standoff = 0.5;               ///< projection of the candidates along the normal, m
-  double entry_time_limit = 0.5;       ///< time limit of the entry-point E-GTSP, s
+  std::size_t entry_candidates = 100;   ///< N evenly spaced candidate entry points per closed contour
+  double standoff = 0.5;                ///< projection of the candidates along the normal, m
+  std::int64_t entry_generations = 0;   ///< generation limit of the entry-point E-GTSP, 0 for none
+  std::int64_t entry_stall = 20;        ///< it stops after this many generations without improvement
 
   // 2. Configurations.
   std::size_t samples_per_point = 100;           ///< K configurations at every entry and exit point
   std::uint64_t max_draws_per_point = 200'000;   ///< draw budget per point (fewer than K found: the rest is dropped)
   Postures postures = Postures::kNearest;        ///< which IK solutions of a draw are kept
-  /// The reference posture of Postures::kNearest (9 joints; the scanner joints are ignored); empty: the
-  /// middle of the robot's joint ranges.
-  std::optional<Eigen::Matrix<double, 9, 1>> reference;
+  /// The reference posture of Postures::kNearest (one value per joint of the system; the scanner's are
+  /// ignored); empty: the middle of the robot's joint ranges.
+  std::optional<Eigen::VectorXd> reference;
 
   // 3. Connectivity.
   connectivity::LadderOptions ladder;  ///< layers, resolution (the trajectory step, m), samples per layer
@@ -86,9 +107,18 @@ struct PlanOptions {
   bool skip_unreachable = false;
 
   // 4. E-GTSP.
-  double time_limit = 3.0;              ///< solver time limit, s (wall clock)
-  std::int64_t iteration_limit = 0;     ///< solver generation limit, 0 for none (with time_limit = ∞: reproducible)
-  std::int64_t stall_limit = 0;         ///< stop after this many generations without improvement, 0 for never
+  std::int64_t iteration_limit = 0;  ///< solver generation limit per solve, 0 for none
+  /// The solver stops after this many generations without a better tour (0: never; then give an
+  /// iteration limit). The default keeps the plan quality of a 3 s search on the reference workpiece.
+  std::int64_t stall_limit = 3;
+  /// Tours in the solver's population (0: the solver picks from the instance size, 13 for the reference
+  /// workpiece). The search starts from the entry-point order, polished, which on the reference workpiece is
+  /// the best tour of every seed tried; filling a large population then costs most of the solve (a
+  /// population of 4: the same plans as 13 for seeds 1–5, the solve 3× faster).
+  int population_size = 4;
+  /// A wall-clock safety net per solve, s (infinity for none): when it bites the plan depends on the
+  /// machine's speed and load, and the result says so (solver stop reason "time limit").
+  double time_limit = std::numeric_limits<double>::infinity();
   /// Rounds of solve → verify the plan's trajectories with every filter → remove the failing pairs; the
   /// last round's plan must pass (otherwise status kInfeasible). Matters when the connectivity step uses
   /// cheaper checks than the configurations (CellPlanning: collision only at the sampled points).
@@ -105,11 +135,15 @@ struct PlanOptions {
     auto fail = [&](const std::string& what) { throw Error(std::string(where) + ": " + what); };
     if (entry_candidates < 1) fail("entry_candidates must be at least 1");
     if (!(standoff >= 0) || !std::isfinite(standoff)) fail("standoff must be finite and >= 0 m");
-    if (!(entry_time_limit > 0)) fail("entry_time_limit must be positive");
+    if (entry_generations < 0 || entry_stall < 0) fail("entry_generations and entry_stall must be >= 0");
+    if (entry_generations == 0 && entry_stall == 0)
+      fail("give entry_generations or entry_stall, or the entry-point solver never stops");
     if (samples_per_point < 1) fail("samples_per_point must be at least 1");
     if (max_draws_per_point < samples_per_point) fail("max_draws_per_point must be at least samples_per_point");
+    if (reference && !reference->allFinite()) fail("reference must be finite");
     if (!(time_limit > 0)) fail("time_limit must be positive (infinity for none)");
     if (iteration_limit < 0 || stall_limit < 0) fail("iteration_limit and stall_limit must be >= 0");
+    if (population_size < 0 || population_size == 1) fail("population_size must be 0 (auto) or at least 2");
     if (!std::isfinite(time_limit) && iteration_limit == 0 && stall_limit == 0)
       fail("with no time limit, give an iteration_limit or a stall_limit, or the solver never stops");
     if (move_samples < 1 || move_samples > 1'000'000) fail("move_samples must lie in [1, 1000000]");

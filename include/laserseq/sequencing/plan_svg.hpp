@@ -4,11 +4,13 @@
 /// the intertask moves in a distinct colour, the processing order numbered at the entry points, and the
 /// flange's path projected on the floor.
 
+#include <algorithm>
 #include <cstddef>
 #include <filesystem>
 #include <string>
 #include <vector>
 
+#include "laserseq/core/error.hpp"
 #include "laserseq/geometry/contour.hpp"
 #include "laserseq/io/plan_file.hpp"
 #include "laserseq/io/svg.hpp"
@@ -24,10 +26,16 @@ struct PlanSvgOptions {
 
 /// The picture of `plan` for `system` (the one it was planned with) on a canvas, `contours` in the world
 /// frame. Spot positions are the system's forward kinematics of the plan's configurations. Contours the plan
-/// skipped are drawn dashed grey. Throws laserseq::Error for contours with an empty or non-finite extent.
+/// skipped are drawn dashed grey. Throws laserseq::Error for contours with an empty or non-finite extent, or
+/// a plan whose configurations do not have the system's joint count.
 template <class System>
 io::SvgCanvas plan_canvas(const System& system, const io::PlanDescription& plan,
                           const std::vector<geometry::Contour>& contours, const PlanSvgOptions& options = {}) {
+  for (const auto& t : plan.sequence)
+    if (t.entry.size() != System::kDof || t.exit.size() != System::kDof ||
+        std::any_of(t.trajectory.begin(), t.trajectory.end(), [](const auto& p) { return p.q.size() != System::kDof; }))
+      throw Error("plan_canvas: task \"" + t.contour + "\" has configurations of " + std::to_string(t.entry.size()) +
+                  " joints, the system " + std::to_string(System::kDof));
   io::SvgOptions so = options.canvas;
   so.start_markers = false;
   io::SvgCanvas canvas = io::SvgCanvas::fit(contours, so);
@@ -36,8 +44,9 @@ io::SvgCanvas plan_canvas(const System& system, const io::PlanDescription& plan,
     for (const auto& s : plan.skipped) skipped = skipped || s.contour == c.id();
     canvas.polyline(c.points(), c.closed(), skipped ? "#bbbbbb" : "#9ab", skipped ? 1.0 : 1.5, skipped ? "3 3" : "");
   }
-  auto spot = [&](const io::PlanConfig& q) { return Vec3(system.forward(q).translation()); };
-  auto flange = [&](const io::PlanConfig& q) { return Vec3(system.flange(q).translation()); };
+  using Config = typename System::Config;
+  auto spot = [&](const io::PlanConfig& q) { return Vec3(system.forward(Config(q)).translation()); };
+  auto flange = [&](const io::PlanConfig& q) { return Vec3(system.flange(Config(q)).translation()); };
   if (options.flange_path) {
     std::vector<Vec3> path;
     for (std::size_t k = 0; k < plan.sequence.size(); ++k) {

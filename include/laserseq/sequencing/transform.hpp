@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Step 4 of the pipeline: the E-GTSP over configurations (DESIGN.md). Per closed contour an entry cluster
+/// Step 4 of the pipeline: the E-GTSP over configurations (docs/design.md). Per closed contour an entry cluster
 /// C_S and an exit cluster C_E; per open contour an entry and an exit cluster, each made of an A part (the
 /// configurations at its first end) and a B part (at its last end). A free node, alone in its cluster, starts
 /// and ends the tour with zero-cost edges, so that the best cycle through it is the best open sequence.

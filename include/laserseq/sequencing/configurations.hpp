@@ -1,0 +1,220 @@
+#pragma once
+/// @file
+/// Step 2 of the pipeline: K configurations at every entry and exit point — at end A and end B of every
+/// processed contour (a closed contour's B set is its exit set, at its entry point again) — drawn with a
+/// seeded sampling policy, solved by the robot's IK, kept when every validity filter accepts them.
+///
+/// Example (one step on its own, e.g. to look at the configurations a custom sampler gives):
+/// @code
+/// namespace sq = laserseq::sequencing;
+/// const auto entry = sq::choose_entry_points(contours, 100, 0.5, {});
+/// const auto processed = sq::process_contours(contours, entry, 0.001);
+/// const auto sets = sq::sample_configurations<laserseq::sampling::HaltonSampler>(
+///     system, laserseq::sampling::FilterChain<>(), contours, processed, laserseq::sequencing::PlanOptions{},
+///     sq::middle_posture(system));
+/// @endcode
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <limits>
+#include <span>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "laserseq/core/detail/parallel.hpp"
+#include "laserseq/core/random.hpp"
+#include "laserseq/core/stop.hpp"
+#include "laserseq/geometry/contour.hpp"
+#include "laserseq/sampling/configuration_sampler.hpp"
+#include "laserseq/sampling/redundancy.hpp"
+#include "laserseq/sequencing/concepts.hpp"
+#include "laserseq/sequencing/entry_points.hpp"
+#include "laserseq/sequencing/options.hpp"
+
+namespace laserseq::sequencing {
+
+/// What step 2 found: per contour the configurations at end A and end B, with the sampler's counts.
+template <class Config>
+struct ConfigurationSets {
+  std::vector<std::vector<Config>> a;           ///< per contour: at end A (closed: the entry set)
+  std::vector<std::vector<Config>> b;           ///< per contour: at end B (closed: the exit set, at end A again)
+  std::vector<sampling::SamplingStats> stats;   ///< per point: [2c] end A, [2c + 1] end B of contour c
+  sampling::SamplingStats total;                ///< every point
+  /// Per contour: why it has no configuration at one of its ends (the sampler's counts), empty otherwise.
+  std::vector<std::string> reasons;
+  /// Per contour: both ends sampled to the end (false where the run was stopped before).
+  std::vector<char> finished;
+  Interruption interrupted = Interruption::kNone;  ///< what stopped the step early, if anything
+};
+
+/// The seed of a sampled point: (run seed, contour, end) — the same whatever the thread count.
+[[nodiscard]] inline std::uint64_t point_seed(std::uint64_t seed, std::size_t contour, int end) noexcept {
+  return Rng::split(Rng::split(seed, 2), 2 * contour + static_cast<std::size_t>(end));
+}
+
+/// The middle of the system's joint ranges (the default reference posture of Postures::kNearest).
+template <class System>
+[[nodiscard]] typename System::Config middle_posture(const System& system) {
+  const auto& l = system.limits();
+  return 0.5 * (l.lower + l.upper);
+}
+
+namespace detail {
+
+// How far q is from the reference posture: max over the robot joints of |q_j − ref_j| / v_j, s.
+template <class System>
+double posture_distance(const System& system, const typename System::Config& q,
+                        const typename System::Config& reference) noexcept {
+  const auto& v = system.limits().max_velocity;
+  double d = 0;
+  for (int j = 0; j < System::kRobotDof; ++j) d = std::max(d, std::abs(q[j] - reference[j]) / v[j]);
+  return d;
+}
+
+// True when q is within the incidence limits of `process` at `kerf` (what makes an open contour's end
+// configurations serve both directions).
+template <class System>
+bool admits_at(const System& system, const typename System::Config& q, const Pose& kerf,
+               const geometry::ProcessData& process) {
+  const kinematics::Incidence a = system.incidence(q, kerf);
+  const sampling::RedundancyLimits l = sampling::RedundancyLimits::from(process, system.scanner().limits());
+  return l.admits_incidence(a.travel, a.work, 1e-9) && l.admits_rotation(a.rotation, 1e-9);
+}
+
+inline std::string no_configuration(const sampling::SamplingStats& st, const char* where) {
+  std::ostringstream o;
+  o << "no valid configuration at " << where << " in " << st.draws << " draws (no IK: " << st.no_ik
+    << ", outside limits: " << st.outside_limits;
+  for (std::size_t i = 0; i < st.filter_count; ++i) o << ", " << st.filter_names[i] << ": " << st.rejected[i];
+  o << ")";
+  return o.str();
+}
+
+// Draws at most this many samples between two looks at the stop condition.
+inline constexpr std::uint64_t kDrawsPerCheck = 4096;
+
+}  // namespace detail
+
+/// Samples the configurations of every contour (see the file comment): `options.samples_per_point` per
+/// point within `options.max_draws_per_point` draws, with the `Policy` seeded per point
+/// (`point_seed(options.seed, contour, end)`), the IK solutions filtered by `filters` and chosen by
+/// `options.postures` (nearest to `reference`, or all). At an open contour's ends only configurations valid
+/// for both directions are kept. On `options.threads` workers, the same result for any count. `stop` is
+/// asked between points and every few thousand draws; `progress(done, total)` runs on the calling thread.
+template <PlanSampler Policy, PlanningSystem System, class Filters>
+ConfigurationSets<typename System::Config> sample_configurations(
+    const System& system, const Filters& filters, std::span<const geometry::Contour> input,
+    const ProcessedContours& processed, const PlanOptions& options, const typename System::Config& reference,
+    const StopCondition& stop = {}, const std::function<void(std::size_t, std::size_t)>& progress = {}) {
+  using Config = typename System::Config;
+  const std::size_t m = input.size();
+  ConfigurationSets<Config> out;
+  out.a.assign(m, {});
+  out.b.assign(m, {});
+  out.stats.assign(2 * m, {});
+  out.reasons.assign(m, {});
+  out.finished.assign(m, 0);
+  std::vector<char> point_done(2 * m, 0);
+  const unsigned workers = laserseq::detail::worker_count(options.threads, 2 * m);
+  std::vector<sampling::SamplingWorkspace<System>> ws(workers);
+  std::size_t done = 0;
+  if (progress) progress(0, 2 * m);
+  const laserseq::detail::ParallelRun run = laserseq::detail::parallel_for(
+      2 * m, workers, stop,
+      [&](std::size_t job, unsigned w) {
+        const std::size_t c = job / 2;
+        const int end = static_cast<int>(job % 2);
+        const geometry::Contour& k = end == 0 || input[c].closed() ? processed.forward[c] : processed.backward[c];
+        const Pose kerf = k.frame(0);
+        const sampling::ConfigurationSampler<System, Filters> cs(
+            system, sampling::RedundancyLimits::from(k.process(), system.scanner().limits()), filters);
+        Policy policy(point_seed(options.seed, c, end));
+        std::vector<Config>& found = end == 0 ? out.a[c] : out.b[c];
+        found.reserve(options.samples_per_point);
+        // The configurations at an open contour's end serve as entries of one direction and exits of the
+        // other: they must be valid for both kerf frames.
+        const bool open = !input[c].closed();
+        const geometry::Contour& other = end == 0 ? processed.backward[c] : processed.forward[c];
+        const Pose kerf_other = other.frame(other.size() - 1);
+        auto usable = [&](const Config& q) { return !open || detail::admits_at(system, q, kerf_other, k.process()); };
+        sampling::SamplingStats& st = out.stats[job];
+        st = cs.empty_stats();
+        std::uint64_t draws = 0;
+        bool stopped = false;
+        if (options.postures == Postures::kAll) {
+          // In chunks of draws (the same draws as one call), looking at the stop condition between them.
+          while (found.size() < options.samples_per_point && draws < options.max_draws_per_point) {
+            if (stop.stop_requested()) {
+              stopped = true;
+              break;
+            }
+            const std::uint64_t chunk = std::min(detail::kDrawsPerCheck, options.max_draws_per_point - draws);
+            const std::size_t before = found.size();
+            st += cs.collect(kerf, options.samples_per_point - found.size(), chunk, policy, ws[w], found);
+            found.erase(std::remove_if(found.begin() + static_cast<std::ptrdiff_t>(before), found.end(),
+                                       [&](const Config& q) { return !usable(q); }),
+                        found.end());
+            draws += chunk;
+          }
+        } else {
+          // One configuration per draw: the IK solution nearest to the reference posture.
+          while (found.size() < options.samples_per_point && draws < options.max_draws_per_point) {
+            if (draws % detail::kDrawsPerCheck == 0 && stop.stop_requested()) {
+              stopped = true;
+              break;
+            }
+            double best = std::numeric_limits<double>::infinity();
+            Config pick;
+            // One draw per call: every valid solution of it goes to the sink.
+            const sampling::SamplingStats one = cs.sample(
+                kerf, std::numeric_limits<std::size_t>::max(), 1, policy, ws[w],
+                [&](const Config& q, const sampling::RedundancySample&) {
+                  if (!usable(q)) return;
+                  const double d = detail::posture_distance(system, q, reference);
+                  if (d < best) {
+                    best = d;
+                    pick = q;
+                  }
+                });
+            st += one;
+            draws += one.draws;
+            if (std::isfinite(best)) found.push_back(pick);
+          }
+        }
+        st.complete = found.size() >= options.samples_per_point;
+        point_done[job] = stopped ? 0 : 1;
+      },
+      [&](std::size_t) {
+        if (progress) progress(++done, 2 * m);
+      });
+  out.interrupted = run.interrupted;
+  bool first = true;
+  for (std::size_t c = 0; c < m; ++c) {
+    out.finished[c] = point_done[2 * c] && point_done[2 * c + 1];
+    for (std::size_t j = 2 * c; j < 2 * c + 2; ++j) {
+      if (!point_done[j]) continue;
+      if (first) {
+        out.total = out.stats[j];
+        first = false;
+      } else {
+        out.total += out.stats[j];
+      }
+    }
+    if (!out.finished[c]) {
+      if (out.interrupted == Interruption::kNone) out.interrupted = stop.check();
+      continue;
+    }
+    const bool closed = input[c].closed();
+    if (out.a[c].empty())
+      out.reasons[c] = detail::no_configuration(out.stats[2 * c], closed ? "its entry point (entry set)" : "its first end (A)");
+    else if (out.b[c].empty())
+      out.reasons[c] = detail::no_configuration(out.stats[2 * c + 1], closed ? "its entry point (exit set)" : "its last end (B)");
+  }
+  return out;
+}
+
+}  // namespace laserseq::sequencing

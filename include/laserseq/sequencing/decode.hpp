@@ -1,0 +1,140 @@
+#pragma once
+/// @file
+/// Step 5 of the pipeline: a tour of the configuration E-GTSP into a plan — the order, each task's
+/// direction, entry point, entry and exit configurations and processing trajectory (from the
+/// connectivity), the intertask moves — and the plan's metrics (the reference paper's Table 2, and the
+/// objective the tour minimised). Every time in a plan is physical: processing at the contour's speed, a
+/// move the per-joint time max_j |Δq_j| / v_j of the system's speed limits, whatever the metric.
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "laserseq/core/error.hpp"
+#include "laserseq/cost/metrics.hpp"
+#include "laserseq/cost/travel.hpp"
+#include "laserseq/geometry/contour.hpp"
+#include "laserseq/gtsp/instance.hpp"
+#include "laserseq/io/plan_file.hpp"
+#include "laserseq/kinematics/joint_info.hpp"
+#include "laserseq/sequencing/contour_connectivity.hpp"
+#include "laserseq/sequencing/result.hpp"
+#include "laserseq/sequencing/transform.hpp"
+
+namespace laserseq::sequencing {
+
+/// `tour` (one node per cluster, in visiting order, from any cluster) rotated to start at the free node.
+template <class Config, class Metric>
+[[nodiscard]] std::vector<int> from_free_node(const ConfigGraph<Config, Metric>& g, std::span<const int> tour) {
+  std::size_t start = 0;
+  for (std::size_t k = 0; k < tour.size(); ++k)
+    if (g.role[static_cast<std::size_t>(tour[k])] == NodeRole::kFree) start = k;
+  std::vector<int> r;
+  r.reserve(tour.size());
+  for (std::size_t k = 0; k < tour.size(); ++k) r.push_back(tour[(start + k) % tour.size()]);
+  return r;
+}
+
+/// The first forbidden transition of `tour`, named with the contours' ids, or "none".
+template <class Config, class Metric>
+[[nodiscard]] std::string forbidden_transition(const ConfigGraph<Config, Metric>& g,
+                                               std::span<const geometry::Contour> input, std::span<const int> tour) {
+  auto name = [&](int v) {
+    const auto a = static_cast<std::size_t>(v);
+    if (g.role[a] == NodeRole::kFree) return std::string("the start");
+    const geometry::Contour& c = input[static_cast<std::size_t>(g.contour[a])];
+    const char* what = g.role[a] == NodeRole::kEntry ? "entry" : "exit";
+    const char* end = c.closed() ? "" : g.end[a] == End::kA ? " at end A" : " at end B";
+    return std::string(what) + " configuration " + std::to_string(g.local[a]) + end + " of \"" + c.id() + "\"";
+  };
+  for (std::size_t k = 0; k < tour.size(); ++k) {
+    const int a = tour[k], b = tour[(k + 1) % tour.size()];
+    if (g.cost(a, b) >= g.penalty) return name(a) + " → " + name(b);
+  }
+  return "none";
+}
+
+/// The plan of a feasible tour (rotated to start at the free node, see `from_free_node`) of the E-GTSP of
+/// `g` over `input` (world frame): tasks in tour order with their trajectories from `connectivity`, the
+/// intertask moves timed by `move_time`, the joints named. The metrics are left to `fill_metrics`. Throws
+/// laserseq::Error when the tour uses a pair the connectivity cannot give a trajectory for (an internal
+/// error) or is not in that form.
+template <class System, class Metric, class MoveTime>
+io::PlanDescription decode_tour(const System& system, const ConfigGraph<typename System::Config, Metric>& g,
+                                std::span<const int> tour, std::span<const geometry::Contour> input,
+                                const EntryPoints& entry, const ConnectivitySet<System>& connectivity,
+                                const MoveTime& move_time) {
+  if (tour.empty() || g.role[static_cast<std::size_t>(tour.front())] != NodeRole::kFree || tour.size() % 2 == 0)
+    throw Error("decode_tour: the tour must start at the free node and visit an entry and an exit per contour");
+  io::PlanDescription plan;
+  plan.joints = kinematics::joint_info(system);
+  for (std::size_t k = 1; k + 1 < tour.size(); k += 2) {
+    const auto e = static_cast<std::size_t>(tour[k]), x = static_cast<std::size_t>(tour[k + 1]);
+    const auto c = static_cast<std::size_t>(g.contour[e]);
+    const bool from_a = g.end[e] == End::kA;
+    const auto& conn = from_a ? connectivity.forward[c] : connectivity.backward[c];
+    const geometry::Contour& contour = input[c];
+    if (!conn) throw Error("decode_tour: internal error: no connectivity for contour \"" + contour.id() + "\"");
+    auto traj = conn->trajectory(static_cast<std::size_t>(g.local[e]), static_cast<std::size_t>(g.local[x]));
+    if (!traj) throw Error("decode_tour: internal error: no trajectory for a reachable pair of contour \"" + contour.id() + "\"");
+    io::PlanTask task;
+    task.contour = contour.id();
+    task.direction = from_a ? geometry::Direction::kForward : geometry::Direction::kReverse;
+    task.entry_sigma = contour.closed() ? entry.sigma[c] : (from_a ? 0.0 : 1.0);
+    task.entry = g.q[e];
+    task.exit = g.q[x];
+    task.trajectory.reserve(traj->q.size());
+    for (std::size_t i = 0; i < traj->q.size(); ++i) task.trajectory.push_back({traj->t[i], traj->q[i]});
+    plan.sequence.push_back(std::move(task));
+  }
+  for (std::size_t k = 0; k + 1 < plan.sequence.size(); ++k) {
+    io::IntertaskMove mv;
+    mv.from = plan.sequence[k].contour;
+    mv.to = plan.sequence[k + 1].contour;
+    mv.time = move_time(g.q[static_cast<std::size_t>(tour[2 + 2 * k])], g.q[static_cast<std::size_t>(tour[3 + 2 * k])]);
+    plan.intertask.push_back(std::move(mv));
+  }
+  return plan;
+}
+
+/// The plan's metrics (io::PlanMetrics, the reference paper's Table 2): process time (the tasks'
+/// durations), intertask time (Σ move times), cycle time, reconfiguration time (the per-joint time of every
+/// step within the tasks plus the intertask time) and its intertask share, the flange travel within the
+/// tasks and along the joint-linear intertask moves (sampled at `move_samples` points), and the objective:
+/// `objective` under `metric_name`.
+template <class System>
+void fill_metrics(io::PlanDescription& plan, const System& system, std::size_t move_samples,
+                  const std::string& metric_name, double objective) {
+  const cost::PerJointTime<System::kDof> time(system.limits());
+  using Config = typename System::Config;
+  double process = 0, inner_reconf = 0, inner_travel = 0;
+  for (const io::PlanTask& t : plan.sequence) {
+    if (!t.trajectory.empty()) process += t.trajectory.back().t - t.trajectory.front().t;
+    for (std::size_t i = 1; i < t.trajectory.size(); ++i) {
+      const Config a = t.trajectory[i - 1].q, b = t.trajectory[i].q;
+      inner_reconf += time(a, b);
+      inner_travel += (system.flange(b).translation() - system.flange(a).translation()).norm();
+    }
+  }
+  double inter = 0, inter_travel = 0;
+  for (std::size_t k = 0; k < plan.intertask.size(); ++k) {
+    inter += plan.intertask[k].time;
+    inter_travel += cost::flange_travel(system, Config(plan.sequence[k].exit), Config(plan.sequence[k + 1].entry),
+                                        static_cast<int>(move_samples));
+  }
+  io::PlanMetrics& mt = plan.metrics;
+  mt.objective_metric = metric_name;
+  mt.objective = objective;
+  mt.process_time = process;
+  mt.intertask_time = inter;
+  mt.cycle_time = process + inter;
+  mt.reconfiguration_time = inner_reconf + inter;
+  mt.intertask_share = mt.reconfiguration_time > 0 ? inter / mt.reconfiguration_time : 0.0;
+  mt.flange_travel = inner_travel + inter_travel;
+  mt.intertask_flange_travel = inter_travel;
+}
+
+}  // namespace laserseq::sequencing

@@ -1,0 +1,138 @@
+#pragma once
+/// @file
+/// What the planning pipeline returns (docs/design.md, "The pipeline"): how a run ended, what it found out
+/// per contour, per step and per solve, and the plan. Plain data, light to include (no template of the
+/// pipeline), so that a facade's header can return it.
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <numeric>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "laserseq/connectivity/reachability.hpp"
+#include "laserseq/core/stop.hpp"
+#include "laserseq/gtsp/solver_options.hpp"
+#include "laserseq/io/plan_file.hpp"
+#include "laserseq/sampling/stats.hpp"
+#include "laserseq/sequencing/options.hpp"
+
+namespace laserseq::sequencing {
+
+/// How a planning run ended.
+enum class PlanStatus {
+  kOk,           ///< a checked plan of every contour (less those skipped as unreachable on request)
+  kUnreachable,  ///< a contour cannot be processed (no configuration at a point, or no entry/exit pair)
+  kInfeasible,   ///< the best tour found uses a forbidden transition, or no plan passed the verification
+  kCancelled,    ///< the cancellation token was triggered; `plan` is the best checked plan so far, if any
+  kDeadline,     ///< the deadline passed; `plan` is the best checked plan found by then, if any
+  kError,        ///< a user's callback, sampler, metric or filter threw, or an internal error: see `message`
+};
+
+/// Name of a status ("ok", …).
+[[nodiscard]] inline const char* to_string(PlanStatus s) noexcept {
+  switch (s) {
+    case PlanStatus::kOk:
+      return "ok";
+    case PlanStatus::kUnreachable:
+      return "unreachable contour";
+    case PlanStatus::kInfeasible:
+      return "infeasible";
+    case PlanStatus::kCancelled:
+      return "cancelled";
+    case PlanStatus::kDeadline:
+      return "deadline";
+    case PlanStatus::kError:
+      return "error";
+  }
+  return "unknown";
+}
+
+/// Step 1: the chosen entry points.
+struct EntryPoints {
+  std::vector<double> sigma;        ///< per contour: σ of the entry (closed), 0 (open: decided in step 4)
+  std::vector<std::size_t> order;   ///< the contours in the order of the Cartesian tour
+  double length = 0;                ///< length of that tour (stand-off points, no return), m
+  gtsp::SolverStats stats;          ///< the solver's run
+  std::size_t nodes = 0;            ///< nodes of the E-GTSP
+};
+
+/// What the pipeline found out about one contour.
+struct ContourSummary {
+  std::string id;                   ///< contour id
+  bool closed = false;              ///< closed contour
+  double length = 0;                ///< m
+  double entry_sigma = 0;           ///< the entry point of step 1 (closed contours)
+  std::size_t configs_a = 0;        ///< configurations at the entry point (closed: entry set; open: end A)
+  std::size_t configs_b = 0;        ///< closed: exit set at the entry point; open: end B
+  std::size_t finite_pairs = 0;     ///< reachable entry/exit pairs (open: both directions)
+  std::size_t pairs = 0;            ///< entry/exit pairs in all
+  connectivity::ContourReport forward;   ///< the ladder of the forward direction
+  connectivity::ContourReport backward;  ///< open contours: the ladder of the reverse direction
+  bool skipped = false;             ///< left out of the plan
+  /// Why it is unreachable, or why it was not planned (the run was stopped before its steps finished);
+  /// empty otherwise.
+  std::string reason;
+  /// The run was stopped before this contour's configurations or connectivity were complete.
+  bool unfinished = false;
+};
+
+/// Wall time per step, s.
+struct StepTimes {
+  std::array<double, 5> seconds{};  ///< indexed by Step
+  /// All steps.
+  [[nodiscard]] double total() const noexcept { return std::accumulate(seconds.begin(), seconds.end(), 0.0); }
+  /// One step.
+  [[nodiscard]] double operator[](Step s) const noexcept { return seconds[static_cast<std::size_t>(s)]; }
+  /// One step, to add to.
+  [[nodiscard]] double& at(Step s) noexcept { return seconds[static_cast<std::size_t>(s)]; }
+};
+
+/// The configuration E-GTSP of a run.
+struct GraphSummary {
+  std::size_t nodes = 0;          ///< nodes (the free node included)
+  std::size_t clusters = 0;       ///< clusters
+  double penalty = 0;             ///< the cost of a forbidden transition
+  double max_metric = 0;          ///< the largest allowed exit → entry metric, or a bound of it
+  std::string metric;             ///< the name of the reconfiguration metric (the objective)
+};
+
+/// The verify → re-solve loop of a run.
+struct VerificationSummary {
+  std::size_t rounds = 0;           ///< solves (1 when the first plan passed)
+  std::size_t pairs_removed = 0;    ///< entry/exit pairs whose trajectories failed, removed
+  std::size_t moves_forbidden = 0;  ///< exit → entry moves that failed the move check, forbidden
+};
+
+/// The result of a planning run. Plain data.
+struct PlanResult {
+  PlanStatus status = PlanStatus::kOk;  ///< how it ended
+  std::string message;                  ///< what went wrong (naming the contour, the step, the extension point), empty when ok
+  /// The plan: complete and checked when ok; after a cancellation or a deadline the best checked plan found
+  /// so far (`plan.complete` false when it leaves contours out), or no task at all. The cell reference is
+  /// left to the caller (CellPlanning embeds the cell).
+  io::PlanDescription plan;
+  std::vector<ContourSummary> contours;  ///< per input contour
+  StepTimes times;                       ///< wall time per step
+  GraphSummary graph;                    ///< the E-GTSP
+  /// The objective: the decoded tour's cost under the metric (Σ metric over the intertask moves).
+  double tour_cost = 0;
+  std::vector<int> tour;                 ///< the E-GTSP tour (from the free node)
+  gtsp::SolverStats solver;              ///< the solver's runs, summed over the verification rounds
+  VerificationSummary verification;      ///< the verify → re-solve loop
+  sampling::SamplingStats sampling;      ///< step 2 in all
+  EntryPoints entry_points;              ///< step 1
+  Interruption interrupted = Interruption::kNone;  ///< what stopped the run early, if anything
+  std::optional<Step> interrupted_in;    ///< the step it stopped in
+  /// True when a plan of every contour was found and checked, without interruption.
+  [[nodiscard]] bool ok() const noexcept { return status == PlanStatus::kOk; }
+  /// True when `plan` holds a checked plan (complete or not).
+  [[nodiscard]] bool has_plan() const noexcept {
+    return (status == PlanStatus::kOk || status == PlanStatus::kCancelled || status == PlanStatus::kDeadline) &&
+           !plan.sequence.empty();
+  }
+};
+
+}  // namespace laserseq::sequencing
