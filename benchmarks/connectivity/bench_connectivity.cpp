@@ -183,7 +183,7 @@ Run run(const Builder& builder, const Workpiece& w, const std::vector<std::vecto
 
 #ifdef LASERSEQ_HAVE_COLLISION
 // The BeamChecker declaring that its verdict does not depend on the scanner joints (it answers from the
-// flange pose and the spot; see connectivity::detail::ignores_scanner_joints), for --beam-declared.
+// flange pose and the spot; see sampling::ignores_scanner_joints), for --beam-declared.
 struct DeclaredBeam {
   laserseq::collision::BeamChecker check;
   static constexpr bool kIgnoresScannerJoints = true;

@@ -86,9 +86,8 @@ void run(const char* name, laserseq::geometry::Workpiece w, const Args& a, std::
   std::printf("\n== %s: %zu contours, %zu configurations per point, %u threads, seed %llu ==\n", name,
               w.contours.size(), samples, a.threads, static_cast<unsigned long long>(seed));
   std::printf("%-18s %9s\n", "step", "wall s");
-  for (int s = 0; s < 5; ++s)
-    std::printf("%-18s %9.3f\n", laserseq::sequencing::to_string(static_cast<laserseq::sequencing::Step>(s)),
-                r.times.seconds[static_cast<std::size_t>(s)]);
+  for (const laserseq::sequencing::Step s : laserseq::sequencing::kSteps)
+    std::printf("%-18s %9.3f\n", laserseq::sequencing::to_string(s), r.times[s]);
   std::printf("%-18s %9.3f   (end to end incl. setup %.3f s; paper: 15 h)\n", "total", r.times.total(), wall);
   std::printf("peak memory        %9.1f MB\n", peak_rss_mb());
   if (!r.ok()) {

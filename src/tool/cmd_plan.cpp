@@ -141,8 +141,8 @@ class SignalStop {
 
 void print_summary(const sequencing::PlanResult& r, double wall) {
   std::printf("\nsteps (wall time, s)\n");
-  for (int s = 0; s < 5; ++s)
-    std::printf("  %-16s %8.3f\n", sequencing::to_string(static_cast<sequencing::Step>(s)), r.times.seconds[static_cast<std::size_t>(s)]);
+  for (const sequencing::Step s : sequencing::kSteps)
+    std::printf("  %-16s %8.3f\n", sequencing::to_string(s), r.times[s]);
   std::printf("  %-16s %8.3f   (process wall time %.3f s)\n", "total", r.times.total(), wall);
   std::size_t configs = 0, pairs = 0, finite = 0, min_finite = static_cast<std::size_t>(-1), max_finite = 0;
   for (const auto& c : r.contours) {

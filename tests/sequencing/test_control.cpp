@@ -20,6 +20,8 @@
 #include <thread>
 #include <vector>
 
+#include "sequencing/plan_compare.hpp"
+
 namespace {
 
 namespace sq = laserseq::sequencing;
@@ -55,17 +57,7 @@ sq::PlanOptions small(unsigned threads = 1, std::uint64_t seed = 1) {
 
 using Time = laserseq::cost::PerJointTime<9>;
 
-void expect_same_plan(const laserseq::io::PlanDescription& a, const laserseq::io::PlanDescription& b) {
-  ASSERT_EQ(a.sequence.size(), b.sequence.size());
-  for (std::size_t k = 0; k < a.sequence.size(); ++k) {
-    EXPECT_EQ(a.sequence[k].contour, b.sequence[k].contour);
-    EXPECT_EQ(a.sequence[k].entry, b.sequence[k].entry);
-    EXPECT_EQ(a.sequence[k].exit, b.sequence[k].exit);
-    ASSERT_EQ(a.sequence[k].trajectory.size(), b.sequence[k].trajectory.size());
-    for (std::size_t i = 0; i < a.sequence[k].trajectory.size(); ++i)
-      EXPECT_EQ(a.sequence[k].trajectory[i].q, b.sequence[k].trajectory[i].q);
-  }
-}
+using laserseq::testing::expect_same_plan;
 
 TEST(PlanControl, CancelFromEveryStepWithOneTwoAndThreeThreads) {
   const Sheet& s = sheet();

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "gtsp/gtsp_oracle.hpp"
+#include "sequencing/plan_compare.hpp"
 
 namespace {
 
@@ -58,20 +59,7 @@ const Sheet& sheet() {
   return s;
 }
 
-void expect_same_plan(const laserseq::io::PlanDescription& a, const laserseq::io::PlanDescription& b) {
-  ASSERT_EQ(a.sequence.size(), b.sequence.size());
-  for (std::size_t k = 0; k < a.sequence.size(); ++k) {
-    EXPECT_EQ(a.sequence[k].contour, b.sequence[k].contour);
-    EXPECT_EQ(a.sequence[k].direction, b.sequence[k].direction);
-    EXPECT_EQ(a.sequence[k].entry_sigma, b.sequence[k].entry_sigma);
-    EXPECT_EQ(a.sequence[k].entry, b.sequence[k].entry);
-    EXPECT_EQ(a.sequence[k].exit, b.sequence[k].exit);
-    ASSERT_EQ(a.sequence[k].trajectory.size(), b.sequence[k].trajectory.size());
-    for (std::size_t i = 0; i < a.sequence[k].trajectory.size(); ++i)
-      EXPECT_EQ(a.sequence[k].trajectory[i].q, b.sequence[k].trajectory[i].q);
-  }
-  EXPECT_EQ(a.metrics.cycle_time, b.metrics.cycle_time);
-}
+using laserseq::testing::expect_same_plan;
 
 TEST(Planner, SheetPlanPassesTheCheckerAndIsConsistent) {
   const Sheet& s = sheet();

@@ -28,7 +28,7 @@ namespace laserseq::collision {
 class CollisionChecker {
  public:
   /// The scanner joints move no body (the head housing is fixed to the flange): the connectivity step may
-  /// pass them to within a few ulp (see connectivity::detail::ignores_scanner_joints).
+  /// pass them to within a few ulp (see sampling::ignores_scanner_joints).
   static constexpr bool kIgnoresScannerJoints = true;
   /// A checker of `world`.
   explicit CollisionChecker(World world) : world_(std::move(world)) {}

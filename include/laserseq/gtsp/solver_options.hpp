@@ -66,6 +66,14 @@ struct SolverOptions {
 /// Why the solver stopped.
 enum class StopReason { TimeLimit, IterationLimit, StallLimit, Target, Callback, Cancelled, Deadline };
 
+/// The interruption a stop reason stands for: kCancelled or kDeadline when the solver's StopCondition
+/// stopped it, kNone for every limit of its own.
+[[nodiscard]] constexpr Interruption interruption_of(StopReason r) noexcept {
+  if (r == StopReason::Cancelled) return Interruption::kCancelled;
+  if (r == StopReason::Deadline) return Interruption::kDeadline;
+  return Interruption::kNone;
+}
+
 /// Human-readable name of a stop reason.
 [[nodiscard]] inline const char* to_string(StopReason r) noexcept {
   switch (r) {

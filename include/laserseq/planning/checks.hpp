@@ -59,12 +59,7 @@ struct CellPlanningOptions : PlanChecks {
 template <class Check>
 struct OptionalCheck {
   /// As the checker declares (switched off, it reads nothing at all).
-  static constexpr bool kIgnoresScannerJoints = [] {
-    if constexpr (requires { Check::kIgnoresScannerJoints; })
-      return static_cast<bool>(Check::kIgnoresScannerJoints);
-    else
-      return false;
-  }();
+  static constexpr bool kIgnoresScannerJoints = sampling::ignores_scanner_joints<Check>();
   std::optional<Check> check;  ///< the checker, or nothing
   /// The checker's verdict, or true.
   template <class Q>

@@ -83,4 +83,19 @@ template <class F, class Config>
     return static_cast<bool>(f(q));
 }
 
+/// True when filter F declares `static constexpr bool kIgnoresScannerJoints = true`: its verdict on a
+/// configuration (asked with the known poses where it takes them, see check_with) does not depend on the
+/// configuration's scanner joints — e.g. a beam line-of-sight check that answers from the flange pose and
+/// the spot alone, or a collision check of rigid link and head shapes. The connectivity step's motion
+/// check then gives it the scanner joints within a few ulp of the solved ones instead of solving them to
+/// the bit (two std::atan2 calls per check point); its verdicts, and so every result, are the same. A
+/// wrapper of a filter declares what the filter declares.
+template <class F>
+[[nodiscard]] constexpr bool ignores_scanner_joints() noexcept {
+  if constexpr (requires { F::kIgnoresScannerJoints; })
+    return static_cast<bool>(F::kIgnoresScannerJoints);
+  else
+    return false;
+}
+
 }  // namespace laserseq::sampling

@@ -75,13 +75,12 @@ double posture_distance(const System& system, const typename System::Config& q,
   return d;
 }
 
-// True when q is within the incidence limits of `process` at `kerf` (what makes an open contour's end
+// True when q is within the incidence limits `l` at `kerf` (what makes an open contour's end
 // configurations serve both directions).
 template <class System>
 bool admits_at(const System& system, const typename System::Config& q, const Pose& kerf,
-               const geometry::ProcessData& process) {
+               const sampling::RedundancyLimits& l) {
   const kinematics::Incidence a = system.incidence(q, kerf);
-  const sampling::RedundancyLimits l = sampling::RedundancyLimits::from(process, system.scanner().limits());
   return l.admits_incidence(a.travel, a.work, 1e-9) && l.admits_rotation(a.rotation, 1e-9);
 }
 
@@ -130,8 +129,8 @@ ConfigurationSets<typename System::Config> sample_configurations(
         const int end = static_cast<int>(job % 2);
         const geometry::Contour& k = end == 0 || input[c].closed() ? processed.forward[c] : processed.backward[c];
         const Pose kerf = k.frame(0);
-        const sampling::ConfigurationSampler<System, Filters> cs(
-            system, sampling::RedundancyLimits::from(k.process(), system.scanner().limits()), filters);
+        const sampling::RedundancyLimits limits = sampling::RedundancyLimits::from(k.process(), system.scanner().limits());
+        const sampling::ConfigurationSampler<System, Filters> cs(system, limits, filters);
         Policy policy(point_seed(options.seed, c, end));
         std::vector<Config>& found = end == 0 ? out.a[c] : out.b[c];
         found.reserve(options.samples_per_point);
@@ -140,7 +139,7 @@ ConfigurationSets<typename System::Config> sample_configurations(
         const bool open = !input[c].closed();
         const geometry::Contour& other = end == 0 ? processed.backward[c] : processed.forward[c];
         const Pose kerf_other = other.frame(other.size() - 1);
-        auto usable = [&](const Config& q) { return !open || detail::admits_at(system, q, kerf_other, k.process()); };
+        auto usable = [&](const Config& q) { return !open || detail::admits_at(system, q, kerf_other, limits); };
         sampling::SamplingStats& st = out.stats[job];
         st = cs.empty_stats();
         std::uint64_t draws = 0;

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "laserseq/core/error.hpp"
+#include "laserseq/core/types.hpp"
 #include "laserseq/cost/metrics.hpp"
 #include "laserseq/cost/travel.hpp"
 #include "laserseq/geometry/contour.hpp"
@@ -113,10 +114,16 @@ void fill_metrics(io::PlanDescription& plan, const System& system, std::size_t m
   double process = 0, inner_reconf = 0, inner_travel = 0;
   for (const io::PlanTask& t : plan.sequence) {
     if (!t.trajectory.empty()) process += t.trajectory.back().t - t.trajectory.front().t;
+    if (t.trajectory.empty()) continue;
+    Config a = t.trajectory.front().q;
+    Vec3 pa = system.flange(a).translation();
     for (std::size_t i = 1; i < t.trajectory.size(); ++i) {
-      const Config a = t.trajectory[i - 1].q, b = t.trajectory[i].q;
+      const Config b = t.trajectory[i].q;
+      const Vec3 pb = system.flange(b).translation();
       inner_reconf += time(a, b);
-      inner_travel += (system.flange(b).translation() - system.flange(a).translation()).norm();
+      inner_travel += (pb - pa).norm();
+      a = b;
+      pa = pb;
     }
   }
   double inter = 0, inter_travel = 0;

@@ -5,6 +5,7 @@
 /// Light: no template of the pipeline is included, so that a facade's header can hold them.
 
 #include <Eigen/Core>
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -28,6 +29,10 @@ enum class Step {
   kSolve,           ///< 4. the configuration E-GTSP: build and solve (and re-solve after verification)
   kDecode,          ///< 5. the tour into a plan, with trajectories, metrics and verification
 };
+
+/// Every step, in order.
+inline constexpr std::array<Step, 5> kSteps{Step::kEntryPoints, Step::kConfigurations, Step::kConnectivity,
+                                            Step::kSolve, Step::kDecode};
 
 /// Name of a step ("entry points", …).
 [[nodiscard]] inline const char* to_string(Step s) noexcept {

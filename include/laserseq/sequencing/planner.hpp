@@ -184,7 +184,7 @@ class Planner {
     if (const std::string why = gtsp::tour_error(make_instance(p.graph), tour); !why.empty())
       throw Error("plan: the tour is not a tour of the E-GTSP: " + why);
     PlanResult r = base_result(p);
-    guarded(r, Step::kDecode, [&] { decoded(p, *p.graph, tour, stats, r); });
+    guarded(r, Step::kDecode, [&] { decoded(p, p.graph, tour, stats, r); });
     record_run(r);
     return r;
   }
@@ -233,10 +233,17 @@ class Planner {
     detail::report(control.progress, PlanProgress{step, done, total, what});
   }
 
-  static void interrupted(PreparedType& p, Interruption why, Step step) {
-    if (why == Interruption::kNone || p.interrupted != Interruption::kNone) return;
-    p.interrupted = why;
-    p.interrupted_in = step;
+  // Records the first interruption of a run (in a Prepared or a PlanResult).
+  template <class Run>
+  static void interrupted(Run& r, Interruption why, Step step) {
+    if (why == Interruption::kNone || r.interrupted != Interruption::kNone) return;
+    r.interrupted = why;
+    r.interrupted_in = step;
+  }
+
+  // The status of a run that `why` stopped early.
+  static PlanStatus status_of(Interruption why) {
+    return why == Interruption::kCancelled ? PlanStatus::kCancelled : PlanStatus::kDeadline;
   }
 
   PreparedType prepare_with(std::span<const geometry::Contour> contours, const PlanControl& control,
@@ -273,8 +280,7 @@ class Planner {
           p.entry_points = choose_entry_points(contours, options_.entry_candidates, options_.standoff, so);
           // The solver always returns a tour; its own share of the time running out is not the run's
           // deadline: the run is interrupted only when the whole search is.
-          if (p.entry_points.stats.stop_reason == gtsp::StopReason::Cancelled ||
-              p.entry_points.stats.stop_reason == gtsp::StopReason::Deadline)
+          if (gtsp::interruption_of(p.entry_points.stats.stop_reason) != Interruption::kNone)
             interrupted(p, search.check(), Step::kEntryPoints);
           p.processed = process_contours(contours, p.entry_points, options_.ladder.resolution);
           for (std::size_t c = 0; c < m; ++c) p.contours[c].entry_sigma = p.entry_points.sigma[c];
@@ -352,7 +358,7 @@ class Planner {
     }
     if (p.planned.empty()) {
       if (p.interrupted != Interruption::kNone) {
-        p.status = p.interrupted == Interruption::kCancelled ? PlanStatus::kCancelled : PlanStatus::kDeadline;
+        p.status = status_of(p.interrupted);
         p.message = std::string(stopped_by) + " during the " + to_string(*p.interrupted_in) +
                     " step, before any contour could be planned";
       } else {
@@ -371,7 +377,7 @@ class Planner {
       return p;
     if (!p.graph) {
       interrupted(p, control.stop.check(), Step::kSolve);
-      p.status = p.interrupted == Interruption::kCancelled ? PlanStatus::kCancelled : PlanStatus::kDeadline;
+      p.status = status_of(p.interrupted);
       p.message = std::string("stopped while the E-GTSP was built (") + to_string(p.interrupted) + ")";
     }
     p.times.at(Step::kSolve) = seconds_since(t0);
@@ -407,14 +413,7 @@ class Planner {
       r.solver.time_total = solve_time;
       r.solver.stop_reason = sol.stats.stop_reason;
       r.verification.rounds = round + 1;
-      if (sol.stats.stop_reason == gtsp::StopReason::Cancelled && r.interrupted == Interruption::kNone) {
-        r.interrupted = Interruption::kCancelled;
-        r.interrupted_in = Step::kSolve;
-      }
-      if (sol.stats.stop_reason == gtsp::StopReason::Deadline && r.interrupted == Interruption::kNone) {
-        r.interrupted = Interruption::kDeadline;
-        r.interrupted_in = Step::kSolve;
-      }
+      interrupted(r, gtsp::interruption_of(sol.stats.stop_reason), Step::kSolve);
 
       // 5. Decode and verify.
       t0 = Clock::now();
@@ -422,7 +421,7 @@ class Planner {
       PlanResult attempt = r;
       Failures failures;
       if (!guarded(attempt, Step::kDecode, [&] {
-            decoded(p, *graph, sol.tour, r.solver, attempt);
+            decoded(p, graph, sol.tour, r.solver, attempt);
             if (attempt.status == PlanStatus::kOk)
               failures = verify_plan(attempt.plan, attempt.tour, *graph, filters_, verifier_, move_check_);
           }))
@@ -471,7 +470,7 @@ class Planner {
     record_run(r);
     if (r.status != PlanStatus::kOk) return r;
     if (r.interrupted != Interruption::kNone) {
-      r.status = r.interrupted == Interruption::kCancelled ? PlanStatus::kCancelled : PlanStatus::kDeadline;
+      r.status = status_of(r.interrupted);
       r.message = std::string(r.interrupted == Interruption::kCancelled ? "cancelled" : "the deadline passed") +
                   " during the " + to_string(*r.interrupted_in) + " step; the plan is the best checked one found by then" +
                   (r.plan.complete ? "" : ", without the contours not planned by then");
@@ -480,16 +479,16 @@ class Planner {
   }
 
   // Decodes `tour` of `g` into r (status kInfeasible for a tour that uses a forbidden transition).
-  void decoded(const PreparedType& p, const Graph& g, std::span<const int> tour, const gtsp::SolverStats& stats,
-               PlanResult& r) const {
+  void decoded(const PreparedType& p, const std::shared_ptr<const Graph>& graph, std::span<const int> tour,
+               const gtsp::SolverStats& stats, PlanResult& r) const {
+    const Graph& g = *graph;
     r.solver = stats;
     r.tour = from_free_node(g, tour);
-    r.tour_cost = gtsp::tour_cost(make_instance(std::make_shared<const Graph>(g)), r.tour);
+    r.tour_cost = gtsp::tour_cost(make_instance(graph), r.tour);
     if (r.tour_cost >= g.penalty) {
       r.status = PlanStatus::kInfeasible;
       const bool timed = stats.stop_reason == gtsp::StopReason::TimeLimit ||
-                         stats.stop_reason == gtsp::StopReason::Deadline ||
-                         stats.stop_reason == gtsp::StopReason::Cancelled;
+                         gtsp::interruption_of(stats.stop_reason) != Interruption::kNone;
       r.message = "the best tour found uses a forbidden transition: " + forbidden_transition(g, p.input, r.tour) +
                   " (no entry/exit sequence of the contours was found that the connectivity allows" +
                   (timed ? std::string("; the solver was stopped (") + gtsp::to_string(stats.stop_reason) + ") after " +

@@ -81,7 +81,7 @@ struct ContourSummary {
 
 /// Wall time per step, s.
 struct StepTimes {
-  std::array<double, 5> seconds{};  ///< indexed by Step
+  std::array<double, kSteps.size()> seconds{};  ///< indexed by Step
   /// All steps.
   [[nodiscard]] double total() const noexcept { return std::accumulate(seconds.begin(), seconds.end(), 0.0); }
   /// One step.

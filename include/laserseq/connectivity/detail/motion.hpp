@@ -178,29 +178,16 @@ constexpr std::size_t filter_count() noexcept {
   else
     return 1;
 }
-/// True when filter F declares `static constexpr bool kIgnoresScannerJoints = true`: its verdict on a
-/// configuration (asked with the known poses where it takes them, see sampling::check_with) does not
-/// depend on the configuration's scanner joints — e.g. a beam line-of-sight check that answers from the
-/// flange pose and the spot alone, or a collision check of rigid link and head shapes. The motion check
-/// then gives it the scanner joints within a few ulp of the solved ones instead of solving them to the bit
-/// (two std::atan2 calls per check point); its verdicts, and so every result, are the same.
-template <class F>
-constexpr bool ignores_scanner_joints() noexcept {
-  if constexpr (requires { F::kIgnoresScannerJoints; })
-    return static_cast<bool>(F::kIgnoresScannerJoints);
-  else
-    return false;
-}
-/// `ignores_scanner_joints` of every filter of a chain (of the checker itself when it is not a chain).
+/// sampling::ignores_scanner_joints of every filter of a chain (of the checker itself when it is not a chain).
 template <class Filters>
 constexpr bool all_ignore_scanner_joints() noexcept {
   if constexpr (requires(const Filters& f) { f.filters(); }) {
     using Tuple = std::remove_cvref_t<decltype(std::declval<const Filters&>().filters())>;
     return []<class... Fs>(std::type_identity<std::tuple<Fs...>>) {
-      return (ignores_scanner_joints<Fs>() && ...);
+      return (sampling::ignores_scanner_joints<Fs>() && ...);
     }(std::type_identity<Tuple>{});
   } else {
-    return ignores_scanner_joints<Filters>();
+    return sampling::ignores_scanner_joints<Filters>();
   }
 }
 /// The filters' names.

@@ -78,13 +78,8 @@ class GuardedSampler {
 /// One validity filter behind a guard, answering from known poses when the filter can.
 template <class F>
 struct GuardedFilter {
-  /// As the filter declares (connectivity::detail::ignores_scanner_joints).
-  static constexpr bool kIgnoresScannerJoints = [] {
-    if constexpr (requires { F::kIgnoresScannerJoints; })
-      return static_cast<bool>(F::kIgnoresScannerJoints);
-    else
-      return false;
-  }();
+  /// As the filter declares (sampling::ignores_scanner_joints).
+  static constexpr bool kIgnoresScannerJoints = sampling::ignores_scanner_joints<F>();
   F filter;  ///< the user's filter
 
   template <class Q>
