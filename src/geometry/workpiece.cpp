@@ -184,6 +184,11 @@ void check_footprint(const char* who, const char* what, double x, double y) {
     throw Error(std::string(who) + ": " + what + " must be at least 0.3 m × 0.2 m");
 }
 
+// A plate of thickness t under face p, flush with it.
+Solid face_plate(const Plateau& p, double t) {
+  return Solid::box(p.name, p.frame * translation(0, 0, -t / 2), Vec3(p.size_x, p.size_y, t));
+}
+
 }  // namespace
 
 Workpiece make_plateaus_workpiece(const PlateausOptions& o) {
@@ -297,6 +302,10 @@ Workpiece make_plateaus_workpiece(const PlateausOptions& o) {
       }
     }
   }
+  // A 20 mm plate under each face, on a 50 mm base.
+  for (const Plateau& p : w.plateaus) w.solids.push_back(face_plate(p, 0.02));
+  w.solids.push_back(Solid::box("base", translation(o.footprint_x / 2, o.footprint_y / 2, kBase / 2),
+                                Vec3(o.footprint_x, o.footprint_y, kBase)));
   return w;
 }
 
@@ -314,6 +323,7 @@ Workpiece make_sheet_workpiece(const SheetOptions& o) {
   p.frame = Pose::Identity();
   p.frame.translation() = Vec3(o.size_x / 2, o.size_y / 2, 0);
   w.plateaus.push_back(p);
+  w.solids.push_back(face_plate(p, 0.002));  // a 2 mm sheet
   auto at = [&](double fx, double fy) {
     Pose f = Pose::Identity();
     f.translation() = Vec3(fx * o.size_x, fy * o.size_y, 0);
@@ -336,6 +346,191 @@ Workpiece make_sheet_workpiece(const SheetOptions& o) {
   add("o02", bend, at(0.83, 0.57));
   // The outer contour last: it frees the part, so it is cut after the holes.
   add("c06", rounded_rect(o.size_x - 0.02, o.size_y - 0.02, 0.01), at(0.5, 0.5));
+  return w;
+}
+
+}  // namespace laserseq::geometry
+
+namespace laserseq::geometry {
+namespace {
+
+// The frame of a planar face: origin `centre`, z the normal, x the horizontal edge direction `edge`.
+Pose face_frame(const Vec3& centre, const Vec3& normal, const Vec3& edge) {
+  Pose f = Pose::Identity();
+  f.linear().col(0) = edge.normalized();
+  f.linear().col(2) = normal.normalized();
+  f.linear().col(1) = f.linear().col(2).cross(f.linear().col(0));
+  f.translation() = centre;
+  return f;
+}
+
+// A frame on a face at (u, v) of its own, turned by `turn` about its normal.
+Pose at_face(const Pose& face, double u, double v, double turn = 0) {
+  Pose f = face * translation(u, v, 0);
+  f.linear() = f.linear() * Eigen::AngleAxisd(turn, Vec3::UnitZ()).toRotationMatrix();
+  return f;
+}
+
+Shape2 line(double length) {
+  Shape2 s;
+  s.closed = false;
+  s.points = {Vec2(-length / 2, 0), Vec2(length / 2, 0)};
+  return s;
+}
+
+}  // namespace
+
+Workpiece make_box_workpiece(const BoxOptions& o) {
+  const char* who = "make_box_workpiece";
+  check_footprint(who, "the footprint", o.size_x, o.size_y);
+  if (!(o.height >= 0.05 && o.height <= 0.5)) throw Error(std::string(who) + ": height must lie in [0.05, 0.5] m");
+  for (const double t : o.wall_tilt)
+    if (!(t >= kPi / 12 && t <= 4 * kPi / 9)) throw Error(std::string(who) + ": a wall tilt must lie in [15°, 80°]");
+  o.process.validate(std::string(who) + ": process");
+  // Horizontal run of each wall: −y, +x, +y, −x.
+  std::array<double, 4> run{};
+  for (std::size_t i = 0; i < 4; ++i) run[i] = o.height / std::tan(o.wall_tilt[i]);
+  const double x0 = run[3], x1 = o.size_x - run[1], y0 = run[0], y1 = o.size_y - run[2];
+  if (!(x1 - x0 >= 0.2 && y1 - y0 >= 0.15))
+    throw Error(std::string(who) + ": the walls leave no top face of at least 0.2 m × 0.15 m");
+  constexpr double kPlate = 0.02;
+  Workpiece w;
+  w.name = "walls";
+  w.footprint_x = o.size_x;
+  w.footprint_y = o.size_y;
+  const double h = o.height;
+
+  Plateau top;
+  top.name = "top";
+  top.size_x = x1 - x0;
+  top.size_y = y1 - y0;
+  top.frame = translation((x0 + x1) / 2, (y0 + y1) / 2, h);
+  w.plateaus.push_back(top);
+  // The walls: outward horizontal direction, top edge (a → b), side letter.
+  struct Wall {
+    Vec3 out;
+    Vec3 a, b;
+    char side;
+  };
+  const std::array<Wall, 4> walls{{{Vec3(0, -1, 0), Vec3(x0, y0, h), Vec3(x1, y0, h), 'S'},
+                                    {Vec3(1, 0, 0), Vec3(x1, y0, h), Vec3(x1, y1, h), 'E'},
+                                    {Vec3(0, 1, 0), Vec3(x1, y1, h), Vec3(x0, y1, h), 'N'},
+                                    {Vec3(-1, 0, 0), Vec3(x0, y1, h), Vec3(x0, y0, h), 'W'}}};
+  for (std::size_t i = 0; i < 4; ++i) {
+    const Wall& wl = walls[i];
+    const double tilt = o.wall_tilt[i];
+    const Vec3 normal = std::sin(tilt) * wl.out + std::cos(tilt) * Vec3::UnitZ();
+    const Vec3 mid_top = 0.5 * (wl.a + wl.b);
+    const Vec3 mid_bottom = mid_top + run[i] * wl.out - Vec3(0, 0, h);
+    Plateau p;
+    p.name = std::string("wall ") + wl.side;
+    p.tilt = tilt;
+    p.size_x = (wl.b - wl.a).norm();  // the top edge: the plate stays inside the walls beside it
+    p.size_y = h / std::sin(tilt);
+    p.frame = face_frame(0.5 * (mid_top + mid_bottom), normal, wl.b - wl.a);
+    w.plateaus.push_back(p);
+  }
+  for (const Plateau& p : w.plateaus) w.solids.push_back(face_plate(p, kPlate));
+  w.solids.push_back(Solid::box("core", translation((x0 + x1) / 2, (y0 + y1) / 2, (h - kPlate) / 2),
+                                Vec3(x1 - x0, y1 - y0, h - kPlate)));
+
+  auto add = [&](const std::string& id, const Shape2& s, const Pose& f) {
+    w.contours.push_back(to_contour(id, s, f, o.process));
+  };
+  const Pose tf = w.plateaus[0].frame;
+  const double tx = top.size_x, ty = top.size_y;
+  add("T1", circle(0.05), at_face(tf, -0.35 * tx, -0.2 * ty));
+  add("T2", rounded_rect(0.12, 0.06, 0.01), at_face(tf, -0.1 * tx, 0.15 * ty));
+  add("T3", slot(0.1, 0.02), at_face(tf, 0.1 * tx, -0.2 * ty, kPi / 2));
+  add("T4", line(0.12), at_face(tf, -0.38 * tx, 0.3 * ty, kPi / 6));
+  // On every wall: a circle, a slot and a line along the wall, in its middle band.
+  for (std::size_t i = 0; i < 4; ++i) {
+    const Plateau& p = w.plateaus[i + 1];
+    const double sx = p.size_x, sy = p.size_y;
+    const std::string side(1, walls[i].side);
+    const double d = std::min(0.04, sy - 2 * kMargin);
+    add("W" + side + "1", circle(d), at_face(p.frame, -0.3 * sx, 0));
+    add("W" + side + "2", slot(std::min(0.08, sx / 4), std::min(0.02, d / 2)), at_face(p.frame, 0.02 * sx, 0));
+    add("W" + side + "3", line(std::min(0.1, sx / 4)), at_face(p.frame, 0.3 * sx, 0));
+  }
+  if (o.clamp) {
+    // A bar across the top face at 3/4 of its length, 50 mm above it, on posts outside the footprint; the
+    // small hole T9 under its middle cannot be cut: the bar is in the way of every beam near its normal.
+    constexpr double kGapAbove = 0.05, kBar = 0.06, kBarThick = 0.02, kPost = 0.03;
+    const double cx = x0 + 0.75 * tx;
+    const double zb = h + kGapAbove + kBarThick / 2;
+    const double span = o.size_y + 2 * kPost + 0.04;
+    w.solids.push_back(Solid::box("clamp", translation(cx, o.size_y / 2, zb), Vec3(kBar, span, kBarThick), true));
+    for (const double y : {-kPost / 2 - 0.01, o.size_y + kPost / 2 + 0.01})
+      w.solids.push_back(Solid::box(y < 0 ? "clamp post S" : "clamp post N", translation(cx, y, (zb + kBarThick / 2) / 2),
+                                    Vec3(kPost, kPost, zb + kBarThick / 2), true));
+    add("T9", circle(0.012), translation(cx, o.size_y / 2, h));
+  }
+  return w;
+}
+
+Workpiece make_pipe_workpiece(const PipeOptions& o) {
+  const char* who = "make_pipe_workpiece";
+  if (!(o.radius >= 0.04 && o.radius <= 0.4)) throw Error(std::string(who) + ": radius must lie in [0.04, 0.4] m");
+  if (!(o.length >= 0.3 && o.length <= 2.0)) throw Error(std::string(who) + ": length must lie in [0.3, 2] m");
+  o.process.validate(std::string(who) + ": process");
+  Workpiece w;
+  w.name = "pipe";
+  const double r = o.radius, len = o.length;
+  constexpr double kSupport = 0.04;  // height of the supports, the pipe's lowest line
+  w.footprint_x = len;
+  w.footprint_y = std::max(2 * r, 0.2);
+  const double yc = w.footprint_y / 2, zc = kSupport + r;
+  // The surface point at axial position x (from the middle of the pipe) and angle φ from the top (towards
+  // +y), and its normal.
+  auto normal = [](double phi) { return Vec3(0, std::sin(phi), std::cos(phi)); };
+  auto point = [&](double x, double phi) { return Vec3(x + len / 2, yc + r * std::sin(phi), zc + r * std::cos(phi)); };
+  auto add = [&](const std::string& id, const std::vector<std::pair<double, double>>& xphi, bool closed) {
+    std::vector<Vec3> p, n;
+    for (const auto& [x, phi] : xphi) {
+      p.push_back(rounded(point(x, phi)));
+      n.push_back(normal(phi));
+    }
+    w.contours.emplace_back(id, std::move(p), std::move(n), closed ? Closure::kClosed : Closure::kOpen, o.process);
+  };
+  // A shape of the tangent plane (u along the axis, v around it) wrapped onto the surface at (x0, φ0), its
+  // segments split at most kMaxChord apart first (a long segment around the pipe would cut through it).
+  auto wrapped = [&](const Shape2& s, double x0, double phi0) {
+    std::vector<std::pair<double, double>> xphi;
+    const std::size_t n = s.points.size(), segments = s.closed ? n : n - 1;
+    for (std::size_t i = 0; i < segments; ++i) {
+      const Vec2& a = s.points[i];
+      const Vec2& b = s.points[(i + 1) % n];
+      const int steps = std::max(1, static_cast<int>(std::ceil((b - a).norm() / kMaxChord - 1e-9)));
+      for (int k = 0; k < steps; ++k) {
+        const Vec2 q = a + (b - a) * (static_cast<double>(k) / steps);
+        xphi.emplace_back(x0 + q.x(), phi0 + q.y() / r);
+      }
+    }
+    if (!s.closed) xphi.emplace_back(x0 + s.points.back().x(), phi0 + s.points.back().y() / r);
+    return xphi;
+  };
+  const double deg = kPi / 180;
+  add("H1", wrapped(circle(0.04), -0.3 * len, 0), true);
+  add("H2", wrapped(circle(0.03), -0.15 * len, 35 * deg), true);
+  add("H3", wrapped(circle(0.03), 0.0, 70 * deg), true);
+  add("H4", wrapped(circle(0.03), 0.15 * len, -35 * deg), true);
+  add("H5", wrapped(circle(0.025), 0.3 * len, 100 * deg), true);
+  Shape2 around = slot(0.12, 0.02);  // its long side around the pipe
+  for (auto& q : around.points) q = Vec2(q.y(), q.x());
+  std::reverse(around.points.begin(), around.points.end());  // counter-clockwise again
+  add("S1", wrapped(around, 0.4 * len, 20 * deg), true);
+  add("L1", wrapped(line(0.15), -0.4 * len, 0), false);
+  std::vector<std::pair<double, double>> arc_pts;
+  for (int k = 0; k <= 40; ++k) arc_pts.emplace_back(0.07 * len, (-40 + 2.0 * k) * deg);  // 80° around the pipe
+  add("A1", arc_pts, false);
+  Pose axis = translation(len / 2, yc, zc);
+  axis.linear() = Eigen::AngleAxisd(kPi / 2, Vec3::UnitY()).toRotationMatrix();  // the cylinder's z along x
+  w.solids.push_back(Solid::cylinder("pipe", axis, r, len));
+  for (const double x : {0.1 * len, 0.9 * len}) {  // a support block under each end, touching the pipe
+    w.solids.push_back(Solid::box(x < len / 2 ? "support 1" : "support 2", translation(x, yc, kSupport / 2),
+                                  Vec3(0.05, 1.2 * r, kSupport), true));
+  }
   return w;
 }
 

@@ -28,15 +28,10 @@ CellDescription example_cell(const geometry::Workpiece& w) {
   c.workpiece.pose = translation(kNear + w.footprint_y, -w.footprint_x / 2, kTable);
   c.workpiece.pose.linear() = Eigen::AngleAxisd(std::numbers::pi / 2, Vec3::UnitZ()).toRotationMatrix();
   c.workpiece.contours = "contours.json";
-  for (const auto& p : w.plateaus) {
-    // A 20 mm plate under each face; a flat sheet is 2 mm thick.
-    const double t = w.plateaus.size() == 1 ? 0.002 : 0.02;
-    c.workpiece.collision.push_back(
-        CollisionObject::box(p.name, p.frame * translation(0, 0, -t / 2), Vec3(p.size_x, p.size_y, t)));
-  }
-  if (w.plateaus.size() > 1) {
-    c.workpiece.collision.push_back(CollisionObject::box(
-        "base", translation(w.footprint_x / 2, w.footprint_y / 2, 0.025), Vec3(w.footprint_x, w.footprint_y, 0.05)));
+  for (const geometry::Solid& s : w.solids) {
+    c.workpiece.collision.push_back(s.shape == geometry::Solid::Shape::kBox
+                                        ? CollisionObject::box(s.name, s.frame, s.size)
+                                        : CollisionObject::cylinder(s.name, s.frame, s.radius, s.length));
   }
   const Pose centre = c.workpiece.pose * translation(w.footprint_x / 2, w.footprint_y / 2, 0);
   c.obstacles.push_back(

@@ -1,5 +1,5 @@
 // `laserseq make-workpiece NAME --out DIR`: writes the built-in example workpieces (contour file and cell
-// file) from their deterministic generators; this is how examples/plateaus38 and examples/sheet are made.
+// file) from their deterministic generators; this is how examples/plateaus38, sheet, walls and pipe are made.
 
 #include <cstdio>
 #include <filesystem>
@@ -30,8 +30,12 @@ int run_workpiece(const WorkpieceArgs& a) {
     w.name = "plateaus38";
   } else if (a.name == "sheet") {
     w = geometry::make_sheet_workpiece();
+  } else if (a.name == "walls") {
+    w = geometry::make_box_workpiece();
+  } else if (a.name == "pipe") {
+    w = geometry::make_pipe_workpiece();
   } else {
-    throw Error("make-workpiece: unknown workpiece \"" + a.name + "\" (known: plateaus38, sheet)");
+    throw Error("make-workpiece: unknown workpiece \"" + a.name + "\" (known: plateaus38, sheet, walls, pipe)");
   }
   std::filesystem::create_directories(a.out);
   const std::filesystem::path dir(a.out);
@@ -57,7 +61,8 @@ Command add_workpiece_command(CLI::App& app) {
   auto args = std::make_shared<WorkpieceArgs>();
   CLI::App* sub =
       app.add_subcommand("make-workpiece", "Write a built-in example workpiece: contour file and cell file");
-  sub->add_option("name", args->name, "plateaus38 (the reference workpiece) or sheet (tutorials)")->required();
+  sub->add_option("name", args->name, "plateaus38 (the reference workpiece), sheet (tutorials), walls (a box with walls at "
+                  "30° to 75° and a clamp: hard contours) or pipe (non-planar contours)")->required();
   sub->add_option("--out", args->out, "Folder to write contours.json and cell.json into")->required();
   sub->add_option("--seed", args->seed, "Seed of the plateaus38 generator")->capture_default_str();
   sub->add_option("--svg", args->svg, "Also draw the contours to this SVG file");

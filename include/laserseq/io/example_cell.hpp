@@ -1,7 +1,7 @@
 #pragma once
 /// @file
-/// The cells of the built-in example workpieces (examples/plateaus38, examples/sheet): the default robot
-/// and head, and the workpiece on a table in front of the robot, with its collision geometry.
+/// The cells of the built-in example workpieces (examples/plateaus38, sheet, walls, pipe): the default
+/// robot and head, and the workpiece on a table in front of the robot, with its collision geometry.
 
 #include "laserseq/geometry/workpiece.hpp"
 #include "laserseq/io/cell_file.hpp"
@@ -12,11 +12,11 @@ namespace laserseq::io {
 /// world origin, carrying the default scanner head. Compiled (the kinematics stay out of this header).
 CellDescription default_cell();
 
-/// The example cell of a workpiece made by geometry::make_plateaus_workpiece or make_sheet_workpiece: the
-/// default robot at the world origin facing +x; the workpiece on a table 0.3 m high, its long side across
-/// the robot (workpiece x along world y), from 1.0 m in front of axis 1 and centred on it; a 20 mm plate
-/// under each plateau (2 mm for a flat sheet), a base block under a plateau workpiece, and the table as an
-/// obstacle. At that distance the KR 120 R2500 pro reaches every point of plateaus38 with the head 0.7 m
+/// The example cell of a workpiece made by one of geometry's generators: the default robot at the world
+/// origin facing +x; the workpiece on a table 0.3 m high, its long side across the robot (workpiece x along
+/// world y, workpiece +y towards the robot), from 1.0 m in front of axis 1 and centred on it; the
+/// workpiece's solids (Workpiece::solids: plates under the faces, its body, its fixtures) as its collision
+/// geometry, and the table as an obstacle. At that distance the KR 120 R2500 pro reaches every point of plateaus38 with the head 0.7 m
 /// above it at ±6° (tests/io/test_examples.cpp). The contour file is named "contours.json".
 CellDescription example_cell(const geometry::Workpiece& workpiece);
 
