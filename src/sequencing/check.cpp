@@ -25,7 +25,7 @@ using Config = io::PlanConfig;
 constexpr std::size_t npos = Violation::npos;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kDeg = 180.0 / std::numbers::pi;
-constexpr std::size_t kKinds = static_cast<std::size_t>(ViolationKind::kJoints) + 1;
+constexpr std::size_t kKinds = static_cast<std::size_t>(ViolationKind::kInterpolation) + 1;
 
 // A number for a message: 4 significant digits.
 std::string num(double v) {
@@ -477,6 +477,26 @@ struct Checker {
                  num(proc.rotation_min * kDeg) + "° … " + num(proc.rotation_max * kDeg) + "°";
         });
 
+      // Between the previous sample and this one, joints interpolated linearly: near the segments between.
+      if (have_prev && std::isfinite(o.interpolation_tolerance)) {
+        const Config& qp = traj[k - 1].q;
+        double dev = 0;
+        for (const double f : kInterpolationProbes) {
+          const Vec3 pm = sys.spot(((1 - f) * qp + f * q).eval()).translation();
+          double d = kInf;
+          for (std::size_t m = segment; m <= at.segment && m < path.segments; ++m)
+            d = std::min(d, project(path, m, pm, -kInf).distance);
+          dev = std::max(dev, d);
+        }
+        r.max_interpolation_error = std::max(r.max_interpolation_error, dev);
+        if (dev > o.interpolation_tolerance)
+          tally.note(ViolationKind::kInterpolation, k, dev, [&] {
+            return "between samples " + std::to_string(k - 1) + " and " + std::to_string(k) +
+                   ", with the joints interpolated linearly, the focus is " + num(dev) +
+                   " m from the contour (tolerance " + num(o.interpolation_tolerance) + " m)";
+          });
+      }
+
       // Progress and timing from the previous sample.
       if (have_prev) {
         const double ds = at.s - s_prev;
@@ -619,6 +639,9 @@ void validate(const CheckOptions& o) {
   require(o.max_gap, true, "max_gap");
   require(o.time_tolerance, false, "time_tolerance");
   require(o.metrics_tolerance, false, "metrics_tolerance");
+  if (!(o.interpolation_tolerance >= 0))
+    throw Error("CheckOptions: interpolation_tolerance must be >= 0 (infinity: not checked; value " +
+                num(o.interpolation_tolerance) + ")");
 }
 
 }  // namespace
@@ -663,6 +686,8 @@ std::string_view to_string(ViolationKind kind) noexcept {
       return "metrics";
     case ViolationKind::kJoints:
       return "joints";
+    case ViolationKind::kInterpolation:
+      return "interpolation";
   }
   return "unknown";
 }
@@ -687,6 +712,11 @@ std::string CheckReport::summary() const {
   s << "\n  samples checked      " << samples;
   s << "\n  max position error   " << num(max_position_error) << " m (tolerance " << num(options.position_tolerance)
     << " m)";
+  if (std::isfinite(options.interpolation_tolerance))
+    s << "\n  max interpolation    " << num(max_interpolation_error) << " m between samples (tolerance "
+      << num(options.interpolation_tolerance) << " m)";
+  else
+    s << "\n  max interpolation    not checked (the plan was not refined)";
   s << "\n  max incidence        " << num(max_incidence * kDeg) << "°";
   s << "\n  max joint speed      " << num(max_speed_ratio) << " × the limit";
   if (std::isfinite(min_intertask_margin))

@@ -1,14 +1,21 @@
-// `laserseq check PLAN [--contours F] [--cell F]`: re-verifies a plan from scratch and prints the verdict.
+// `laserseq check PLAN [--contours F] [--cell F] [--collision]`: re-verifies a plan from scratch and prints the
+// verdict.
 // Exit codes: 0 the plan passes, 1 it has violations, 2 it cannot be checked (a file that is missing or
 // malformed, no cell or contour file known).
 
 #include <cstdio>
 #include <filesystem>
+#include <limits>
+#include <Eigen/Core>
+#include <cmath>
+#include <laserseq/collision/cell_world.hpp>
+#include <laserseq/collision/world.hpp>
 #include <laserseq/core/error.hpp>
 #include <laserseq/io.hpp>
 #include <laserseq/sequencing/check.hpp>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "commands.hpp"
 
@@ -23,6 +30,10 @@ struct CheckArgs {
   std::string contours;
   std::string cell;
   sequencing::CheckOptions options;
+  bool interpolation_given = false;
+  bool collision = false;
+  double move_step = 0.01;
+  std::size_t max_violations = 20;
   bool quiet = false;
 };
 
@@ -42,6 +53,82 @@ fs::path referenced(const fs::path& plan_file, const std::string& path, const st
 fs::path given(const std::string& path, const char* what) {
   if (!fs::is_regular_file(path)) throw Error(path + ": the " + std::string(what) + " file does not exist");
   return path;
+}
+
+struct CollisionVerdict {
+  std::vector<std::string> problems;
+  std::size_t omitted = 0, samples = 0, between = 0, move_samples = 0;
+  int bodies = 0;
+};
+
+// Collision of the robot, the head, the workpiece and the fixtures at every processing sample and half way
+// between consecutive ones (the joints interpolated linearly), and the beam's line of sight at every
+// processing sample; along every intertask move's path (its samples, or the joint-linear move when it has
+// none) at steps of at most `step` in every robot joint. Each task and move is reported once, at its first
+// problem.
+CollisionVerdict check_collision(const io::PlanDescription& plan, const io::CellDescription& cell,
+                                 const fs::path& folder, double step, std::size_t max_problems) {
+  const collision::World world = collision::make_world(cell, folder);
+  CollisionVerdict v;
+  v.bodies = world.bodies();
+  auto& ws = collision::thread_workspace();
+  auto problem = [&](std::string what) {
+    if (v.problems.size() < max_problems)
+      v.problems.push_back(std::move(what));
+    else
+      ++v.omitted;
+  };
+  auto contact = [&](const Eigen::VectorXd& q) -> std::string {
+    if (q.size() != world.dof()) return "a configuration of " + std::to_string(q.size()) + " joints for a world of " +
+                                        std::to_string(world.dof());
+    const auto c = world.first_contact(q, ws);
+    return c ? "collision of " + std::string(c->first) + " and " + std::string(c->second) : std::string();
+  };
+  for (std::size_t k = 0; k < plan.sequence.size(); ++k) {
+    const io::PlanTask& t = plan.sequence[k];
+    for (std::size_t i = 0; i < t.trajectory.size(); ++i) {
+      const Eigen::VectorXd& q = t.trajectory[i].q;
+      ++v.samples;
+      std::string why = contact(q);
+      if (why.empty() && q.size() == world.dof()) {
+        if (const auto b = world.beam_obstruction(q)) why = "the beam is blocked by " + std::string(*b);
+      }
+      if (why.empty() && i > 0) {
+        ++v.between;
+        why = contact(0.5 * (t.trajectory[i - 1].q + q));
+        if (!why.empty()) why = "between samples " + std::to_string(i - 1) + " and " + std::to_string(i) + ": " + why;
+      }
+      if (why.empty()) continue;
+      problem("task " + std::to_string(k) + " (contour \"" + t.contour + "\"), sample " + std::to_string(i) + ": " + why);
+      break;
+    }
+  }
+  const int robot = world.dof() - 3;
+  for (std::size_t k = 0; k < plan.intertask.size() && k + 1 < plan.sequence.size(); ++k) {
+    const io::IntertaskMove& m = plan.intertask[k];
+    std::vector<Eigen::VectorXd> path;
+    for (const auto& p : m.trajectory) path.push_back(p.q);
+    if (path.empty()) path = {plan.sequence[k].exit, plan.sequence[k + 1].entry};
+    std::string why;
+    for (std::size_t i = 0; i + 1 < path.size() && why.empty(); ++i) {
+      const Eigen::VectorXd& a = path[i];
+      const Eigen::VectorXd& b = path[i + 1];
+      if (a.size() != world.dof() || b.size() != world.dof()) {
+        why = contact(a.size() != world.dof() ? a : b);
+        break;
+      }
+      const double span = (b.head(robot) - a.head(robot)).cwiseAbs().maxCoeff();
+      const auto n = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(span / step)));
+      for (std::size_t j = i == 0 ? 0 : 1; j <= n && why.empty(); ++j) {
+        const double f = static_cast<double>(j) / static_cast<double>(n);
+        ++v.move_samples;
+        why = contact((1 - f) * a + f * b);
+        if (!why.empty()) why += " at sample " + std::to_string(i) + " + " + std::to_string(f).substr(0, 4) + " of the move's path";
+      }
+    }
+    if (!why.empty()) problem("the move from \"" + m.from + "\" to \"" + m.to + "\": " + why);
+  }
+  return v;
 }
 
 int check(const CheckArgs& a) {
@@ -80,14 +167,33 @@ int check(const CheckArgs& a) {
   const auto contours = io::read_contours(contours_file, &warnings);
   for (const auto& w : warnings) std::fprintf(stderr, "laserseq: warning: %s\n", w.c_str());
 
-  const sequencing::CheckReport report = sequencing::check_plan(plan, contours, cell, a.options);
+  sequencing::CheckOptions options = a.options;
+  if (!a.interpolation_given) {
+    // The tolerance the plan was refined to (0: not refined, not checked); the default for a plan that
+    // records none.
+    if (const auto it = plan.metrics.extra.find("interpolation_tolerance"); it != plan.metrics.extra.end())
+      options.interpolation_tolerance = it->second > 0 ? it->second : std::numeric_limits<double>::infinity();
+  }
+  const sequencing::CheckReport report = sequencing::check_plan(plan, contours, cell, options);
   if (!a.quiet) {
     std::printf("plan       %s\n", plan_file.string().c_str());
     std::printf("contours   %s\n", contours_file.string().c_str());
     std::printf("cell       %s\n", cell_source.c_str());
   }
   std::fputs(report.summary().c_str(), stdout);
-  return report.ok() ? 0 : 1;
+  bool ok = report.ok();
+  if (a.collision) {
+    // Meshes of an embedded cell are relative to the plan's folder, of a cell file to its own.
+    const fs::path folder = cell_file.empty() ? fs::absolute(plan_file).parent_path() : fs::absolute(cell_file).parent_path();
+    const CollisionVerdict v = check_collision(plan, cell, folder, a.move_step, a.max_violations);
+    std::printf("\ncollision: %s\n", v.problems.empty() ? "OK" : "FAILED");
+    std::printf("  processing samples %zu (and %zu between them), move samples %zu, bodies %d\n", v.samples, v.between,
+                v.move_samples, v.bodies);
+    for (const auto& p : v.problems) std::printf("  %s\n", p.c_str());
+    if (v.omitted > 0) std::printf("  … and %zu more\n", v.omitted);
+    ok = ok && v.problems.empty();
+  }
+  return ok ? 0 : 1;
 }
 
 int run_check(const CheckArgs& a) {
@@ -125,7 +231,18 @@ Command add_check_command(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--time-tolerance", o.time_tolerance, "Relative slack of the timing at the process speed")
       ->capture_default_str();
+  sub->add_option("--interpolation-tolerance", o.interpolation_tolerance,
+                  "Largest focus-to-contour distance between samples, joints interpolated linearly, m (inf: not "
+                  "checked)")
+      ->capture_default_str()
+      ->each([args](const std::string&) { args->interpolation_given = true; });
   sub->add_option("--max-violations", o.max_violations, "Violations listed (the rest are counted)")
+      ->capture_default_str();
+  sub->add_flag("--collision", args->collision,
+                "Also re-check collision at every processing sample and half way between samples, the beam's "
+                "line of sight at every processing sample, and collision along every intertask move, against the "
+                "cell (its meshes relative to the cell file, or to the plan for an embedded cell)");
+  sub->add_option("--move-step", args->move_step, "Largest robot-joint step between checked move configurations, rad or m")
       ->capture_default_str();
   sub->add_flag("-q,--quiet", args->quiet, "Print only the verdict, not the files checked");
   return {sub, [args] { return run_check(*args); }};

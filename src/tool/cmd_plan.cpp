@@ -165,6 +165,10 @@ void print_summary(const sequencing::PlanResult& r, double wall) {
   std::printf("  solver            %lld generations, best after %.3f s of %.3f s (%s), %zu verification round%s\n",
               static_cast<long long>(r.solver.iterations), r.solver.time_to_best, r.solver.time_total,
               gtsp::to_string(r.solver.stop_reason), r.verification.rounds, r.verification.rounds == 1 ? "" : "s");
+  std::string rebuilt;
+  for (const auto& c : r.contours)
+    if (c.checked_while_processing) rebuilt += (rebuilt.empty() ? "" : ", ") + c.id;
+  if (!rebuilt.empty()) std::printf("  checked while processing (a trajectory failed the checks): %s\n", rebuilt.c_str());
   const auto& m = r.plan.metrics;
   std::printf("\nplan metrics (reference paper, Table 2)\n");
   std::printf("  %-28s %10s %10s %8s\n", "", "total", "intertask", "share");
@@ -252,6 +256,12 @@ int run_plan(PlanArgs& a) {
   if (!r.ok()) std::fprintf(stderr, "laserseq: plan: %s: %s\n", sequencing::to_string(r.status), r.message.c_str());
   io::WriteOptions wo;
   wo.unit = a.unit == "m" ? io::LengthUnit::kMetre : io::LengthUnit::kMillimetre;
+  if (!a.out.empty() && !a.contours.empty()) {
+    // The contour file, relative to the plan's folder, so that `laserseq check PLAN` finds it.
+    const auto folder = std::filesystem::absolute(a.out).parent_path();
+    r.plan.contours_path = std::filesystem::absolute(a.contours).lexically_relative(folder).generic_string();
+    r.plan.contours_digest = io::file_digest(a.contours);
+  }
   if (!a.out.empty()) io::write_plan(a.out, r.plan, wo);
   if (!a.svg.empty()) {
     sequencing::PlanSvgOptions so;
@@ -264,11 +274,12 @@ int run_plan(PlanArgs& a) {
   print_summary(r, wall);
   int rc = 0;
   if (!a.no_check) {
-    const sequencing::CheckReport check = sequencing::check_plan(r.plan, contours, cell);
+    const sequencing::CheckReport check =
+        sequencing::check_plan(r.plan, contours, cell, sequencing::check_options_for(a.options.interpolation_tolerance));
     std::printf("\ncheck: %s\n", check.summary().c_str());
     if (!check.ok()) rc = 1;
   }
-  if (!r.plan.skipped.empty()) {
+  if (a.no_check && !r.plan.skipped.empty()) {  // (the check lists them otherwise)
     std::printf("\nskipped contours:\n");
     for (const auto& s : r.plan.skipped) std::printf("  %s: %s\n", s.contour.c_str(), s.reason.c_str());
   }
@@ -321,6 +332,14 @@ Command add_plan_command(CLI::App& app) {
   sub->add_option("--layer-spacing", a.options.ladder.layer_spacing, "Distance between connectivity layers, m")
       ->capture_default_str();
   sub->add_option("--samples-per-layer", a.options.ladder.samples_per_layer, "Sampled configurations per layer")
+      ->capture_default_str();
+  sub->add_option("--interpolation-tolerance", a.options.interpolation_tolerance,
+                  "Largest spot-to-contour distance between trajectory samples with the joints interpolated "
+                  "linearly, m (samples are inserted where it is larger; 0: no refinement)")
+      ->capture_default_str();
+  sub->add_option("--probe-pairs", a.options.probe_pairs,
+                  "Trajectories per contour direction checked for collision right after the connectivity step "
+                  "(a failing contour is rebuilt with collision checked while processing; 0: only after the solve)")
       ->capture_default_str();
   sub->add_flag("--skip-unreachable", a.options.skip_unreachable,
                 "Leave out contours that cannot be processed (listed in the plan) instead of failing");

@@ -26,7 +26,9 @@ const laserseq::test::CheckFixture& fixture() {
   return f;
 }
 
-ls::CheckReport check(const PlanDescription& p, const ls::CheckOptions& o = {}) {
+// The fixture's hand-made plan samples its contours every millimetre of arc, not at their corners, and is
+// not refined: the interpolation between samples is checked only where a test asks for it.
+ls::CheckReport check(const PlanDescription& p, const ls::CheckOptions& o = ls::check_options_for(0)) {
   return ls::check_plan(p, fixture().contours, fixture().cell, o);
 }
 
@@ -101,10 +103,11 @@ TEST(CheckPlan, PassesAfterAFileRoundTrip) {
   laserseq::io::write_cell(cell_file, f.cell);
   const auto plan = laserseq::io::read_plan(plan_file);
   ASSERT_TRUE(plan.cell.cell.has_value());
-  const auto r = ls::check_plan(plan, laserseq::io::read_contours(contours_file), laserseq::io::read_cell(cell_file));
+  const auto r = ls::check_plan(plan, laserseq::io::read_contours(contours_file), laserseq::io::read_cell(cell_file),
+                                ls::check_options_for(0));
   EXPECT_TRUE(r.ok()) << r.summary();
   // The embedded cell works the same as the file's.
-  EXPECT_TRUE(ls::check_plan(plan, f.contours, *plan.cell.cell).ok());
+  EXPECT_TRUE(ls::check_plan(plan, f.contours, *plan.cell.cell, ls::check_options_for(0)).ok());
 }
 
 TEST(CheckPlan, SampleOffTheContour) {
@@ -161,7 +164,7 @@ TEST(CheckPlan, TighterCellLimitsFailOnlyTheLimits) {
   }
   auto cell = f.cell;
   cell.robot.limits->upper[0] = a1 - 1e-4;
-  const auto r = ls::check_plan(f.plan, f.contours, cell);
+  const auto r = ls::check_plan(f.plan, f.contours, cell, ls::check_options_for(0));
   ASSERT_FALSE(r.ok());
   std::size_t task_violations = 0;
   for (const auto& v : r.violations) {
@@ -194,7 +197,7 @@ TEST(CheckPlan, ScannerFasterThanItsLimit) {
   const auto& f = fixture();
   auto cell = f.cell;
   cell.scanner.limits.max_velocity[0] = cell.scanner.limits.max_velocity[1] = 0.01;
-  const auto r = ls::check_plan(f.plan, f.contours, cell);
+  const auto r = ls::check_plan(f.plan, f.contours, cell, ls::check_options_for(0));
   const ls::Violation* v = first_of(r, Kind::kJointSpeed);
   ASSERT_NE(v, nullptr) << r.summary();
   EXPECT_EQ(v->task, 0u);
@@ -354,7 +357,7 @@ TEST(CheckPlan, IncidenceOutsideTheProcessLimits) {
                           : laserseq::geometry::IncidenceLimits::symmetric(laserseq::geometry::deg_to_rad(0.5),
                                                                            laserseq::geometry::deg_to_rad(0.5));
     contours[0] = contours[0].with_process(proc);
-    const auto r = ls::check_plan(f.plan, contours, f.cell);
+    const auto r = ls::check_plan(f.plan, contours, f.cell, ls::check_options_for(0));
     expect_only(r, Kind::kIncidence, 0);
     EXPECT_NE(r.violations[0].what.find(cone ? "cone" : "travel angle"), std::string::npos) << r.violations[0].what;
   }
@@ -367,7 +370,7 @@ TEST(CheckPlan, RotationAboutTheBeamOutsideItsRange) {
   proc.rotation_min = laserseq::geometry::deg_to_rad(170);
   proc.rotation_max = laserseq::geometry::deg_to_rad(175);
   contours[3] = contours[3].with_process(proc);
-  const auto r = ls::check_plan(f.plan, contours, f.cell);
+  const auto r = ls::check_plan(f.plan, contours, f.cell, ls::check_options_for(0));
   expect_only(r, Kind::kIncidence, 3);
   EXPECT_NE(r.violations[0].what.find("Z_R"), std::string::npos) << r.violations[0].what;
 }
@@ -449,13 +452,34 @@ TEST(CheckPlan, NonFiniteConfiguration) {
   EXPECT_TRUE(r2.has(Kind::kEntry)) << r2.summary();
 }
 
+// Oracle of the interpolation check: the rectangle's samples straddle its corners, so joint-linear
+// interpolation cuts each corner — by up to (1 mm / 2)·sin 45° ≈ 0.35 mm between samples half a millimetre
+// either side of it; the circle's 1 mm chords stay within 0.03 mm, the straight line's within rounding.
+TEST(CheckPlan, CornerCutBetweenSamplesIsMeasured) {
+  ls::CheckOptions o = ls::check_options_for(2e-5);
+  const auto r = check(fixture().plan, o);
+  EXPECT_TRUE(r.has(Kind::kInterpolation));
+  EXPECT_GT(r.max_interpolation_error, 1e-4);
+  EXPECT_LT(r.max_interpolation_error, 0.36e-3);
+  bool rect = false, line = false;
+  for (const auto& v : r.violations) {
+    if (v.kind != Kind::kInterpolation) continue;
+    rect = rect || v.what.find("\"rect\"") != std::string::npos;
+    line = line || v.what.find("\"line\"") != std::string::npos;
+  }
+  EXPECT_TRUE(rect);
+  EXPECT_FALSE(line);
+  o.interpolation_tolerance = 0.4e-3;  // looser than the worst corner: passes
+  EXPECT_TRUE(check(fixture().plan, o).ok()) << check(fixture().plan, o).summary();
+}
+
 TEST(CheckPlan, ViolationListIsCapped) {
   PlanDescription p = fixture().plan;
   p.skipped.clear();
   p.metrics.process_time = 1e3;
   p.metrics.cycle_time = 1e3;
   for (auto& t : p.sequence) t.entry[0] += 1.0;
-  ls::CheckOptions o;
+  ls::CheckOptions o = ls::check_options_for(0);
   o.max_violations = 3;
   const auto r = check(p, o);
   EXPECT_EQ(r.violations.size(), 3u);
@@ -469,10 +493,10 @@ TEST(CheckPlan, InvalidInputThrows) {
   auto contours = f.contours;
   contours.push_back(contours[0]);
   EXPECT_THROW((void)ls::check_plan(f.plan, contours, f.cell), laserseq::Error);
-  ls::CheckOptions o;
+  ls::CheckOptions o = ls::check_options_for(0);
   o.max_gap = 0;
   EXPECT_THROW((void)check(f.plan, o), laserseq::Error);
-  o = {};
+  o = ls::check_options_for(0);
   o.position_tolerance = std::nan("");
   EXPECT_THROW((void)check(f.plan, o), laserseq::Error);
   auto cell = f.cell;

@@ -112,3 +112,9 @@ foreach(sig_delay INT:1 TERM:2.5)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/interrupt.sh $<TARGET_FILE:laserseq_tool> ${plandir} ${sig} ${delay})
   set_tests_properties(cli_plan_sig${sig} PROPERTIES TIMEOUT 120 PASS_REGULAR_EXPRESSION "PASS: SIG${sig}")
 endforeach()
+
+# Hard parts: the box part with walls and a clamp planned with the unreachable contours skipped, its plan
+# passing `check --collision`, and a corrupted copy (a move through the table) failing it.
+add_test(NAME cli_plan_hard_parts_collision
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hard_parts.sh $<TARGET_FILE:laserseq_tool> ${work}/hard)
+set_tests_properties(cli_plan_hard_parts_collision PROPERTIES TIMEOUT 300 PASS_REGULAR_EXPRESSION "PASS: hard parts")

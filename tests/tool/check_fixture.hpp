@@ -120,6 +120,8 @@ inline CheckFixture make_check_fixture() {
   p.sequence.push_back(fixture_task(sys, world[2], Direction::kReverse, 1.0));  // slot, from its end
   p.sequence.push_back(fixture_task(sys, world[3], Direction::kForward, 0.0));  // line
   p.skipped.push_back({"blocked", "no collision-free configuration at σ 0.5 (fixture)"});
+  // Sampled every millimetre of arc, not at the corners, and not refined (docs/file-formats.md).
+  p.metrics.extra["interpolation_tolerance"] = 0;
   double process = 0, inter = 0;
   for (const auto& t : p.sequence) process += t.trajectory.back().t - t.trajectory.front().t;
   for (std::size_t i = 0; i + 1 < p.sequence.size(); ++i) {

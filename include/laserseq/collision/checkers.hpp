@@ -12,6 +12,7 @@
 /// @endcode
 
 #include <Eigen/Core>
+#include <string>
 #include <string_view>
 #include <utility>
 
@@ -44,6 +45,15 @@ class CollisionChecker {
   }
   /// "collision".
   [[nodiscard]] std::string_view name() const noexcept { return "collision"; }
+  /// Which bodies touch at q ("collision of link 5 and clamp"), or empty (cold path).
+  template <class Derived>
+  [[nodiscard]] std::string explain(const Eigen::MatrixBase<Derived>& q) const {
+    return detail::with_joints(q, [&](const auto& v) -> std::string {
+      const auto c = world_.first_contact(v, thread_workspace());
+      if (!c) return {};
+      return "collision of " + std::string(c->first) + " and " + std::string(c->second);
+    });
+  }
   /// The world.
   [[nodiscard]] const World& world() const noexcept { return world_; }
 
@@ -72,6 +82,14 @@ class BeamChecker {
   }
   /// "beam line of sight".
   [[nodiscard]] std::string_view name() const noexcept { return "beam line of sight"; }
+  /// What blocks the beam of q ("beam blocked by clamp"), or empty (cold path).
+  template <class Derived>
+  [[nodiscard]] std::string explain(const Eigen::MatrixBase<Derived>& q) const {
+    return detail::with_joints(q, [&](const auto& v) -> std::string {
+      const auto b = world_.beam_obstruction(v);
+      return b ? "beam blocked by " + std::string(*b) : std::string();
+    });
+  }
   /// The world.
   [[nodiscard]] const World& world() const noexcept { return world_; }
 

@@ -75,7 +75,8 @@ class CheckedPlanning {
     if (world_ && checks_.collision && checks_.check_moves) planner_->set_move_check(move_check());
     if (checks_.check_plans) {
       planner_->set_verifier([this](const io::PlanDescription& plan) {
-        const sequencing::CheckReport report = sequencing::check_plan(plan, contours_, *system_);
+        const sequencing::CheckReport report =
+            sequencing::check_plan(plan, contours_, *system_, sequencing::check_options_for(planner_->options().interpolation_tolerance));
         std::vector<std::size_t> tasks;
         for (const sequencing::Violation& v : report.violations)
           if (!v.intertask && v.task != sequencing::Violation::npos) tasks.push_back(v.task);

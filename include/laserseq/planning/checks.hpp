@@ -12,6 +12,7 @@
 #include "laserseq/collision/cell_world.hpp"
 #include "laserseq/core/error.hpp"
 #include "laserseq/sampling/concepts.hpp"
+#include "laserseq/sampling/filters.hpp"
 
 namespace laserseq::planning {
 
@@ -73,6 +74,11 @@ struct OptionalCheck {
   }
   /// The checker's name.
   [[nodiscard]] std::string_view name() const noexcept { return check ? check->name() : "(off)"; }
+  /// Why the checker rejects q (sampling::explain_rejection), or empty when it is off.
+  template <class Q>
+  [[nodiscard]] std::string explain(const Q& q) const {
+    return check ? sampling::explain_rejection(*check, q) : std::string();
+  }
 };
 
 }  // namespace laserseq::planning

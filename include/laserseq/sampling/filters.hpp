@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <cstddef>
+#include <string>
 #include <string_view>
 #include <tuple>
 #include <utility>
@@ -66,6 +67,18 @@ std::string_view filter_name(const F& f) noexcept {
 }
 }  // namespace detail
 
+/// Why filter `f` rejects q, in words: `f.explain(q)` when the filter has one (e.g. "collision of link 5 and
+/// clamp"), else its name. Cold path (diagnosis of an unreachable contour); asked only of rejected q.
+template <class F, class Q>
+std::string explain_rejection(const F& f, const Q& q) {
+  if constexpr (requires { { f.explain(q) } -> std::convertible_to<std::string>; }) {
+    std::string why = f.explain(q);
+    return why.empty() ? std::string(detail::filter_name(f)) : why;
+  } else {
+    return std::string(detail::filter_name(f));
+  }
+}
+
 /// Filters applied in order; the first that rejects a configuration is the one that is blamed. A
 /// collision checker or a beam line-of-sight check is added as one more element. Holds its filters by
 /// value; thread-safe when every filter is.
@@ -109,6 +122,16 @@ class FilterChain {
   [[nodiscard]] std::array<std::string_view, kSize> names() const noexcept {
     return std::apply([](const auto&... f) { return std::array<std::string_view, kSize>{detail::filter_name(f)...}; },
                       filters_);
+  }
+  /// Why the first rejecting filter rejects q (see explain_rejection); empty when every filter accepts it.
+  template <class Q>
+  [[nodiscard]] std::string explain(const Q& q) const {
+    std::string why;
+    const std::size_t bad = first_rejecting(q);
+    std::size_t i = 0;
+    std::apply([&](const auto&... f) { ((i++ == bad ? (void)(why = explain_rejection(f, q)) : (void)0), ...); },
+               filters_);
+    return why;
   }
   /// The filters.
   [[nodiscard]] const std::tuple<Fs...>& filters() const noexcept { return filters_; }

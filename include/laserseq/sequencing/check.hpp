@@ -37,6 +37,7 @@
 /// return report.ok() ? 0 : 1;
 /// @endcode
 
+#include <array>
 #include <cstddef>
 #include <limits>
 #include <string>
@@ -67,8 +68,20 @@ struct CheckOptions {
   /// polyline, whose chords cut the original's corners.
   double time_tolerance = 1e-3;
   double metrics_tolerance = 1e-6;   ///< relative slack of the metrics' sums
+  /// m, largest distance of the spot from the contour between two trajectory samples with the joints
+  /// interpolated linearly (measured at kInterpolationProbes of the step); infinity: not checked.
+  double interpolation_tolerance = 2e-5;
   std::size_t max_violations = 100;  ///< violations kept in the report; the rest are only counted
 };
+
+/// The checks of a plan refined to `interpolation_tolerance` (PlanOptions::interpolation_tolerance; 0: not
+/// refined, then the interpolation is not checked), the other slacks at their defaults.
+[[nodiscard]] inline CheckOptions check_options_for(double interpolation_tolerance) {
+  CheckOptions o;
+  o.interpolation_tolerance =
+      interpolation_tolerance > 0 ? interpolation_tolerance : std::numeric_limits<double>::infinity();
+  return o;
+}
 
 /// What a violation is about.
 enum class ViolationKind {
@@ -91,7 +104,12 @@ enum class ViolationKind {
   kIntertaskTime,     ///< a move shorter than the per-joint time between exit and entry
   kMetrics,           ///< a metric that does not match the plan
   kJoints,            ///< the plan's joints are not the system's
+  kInterpolation,     ///< between two samples, joint-linear interpolation leaves the contour (interpolation_tolerance)
 };
+
+/// Where between two trajectory samples the spot of the joint-linear interpolation is measured (fractions
+/// of the step): by the checker and by the planner's refinement (refine_trajectories).
+inline constexpr std::array<double, 5> kInterpolationProbes{1.0 / 6, 2.0 / 6, 3.0 / 6, 4.0 / 6, 5.0 / 6};
 
 /// A short name of a kind ("off contour", …).
 std::string_view to_string(ViolationKind kind) noexcept;
@@ -118,6 +136,8 @@ struct CheckReport {
   std::vector<io::SkippedContour> skipped;  ///< the plan's skipped contours, with their reasons
   bool complete = true;                     ///< the plan says it covers every contour it could
   double max_position_error = 0;            ///< m, largest focus-to-contour distance over all task samples
+  /// m, largest focus-to-contour distance between task samples, joints interpolated linearly
+  double max_interpolation_error = 0;
   double max_speed_ratio = 0;               ///< largest |Δq_j| / (v_j Δt) over all samples (1 = at the limit)
   double max_incidence = 0;                 ///< rad, largest total incidence angle (beam to inward normal)
   /// Smallest move time / per-joint time over the intertask moves (1 = exactly the minimum; infinite when

@@ -4,6 +4,7 @@
 /// from the system, and `check_plan` on the system itself. Apart from check.hpp so that a unit that checks
 /// a cell's plan (the compiled overload there) does not parse the pipeline's concepts.
 
+#include <limits>
 #include <memory>
 #include <vector>
 

@@ -93,10 +93,59 @@ inline std::string no_configuration(const sampling::SamplingStats& st, const cha
   return o.str();
 }
 
+// "a ×3, b ×1" from counts, most frequent first (ties in order of first appearance), at most `top` items.
+inline std::string tally(const std::vector<std::pair<std::string, std::size_t>>& counts, std::size_t top = 3) {
+  std::vector<std::pair<std::string, std::size_t>> v = counts;
+  std::stable_sort(v.begin(), v.end(), [](const auto& a, const auto& b) { return a.second > b.second; });
+  std::string out;
+  for (std::size_t i = 0; i < v.size() && i < top; ++i)
+    out += (i ? ", " : "") + v[i].first + " ×" + std::to_string(v[i].second);
+  if (v.size() > top) out += ", …";
+  return out;
+}
+
 // Draws at most this many samples between two looks at the stop condition.
 inline constexpr std::uint64_t kDrawsPerCheck = 4096;
 
 }  // namespace detail
+
+/// Why the filters reject what could otherwise be processed at `kerf` (world frame): draws with `Policy`
+/// (seeded with `seed`) up to `draws` configurations that are valid but for the filters (IK, joint limits,
+/// incidence), asks the filters of each, and counts their explanations (sampling::explain_rejection),
+/// most frequent first: "collision of a3 and wall S ×31, beam blocked by clamp ×9 (of 40 configurations
+/// valid but for the checks)". Empty when no draw is valid even without the filters, or every one passes
+/// them. Cold path: the diagnosis of an unreachable contour.
+template <PlanSampler Policy, PlanningSystem System, class Filters>
+std::string explain_filters_at(const System& system, const Filters& filters, const Pose& kerf,
+                               const sampling::RedundancyLimits& limits, std::uint64_t seed,
+                               std::uint64_t draws = 4000, std::size_t configurations = 60) {
+  using Config = typename System::Config;
+  const sampling::ConfigurationSampler<System> cs(system, limits);
+  Policy policy(seed);
+  sampling::SamplingWorkspace<System> ws;
+  std::vector<Config> found;
+  (void)cs.collect(kerf, configurations, draws, policy, ws, found);
+  std::vector<std::pair<std::string, std::size_t>> counts;
+  std::size_t rejected = 0;
+  for (const Config& q : found) {
+    std::string why;
+    if constexpr (requires { filters.explain(q); }) {
+      why = filters.explain(q);
+    } else {
+      if (filters(q)) continue;
+      why = "rejected by the filters";
+    }
+    if (why.empty()) continue;
+    ++rejected;
+    auto it = std::find_if(counts.begin(), counts.end(), [&](const auto& c) { return c.first == why; });
+    if (it == counts.end())
+      counts.emplace_back(why, 1);
+    else
+      ++it->second;
+  }
+  if (rejected == 0) return {};
+  return detail::tally(counts) + " (of " + std::to_string(found.size()) + " configurations valid but for the checks)";
+}
 
 /// Samples the configurations of every contour (see the file comment): `options.samples_per_point` per
 /// point within `options.max_draws_per_point` draws, with the `Policy` seeded per point

@@ -56,13 +56,17 @@ struct ConnectivitySet {
 /// do not depend on the thread count. `stop` is asked before every contour and every layer;
 /// `progress(done, total)` runs on the calling thread. The objects `builder`, `processed` and `configs`
 /// refer to must outlive the result (its trajectories are extracted from them).
+///
+/// `only` (empty: every contour) restricts the build to the contours whose entry is non-zero, e.g. to
+/// rebuild some with stricter filters (the others are left empty and not finished).
 template <PlanningSystem System, class Filters, class Policy>
 ConnectivitySet<System> build_connectivity(const connectivity::LadderBuilder<System, Filters, Policy>& builder,
                                            std::span<const geometry::Contour> input,
                                            const ProcessedContours& processed,
                                            const ConfigurationSets<typename System::Config>& configs,
                                            std::uint64_t seed, unsigned threads, const StopCondition& stop = {},
-                                           const std::function<void(std::size_t, std::size_t)>& progress = {}) {
+                                           const std::function<void(std::size_t, std::size_t)>& progress = {},
+                                           std::span<const char> only = {}) {
   using Config = typename System::Config;
   const std::size_t m = input.size();
   ConnectivitySet<System> out;
@@ -75,6 +79,7 @@ ConnectivitySet<System> build_connectivity(const connectivity::LadderBuilder<Sys
   std::vector<std::pair<std::size_t, bool>> owner;  // (contour, reverse)
   for (std::size_t c = 0; c < m; ++c) {
     if (!configs.finished[c] || configs.a[c].empty() || configs.b[c].empty()) continue;
+    if (!only.empty() && (c >= only.size() || only[c] == 0)) continue;
     jobs.emplace_back(processed.forward[c], configs.a[c], configs.b[c], ladder_seed(seed, c, false));
     owner.emplace_back(c, false);
     if (!input[c].closed()) {
@@ -107,6 +112,39 @@ ConnectivitySet<System> build_connectivity(const connectivity::LadderBuilder<Sys
     if (open && !out.backward[c]->report().reason.empty()) why += "; reverse: " + out.backward[c]->report().reason;
   }
   return out;
+}
+
+/// Checks the trajectories of up to `pairs` reachable entry/exit pairs of each direction of contour c
+/// (spread over the matrix: the first, the last, then between) at every sample with `filters`, the checks
+/// the plan is verified with. Returns the first failure ("sample 43 (σ 0.52): collision of a3 and wall S"),
+/// or empty when every probed trajectory passes. Cold path: a few trajectory extractions per contour.
+template <class System, class Filters>
+std::string probe_trajectories(const ConnectivitySet<System>& conn, std::size_t c, const Filters& filters,
+                               std::size_t pairs) {
+  if (pairs == 0) return {};
+  for (const auto* side : {&conn.forward[c], &conn.backward[c]}) {
+    if (!*side) continue;
+    const connectivity::ContourConnectivity<System>& cc = **side;
+    const connectivity::Reachability& r = cc.matrix();
+    std::vector<std::pair<std::size_t, std::size_t>> found;
+    for (std::size_t e = 0; e < r.entries(); ++e)
+      for (std::size_t x = 0; x < r.exits(); ++x)
+        if (r.reachable(e, x)) found.emplace_back(e, x);
+    if (found.empty()) continue;
+    const std::size_t n = std::min(pairs, found.size());
+    for (std::size_t k = 0; k < n; ++k) {
+      const std::size_t i = n == 1 ? 0 : k * (found.size() - 1) / (n - 1);
+      const auto traj = cc.trajectory(found[i].first, found[i].second);
+      if (!traj) continue;
+      for (std::size_t s = 0; s < traj->q.size(); ++s) {
+        if (filters(traj->q[s])) continue;
+        std::string why = "sample " + std::to_string(s) + " (σ " + std::to_string(traj->sigma[s]).substr(0, 5) + ")";
+        if constexpr (requires { filters.explain(traj->q[s]); }) why += ": " + filters.explain(traj->q[s]);
+        return why;
+      }
+    }
+  }
+  return {};
 }
 
 }  // namespace laserseq::sequencing

@@ -21,6 +21,7 @@
 #include "laserseq/gtsp/instance.hpp"
 #include "laserseq/io/plan_file.hpp"
 #include "laserseq/kinematics/joint_info.hpp"
+#include "laserseq/sequencing/check.hpp"
 #include "laserseq/sequencing/contour_connectivity.hpp"
 #include "laserseq/sequencing/result.hpp"
 #include "laserseq/sequencing/transform.hpp"
@@ -58,16 +59,22 @@ template <class Config, class Metric>
   return "none";
 }
 
+/// Largest step of any robot joint between the samples of an intertask move's path in a plan (rad for a
+/// revolute joint, m for a prismatic one): the step the planner checks moves for collision at.
+inline constexpr double kMovePathStep = 0.01;
+
 /// The plan of a feasible tour (rotated to start at the free node, see `from_free_node`) of the E-GTSP of
 /// `g` over `input` (world frame): tasks in tour order with their trajectories from `connectivity`, the
-/// intertask moves timed by `move_time`, the joints named. The metrics are left to `fill_metrics`. Throws
+/// intertask moves timed by `move_time` with their joint-linear path sampled at most `move_step` apart in
+/// every robot joint, the joints named. The metrics are left to `fill_metrics`. Throws
 /// laserseq::Error when the tour uses a pair the connectivity cannot give a trajectory for (an internal
 /// error) or is not in that form.
 template <class System, class Metric, class MoveTime>
 io::PlanDescription decode_tour(const System& system, const ConfigGraph<typename System::Config, Metric>& g,
                                 std::span<const int> tour, std::span<const geometry::Contour> input,
                                 const EntryPoints& entry, const ConnectivitySet<System>& connectivity,
-                                const MoveTime& move_time) {
+                                const MoveTime& move_time, double move_step = kMovePathStep) {
+  using Config = typename System::Config;
   if (tour.empty() || g.role[static_cast<std::size_t>(tour.front())] != NodeRole::kFree || tour.size() % 2 == 0)
     throw Error("decode_tour: the tour must start at the free node and visit an entry and an exit per contour");
   io::PlanDescription plan;
@@ -95,10 +102,97 @@ io::PlanDescription decode_tour(const System& system, const ConfigGraph<typename
     io::IntertaskMove mv;
     mv.from = plan.sequence[k].contour;
     mv.to = plan.sequence[k + 1].contour;
-    mv.time = move_time(g.q[static_cast<std::size_t>(tour[2 + 2 * k])], g.q[static_cast<std::size_t>(tour[3 + 2 * k])]);
+    const Config& qa = g.q[static_cast<std::size_t>(tour[2 + 2 * k])];
+    const Config& qb = g.q[static_cast<std::size_t>(tour[3 + 2 * k])];
+    mv.time = move_time(qa, qb);
+    // The path: joint-linear, every joint at the same fraction t / time of its way at time t, sampled so
+    // that no robot joint moves more than move_step between samples (both ends included).
+    const double span = (qb.template head<System::kRobotDof>() - qa.template head<System::kRobotDof>()).cwiseAbs().maxCoeff();
+    const auto n = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(span / move_step - 1e-12)));
+    mv.trajectory.reserve(n + 1);
+    for (std::size_t i = 0; i <= n; ++i) {
+      const double f = static_cast<double>(i) / static_cast<double>(n);
+      mv.trajectory.push_back({f * mv.time, i == n ? Eigen::VectorXd(qb) : Eigen::VectorXd((1 - f) * qa + f * qb)});
+    }
     plan.intertask.push_back(std::move(mv));
   }
   return plan;
+}
+
+/// The largest distance, over joint-linear interpolation between configurations a and b (at
+/// kInterpolationProbes of the step, as the plan checker measures it), of the spot from the segment
+/// [pa, pb] (world frame).
+template <class System>
+double interpolation_deviation(const System& system, const typename System::Config& a,
+                               const typename System::Config& b, const Vec3& pa, const Vec3& pb) {
+  double worst = 0;
+  const Vec3 ab = pb - pa;
+  const double len2 = ab.squaredNorm();
+  for (const double s : kInterpolationProbes) {
+    const Vec3 p = system.forward(((1 - s) * a + s * b).eval()).translation();
+    const double t = len2 > 0 ? std::clamp(ab.dot(p - pa) / len2, 0.0, 1.0) : 0.0;
+    worst = std::max(worst, (p - (pa + t * ab)).norm());
+  }
+  return worst;
+}
+
+/// Refines the processing trajectories of `plan` (decoded from `tour` of `g`) so that joint-linear
+/// interpolation between consecutive samples keeps the spot within `tolerance` (m) of the contour: where it
+/// does not, a sample is inserted half way — the robot joints half way (they move linearly along the
+/// contour in the connectivity model), the scanner joints solved for the contour point half way — and both
+/// halves are refined again, at most `max_depth` times. `processed` are the contours as the connectivity
+/// processed them (sequencing::process_contours). The time of an inserted sample is half way too (the
+/// spot moves at the process speed). Returns the largest deviation left and adds the samples inserted to
+/// `inserted`. tolerance 0: nothing is refined (the deviation is still measured).
+template <class System, class Metric>
+double refine_trajectories(io::PlanDescription& plan, std::span<const int> tour,
+                           const ConfigGraph<typename System::Config, Metric>& g, const ProcessedContours& processed,
+                           const System& system, double tolerance, std::size_t& inserted, int max_depth = 8) {
+  using Config = typename System::Config;
+  constexpr int kRobot = System::kRobotDof;
+  double worst = 0;
+  for (std::size_t k = 0; k < plan.sequence.size(); ++k) {
+    io::PlanTask& task = plan.sequence[k];
+    const auto e = static_cast<std::size_t>(tour[1 + 2 * k]);
+    const auto c = static_cast<std::size_t>(g.contour[e]);
+    const geometry::Contour& path = g.end[e] == End::kA ? processed.forward[c] : processed.backward[c];
+    const double length = path.length();
+    if (task.trajectory.size() < 2 || !(length > 0)) continue;
+    // σ of each sample from its time (the spot moves at the process speed from σ = 0 at t = 0).
+    const double speed = path.process().speed;
+    auto sigma_of = [&](double t) { return std::clamp(t * speed / length, 0.0, 1.0); };
+    std::vector<io::TrajectoryPoint> out;
+    out.reserve(task.trajectory.size());
+    // Appends the refined samples after a (excluded) up to b (included).
+    auto refine = [&](auto&& self, const io::TrajectoryPoint& a, const io::TrajectoryPoint& b, int depth) -> void {
+      const Config qa = a.q, qb = b.q;
+      const Vec3 pa = path.point_at(sigma_of(a.t)), pb = path.point_at(sigma_of(b.t));
+      const double dev = interpolation_deviation(system, qa, qb, pa, pb);
+      if (dev > tolerance && tolerance > 0 && depth < max_depth) {
+        io::TrajectoryPoint m;
+        m.t = 0.5 * (a.t + b.t);
+        Config qm = 0.5 * (qa + qb);
+        const Pose flange = system.flange(qm);
+        const Vec3 target = path.point_at(sigma_of(m.t));
+        const auto sol = system.scanner().solve(system.scanner().mount().inverse(Eigen::Isometry) *
+                                                (flange.inverse(Eigen::Isometry) * target));
+        if (sol.ok()) {
+          qm.template tail<System::kDof - kRobot>() = sol.u;
+          m.q = qm;
+          ++inserted;
+          self(self, a, m, depth + 1);
+          self(self, m, b, depth + 1);
+          return;
+        }
+      }
+      worst = std::max(worst, dev);
+      out.push_back(b);
+    };
+    out.push_back(task.trajectory.front());
+    for (std::size_t i = 1; i < task.trajectory.size(); ++i) refine(refine, task.trajectory[i - 1], task.trajectory[i], 0);
+    task.trajectory = std::move(out);
+  }
+  return worst;
 }
 
 /// The plan's metrics (io::PlanMetrics, the reference paper's Table 2): process time (the tasks'

@@ -49,15 +49,6 @@ std::shared_ptr<const ConfigGraph<typename System::Config, Metric>> build_config
   g->open.assign(m, false);
   g->from_a.resize(m);
   g->from_b.resize(m);
-  auto bits = [](const connectivity::Reachability& r) {
-    ReachBits b;
-    b.entries = r.entries();
-    b.exits = r.exits();
-    b.bits.resize(b.entries * b.exits);
-    for (std::size_t e = 0; e < b.entries; ++e)
-      for (std::size_t x = 0; x < b.exits; ++x) b.bits[e * b.exits + x] = r.reachable(e, x) ? 1 : 0;
-    return b;
-  };
   auto add = [&](const Config& q, int c, NodeRole role, End end, std::size_t local) {
     g->clusters.back().push_back(static_cast<int>(g->q.size()));
     g->q.push_back(q);
@@ -72,8 +63,8 @@ std::shared_ptr<const ConfigGraph<typename System::Config, Metric>> build_config
       throw Error("build_config_graph: contour " + std::to_string(ci) + " has no finished connectivity");
     const bool open = !input[c].closed();
     g->open[c] = open;
-    g->from_a[c] = bits(connectivity.forward[c]->matrix());
-    if (open) g->from_b[c] = bits(connectivity.backward[c]->matrix());
+    g->from_a[c] = reach_bits(connectivity.forward[c]->matrix());
+    if (open) g->from_b[c] = reach_bits(connectivity.backward[c]->matrix());
     const auto& a = configs.a[c];
     const auto& b = configs.b[c];
     // Entry cluster: closed → the entry set (A); open → A-entries then B-entries.

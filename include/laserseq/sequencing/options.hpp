@@ -110,6 +110,18 @@ struct PlanOptions {
   /// Contours no configuration pair can process: false → the plan fails (status kUnreachable, naming them);
   /// true → they are left out and listed in the plan's `skipped`.
   bool skip_unreachable = false;
+  /// Reachable pairs per contour direction whose trajectory is checked with every filter right after step 3
+  /// (it matters when the connectivity step uses cheaper filters, e.g. no collision). A contour with a
+  /// failing one — or whose trajectory fails the plan's verification later — gets its connectivity rebuilt
+  /// with every filter at every motion check, so that every pair left can be processed, or the contour is
+  /// unreachable with the reason (the bodies that collide, where along the contour). 0: no probe (the
+  /// verification still rebuilds).
+  std::size_t probe_pairs = 2;
+
+  /// Largest distance (m) of the spot from the contour while the joints move linearly from one trajectory
+  /// sample to the next: the plan's trajectories get samples inserted where it is larger (where the joints
+  /// move fast, e.g. near the wrist singularity). 0: no refinement (samples at `ladder.resolution` only).
+  double interpolation_tolerance = 2e-5;
 
   // 4. E-GTSP.
   std::int64_t iteration_limit = 0;  ///< solver generation limit per solve, 0 for none
@@ -153,6 +165,8 @@ struct PlanOptions {
       fail("with no time limit, give an iteration_limit or a stall_limit, or the solver never stops");
     if (move_samples < 1 || move_samples > 1'000'000) fail("move_samples must lie in [1, 1000000]");
     if (verify_rounds < 1) fail("verify_rounds must be at least 1");
+    if (!(interpolation_tolerance >= 0) || !std::isfinite(interpolation_tolerance))
+      fail("interpolation_tolerance must be finite and >= 0 m");
     ladder.validate(std::string(where) + ".ladder");
   }
 };

@@ -36,8 +36,10 @@
 #include <cstdint>
 #include <exception>
 #include <memory>
+#include <iomanip>
 #include <optional>
 #include <span>
+#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -125,6 +127,8 @@ class Planner {
   using ConnectivityFilters = typename detail::Guard<LadderFilters>::type;  ///< LadderFilters behind guards
   using Policy = detail::GuardedSampler<Sampler>;                       ///< Sampler behind a guard
   using Builder = connectivity::LadderBuilder<System, ConnectivityFilters, Policy>;  ///< step 3's builder
+  /// The builder of a contour rebuilt with every filter (PlanOptions::probe_pairs).
+  using CheckedBuilder = connectivity::LadderBuilder<System, CheckFilters, Policy>;
 
   /// A planner whose connectivity step uses `filters` too; throws laserseq::Error for invalid options.
   Planner(const System& system, PlanOptions options, Metric metric, Filters filters = Filters())
@@ -138,7 +142,8 @@ class Planner {
         metric_(std::move(metric)),
         filters_(detail::Guard<Filters>::make(filters)),
         builder_(std::make_shared<Builder>(system, (options_.validate("PlanOptions"), options_.ladder),
-                                           detail::Guard<LadderFilters>::make(ladder_filters))) {
+                                           detail::Guard<LadderFilters>::make(ladder_filters))),
+        checked_builder_(std::make_shared<CheckedBuilder>(system, options_.ladder, filters_)) {
     const auto& l = system_->limits();
     if (options_.reference) {
       if (options_.reference->size() != System::kDof)
@@ -184,7 +189,7 @@ class Planner {
     if (const std::string why = gtsp::tour_error(make_instance(p.graph), tour); !why.empty())
       throw Error("plan: the tour is not a tour of the E-GTSP: " + why);
     PlanResult r = base_result(p);
-    guarded(r, Step::kDecode, [&] { decoded(p, p.graph, tour, stats, r); });
+    guarded(r, Step::kDecode, [&] { decoded(p, p.connectivity, p.graph, tour, stats, r); });
     record_run(r);
     return r;
   }
@@ -309,6 +314,25 @@ class Planner {
           interrupted(p, p.connectivity.interrupted, Step::kConnectivity);
         }))
       return p;
+
+    // 3b. Where the cheaper ladder filters let through a trajectory that the plan's checks reject, the
+    // contour's connectivity is built again with every filter (PlanOptions::probe_pairs).
+    if (!guarded(p, Step::kConnectivity, [&] {
+          std::vector<char> redo(m, 0);
+          if (options_.probe_pairs > 0) {
+            (void)laserseq::detail::parallel_for(
+                m, laserseq::detail::worker_count(options_.threads, m), search,
+                [&](std::size_t c, unsigned) {
+                  if (p.connectivity.finished[c] &&
+                      !probe_trajectories(p.connectivity, c, filters_, options_.probe_pairs).empty())
+                    redo[c] = 1;
+                },
+                [](std::size_t) {});
+          }
+          rebuild_checked(p.input, p.processed, p.configurations, p.connectivity, redo, search, p.contours);
+          interrupted(p, p.connectivity.interrupted, Step::kConnectivity);
+        }))
+      return p;
     p.times.at(Step::kConnectivity) = seconds_since(t0);
 
     // The contours that go into the E-GTSP; the unreachable ones skipped, or the run ends here.
@@ -331,25 +355,27 @@ class Planner {
       }
       const bool sampled = p.configurations.finished[c];
       s.reason = sampled ? p.configurations.reasons[c] : std::string();
+      if (sampled && !s.reason.empty()) {
+        if (!guarded(p, Step::kConfigurations, [&] { s.reason += at_end(c, p); })) return p;
+      }
       if (sampled && s.reason.empty()) {
         if (!p.connectivity.finished[c]) {
           s.unfinished = true;
           s.reason = std::string("not planned: ") + stopped_by + " before its connectivity was built";
         } else {
           s.reason = p.connectivity.reasons[c];
+          if (!s.reason.empty() &&
+              !guarded(p, Step::kConnectivity, [&] { s.reason += where_cut(c, p.connectivity, p.processed); }))
+            return p;
         }
       } else if (!sampled) {
         s.unfinished = true;
         s.reason = std::string("not planned: ") + stopped_by + " before its configurations were sampled";
       }
-      if (s.reason.empty()) {
+      if (s.reason.empty())
         p.planned.push_back(static_cast<int>(c));
-      } else if (s.unfinished || options_.skip_unreachable) {
-        s.skipped = true;
-      } else {
-        if (!unreachable.empty()) unreachable += "; ";
-        unreachable += "contour \"" + s.id + "\": " + s.reason;
-      }
+      else
+        unreachable_contour(s, s.unfinished || options_.skip_unreachable, unreachable);
     }
     if (!unreachable.empty()) {
       p.status = PlanStatus::kUnreachable;
@@ -397,6 +423,11 @@ class Planner {
       };
     }
     std::shared_ptr<const Graph> graph = p.graph;
+    // The connectivity of this run: the prepared one until a contour is rebuilt with every filter (then a
+    // copy), and the contours in the E-GTSP.
+    std::shared_ptr<ConnectivitySet<System>> own;
+    const ConnectivitySet<System>* conn = &p.connectivity;
+    std::vector<int> planned = p.planned;
     double solve_time = 0;
     for (std::size_t round = 0;; ++round) {
       // 4b. Solve.
@@ -421,7 +452,7 @@ class Planner {
       PlanResult attempt = r;
       Failures failures;
       if (!guarded(attempt, Step::kDecode, [&] {
-            decoded(p, graph, sol.tour, r.solver, attempt);
+            decoded(p, *conn, graph, sol.tour, r.solver, attempt);
             if (attempt.status == PlanStatus::kOk)
               failures = verify_plan(attempt.plan, attempt.tour, *graph, filters_, verifier_, move_check_);
           }))
@@ -443,10 +474,163 @@ class Planner {
         attempt.plan.intertask.clear();
         return attempt;
       }
+      // A contour whose trajectory a filter rejected is rebuilt with every filter (once): every pair that
+      // passes through the failing stretch goes at once, not one pair per round.
+      std::vector<char> redo(p.input.size(), 0);
+      bool any = false;
+      for (const int c : failures.filtered_contours) {
+        const auto sc = static_cast<std::size_t>(c);
+        if (r.contours[sc].checked_while_processing) continue;
+        redo[sc] = 1;
+        any = true;
+      }
+      if (any) {
+        t0 = Clock::now();
+        bool ok = guarded(r, Step::kConnectivity, [&] {
+          if (!own) {
+            own = std::make_shared<ConnectivitySet<System>>(p.connectivity);
+            conn = own.get();
+          }
+          rebuild_checked(p.input, p.processed, p.configurations, *own, redo, control.stop, r.contours);
+        });
+        r.times.at(Step::kConnectivity) += seconds_since(t0);
+        if (!ok) return r;
+        std::vector<int> gone;
+        std::string unreachable;
+        for (std::size_t c = 0; c < redo.size(); ++c) {
+          if (!redo[c]) continue;
+          ContourSummary& s = r.contours[c];
+          if (!own->finished[c]) {
+            // Stopped while rebuilding: the contour is not planned (the run reports the interruption).
+            interrupted(r, control.stop.check(), Step::kConnectivity);
+            s.unfinished = s.skipped = true;
+            s.reason = "not planned: the run was stopped while its connectivity was rebuilt with every check";
+            gone.push_back(static_cast<int>(c));
+            continue;
+          }
+          if (own->reasons[c].empty()) continue;
+          s.reason = own->reasons[c];
+          if (!guarded(r, Step::kConnectivity, [&] { s.reason += where_cut(c, *own, p.processed); })) return r;
+          gone.push_back(static_cast<int>(c));
+          unreachable_contour(s, options_.skip_unreachable, unreachable);
+        }
+        if (!unreachable.empty()) {
+          r.status = PlanStatus::kUnreachable;
+          r.message = unreachable;
+          r.plan = base_result(p).plan;
+          add_skipped(r.contours, r.plan);
+          return r;
+        }
+        if (!gone.empty()) {
+          // The E-GTSP again without them (its node numbers change: the failures found refer to the old one).
+          std::erase_if(planned, [&](int c) { return std::find(gone.begin(), gone.end(), c) != gone.end(); });
+          if (planned.empty()) {
+            r.status = PlanStatus::kUnreachable;
+            r.message = "no contour can be processed (all were skipped as unreachable)";
+            add_skipped(r.contours, r.plan);
+            return r;
+          }
+          std::shared_ptr<const Graph> g2;
+          if (!guarded(r, Step::kSolve, [&] {
+                g2 = build_config_graph(metric_, p.input, planned, p.configurations, *own, options_.threads,
+                                        control.stop);
+              }))
+            return r;
+          if (!g2) {
+            interrupted(r, control.stop.check(), Step::kSolve);
+            r.status = status_of(r.interrupted);
+            r.message = std::string("stopped while the E-GTSP was built again (") + to_string(r.interrupted) + ")";
+            return r;
+          }
+          graph = std::move(g2);
+          r.graph.nodes = graph->q.size();
+          r.graph.clusters = graph->clusters.size();
+          r.graph.penalty = graph->penalty;
+          r.graph.max_metric = graph->max_metric;
+          auto progress_fn = std::move(so.progress);
+          so = config_solver_options(options_, *graph, control.stop);
+          so.progress = std::move(progress_fn);
+          so.warm_start = ordered_warm_start(*graph, planned, p.entry_points.order, p.input.size());
+          continue;
+        }
+        // Every rebuilt contour keeps some pairs: their bits in a copy of the E-GTSP, the other failures
+        // removed as usual.
+        auto copy = std::make_shared<Graph>(*graph);
+        for (std::size_t c = 0; c < redo.size(); ++c) {
+          if (!redo[c]) continue;
+          copy->from_a[c] = reach_bits(own->forward[c]->matrix());
+          if (copy->open[c]) copy->from_b[c] = reach_bits(own->backward[c]->matrix());
+        }
+        std::erase_if(failures.pairs, [&](const auto& f) {
+          return redo[static_cast<std::size_t>(copy->contour[static_cast<std::size_t>(f.first.first)])] != 0;
+        });
+        graph = copy;
+      }
       graph = without_failures(*graph, failures, r.verification.pairs_removed);
       so.warm_start = sol.tour;
       so.stop = control.stop;  // later rounds: the hard deadline only
     }
+  }
+
+  // A contour that cannot be planned: skipped, or named in `unreachable` (the run's message).
+  static void unreachable_contour(ContourSummary& s, bool skip, std::string& unreachable) {
+    if (skip) {
+      s.skipped = true;
+      return;
+    }
+    if (!unreachable.empty()) unreachable += "; ";
+    unreachable += "contour \"" + s.id + "\": " + s.reason;
+  }
+
+  // Rebuilds the connectivity of the contours marked in `redo` with every filter, in `conn`, and marks them
+  // in `summaries`. The same ladder seeds: deterministic.
+  void rebuild_checked(std::span<const geometry::Contour> input, const ProcessedContours& processed,
+                       const ConfigurationSets<Config>& configs, ConnectivitySet<System>& conn,
+                       const std::vector<char>& redo, const StopCondition& stop,
+                       std::vector<ContourSummary>& summaries) const {
+    if (std::none_of(redo.begin(), redo.end(), [](char r) { return r != 0; })) return;
+    ConnectivitySet<System> fresh = build_connectivity(*checked_builder_, input, processed, configs, options_.seed,
+                                                       options_.threads, stop, {}, redo);
+    if (conn.interrupted == Interruption::kNone) conn.interrupted = fresh.interrupted;
+    for (std::size_t c = 0; c < redo.size(); ++c) {
+      if (!redo[c]) continue;
+      conn.forward[c] = std::move(fresh.forward[c]);
+      conn.backward[c] = std::move(fresh.backward[c]);
+      conn.finished[c] = fresh.finished[c];
+      conn.reasons[c] = std::move(fresh.reasons[c]);
+      summaries[c].checked_while_processing = true;
+    }
+  }
+
+  // Where contour c's ladder was cut (the layer no entry reaches, or from which no exit is reachable), in mm
+  // from where processing starts, and what the filters say of the configurations there.
+  std::string where_cut(std::size_t c, const ConnectivitySet<System>& conn, const ProcessedContours& processed) const {
+    const bool fwd_cut = conn.forward[c] && conn.forward[c]->report().cut_layer != connectivity::ContourReport::npos;
+    const auto& side = fwd_cut ? conn.forward[c] : conn.backward[c];
+    if (!side || side->report().cut_layer == connectivity::ContourReport::npos) return {};
+    const std::vector<double> sigmas = side->layer_sigmas();
+    const std::size_t layer = side->report().cut_layer;
+    if (layer >= sigmas.size()) return {};
+    const double sigma = sigmas[layer];
+    const geometry::Contour& k = fwd_cut ? processed.forward[c] : processed.backward[c];
+    const auto limits = sampling::RedundancyLimits::from(k.process(), system_->scanner().limits());
+    const std::string what = explain_filters_at<Policy>(*system_, filters_, k.frame_at(sigma), limits,
+                                                        Rng::split(ladder_seed(options_.seed, c, !fwd_cut), 7));
+    std::ostringstream o;
+    o << std::fixed << std::setprecision(1) << " — cut " << sigma * k.length() * 1e3
+      << " mm along the contour from where processing starts" << (fwd_cut ? "" : " (reverse)");
+    if (!what.empty()) o << "; the checks there: " << what;
+    return o.str();
+  }
+
+  // What the filters say at the end of contour c that has no configuration.
+  std::string at_end(std::size_t c, const PreparedType& p) const {
+    const bool a = p.configurations.a[c].empty();
+    const geometry::Contour& k = a || p.input[c].closed() ? p.processed.forward[c] : p.processed.backward[c];
+    const auto limits = sampling::RedundancyLimits::from(k.process(), system_->scanner().limits());
+    const std::string what = explain_filters_at<Policy>(*system_, filters_, k.frame(0), limits,
+                                                        Rng::split(point_seed(options_.seed, c, a ? 0 : 1), 7));
+    return what.empty() ? std::string() : "; the checks there: " + what;
   }
 
   // The run's typed figures as the plan file's solver record (the io boundary of the statistics).
@@ -478,9 +662,10 @@ class Planner {
     return r;
   }
 
-  // Decodes `tour` of `g` into r (status kInfeasible for a tour that uses a forbidden transition).
-  void decoded(const PreparedType& p, const std::shared_ptr<const Graph>& graph, std::span<const int> tour,
-               const gtsp::SolverStats& stats, PlanResult& r) const {
+  // Decodes `tour` of `g` into r (status kInfeasible for a tour that uses a forbidden transition), with the
+  // trajectories of `conn`.
+  void decoded(const PreparedType& p, const ConnectivitySet<System>& conn, const std::shared_ptr<const Graph>& graph,
+               std::span<const int> tour, const gtsp::SolverStats& stats, PlanResult& r) const {
     const Graph& g = *graph;
     r.solver = stats;
     r.tour = from_free_node(g, tour);
@@ -497,16 +682,22 @@ class Planner {
       return;
     }
     const cost::PerJointTime<System::kDof> time(system_->limits());
-    io::PlanDescription plan = decode_tour(*system_, g, r.tour, p.input, p.entry_points, p.connectivity,
+    io::PlanDescription plan = decode_tour(*system_, g, r.tour, p.input, p.entry_points, conn,
                                            [&](const Config& a, const Config& b) { return time(a, b); });
+    std::size_t inserted = 0;
+    const double deviation = refine_trajectories(plan, r.tour, g, p.processed, *system_,
+                                                 options_.interpolation_tolerance, inserted);
     fill_metrics(plan, *system_, options_.move_samples, metric_.name(), r.tour_cost);
-    add_skipped(p, plan);
+    plan.metrics.extra["max_interpolation_deviation"] = deviation;
+    plan.metrics.extra["samples_inserted"] = static_cast<double>(inserted);
+    plan.metrics.extra["interpolation_tolerance"] = options_.interpolation_tolerance;
+    add_skipped(r.contours, plan);
     plan.solver = r.plan.solver;
     r.plan = std::move(plan);
   }
 
-  static void add_skipped(const PreparedType& p, io::PlanDescription& plan) {
-    for (const ContourSummary& s : p.contours) {
+  static void add_skipped(const std::vector<ContourSummary>& contours, io::PlanDescription& plan) {
+    for (const ContourSummary& s : contours) {
       if (!s.skipped) continue;
       plan.skipped.push_back({s.id, s.reason});
       if (s.unfinished) {
@@ -541,7 +732,7 @@ class Planner {
 
   PlanResult unplanned(const PreparedType& p) const {
     PlanResult r = base_result(p);
-    add_skipped(p, r.plan);
+    add_skipped(p.contours, r.plan);
     for (const ContourSummary& s : p.contours)
       if (!s.skipped && !s.reason.empty()) r.plan.skipped.push_back({s.id, s.reason});
     return r;
@@ -552,6 +743,7 @@ class Planner {
   GraphMetric metric_;
   CheckFilters filters_;
   std::shared_ptr<const Builder> builder_;  // shared: results refer to nothing of it, copies are cheap
+  std::shared_ptr<const CheckedBuilder> checked_builder_;
   Config reference_;
   PlanVerifier verifier_;
   MoveCheck move_check_;

@@ -77,6 +77,9 @@ struct ContourSummary {
   std::string reason;
   /// The run was stopped before this contour's configurations or connectivity were complete.
   bool unfinished = false;
+  /// Its connectivity was rebuilt with every filter at every motion check (a trajectory of the cheaper
+  /// connectivity failed them: PlanOptions::probe_pairs).
+  bool checked_while_processing = false;
 };
 
 /// Wall time per step, s.

@@ -25,6 +25,7 @@
 #include <utility>
 #include <vector>
 
+#include "laserseq/connectivity/reachability.hpp"
 #include "laserseq/gtsp/instance.hpp"
 
 namespace laserseq::sequencing {
@@ -48,6 +49,17 @@ struct ReachBits {
   /// True when exit x is reachable from entry e.
   [[nodiscard]] bool operator()(std::size_t e, std::size_t x) const noexcept { return bits[e * exits + x] != 0; }
 };
+
+/// The reachability matrix `r` as the E-GTSP's bits.
+inline ReachBits reach_bits(const connectivity::Reachability& r) {
+  ReachBits b;
+  b.entries = r.entries();
+  b.exits = r.exits();
+  b.bits.resize(b.entries * b.exits);
+  for (std::size_t e = 0; e < b.entries; ++e)
+    for (std::size_t x = 0; x < b.exits; ++x) b.bits[e * b.exits + x] = r.reachable(e, x) ? 1 : 0;
+  return b;
+}
 
 /// The nodes of the configuration E-GTSP and what their costs are computed from. Immutable once built;
 /// shared by the cost function's copies. Thread-safe to read.

@@ -36,6 +36,8 @@ struct Failures {
   std::vector<std::pair<std::pair<int, int>, std::string>> pairs;
   /// Exit → entry moves that fail, as ConfigGraph::move_code, with the reason.
   std::vector<std::pair<std::uint64_t, std::string>> moves;
+  /// The contours (indices into the planned input) whose trajectory a filter rejected.
+  std::vector<int> filtered_contours;
   /// True when the plan passed.
   [[nodiscard]] bool empty() const noexcept { return pairs.empty() && moves.empty(); }
   /// The first reason (a trajectory's before a move's), or empty.
@@ -62,8 +64,12 @@ Failures verify_plan(const io::PlanDescription& plan, std::span<const int> tour,
       for (std::size_t i = 0; i < t.trajectory.size(); ++i) {
         const std::size_t f = filters.first_rejecting(Config(t.trajectory[i].q));
         if (f == Filters::kSize) continue;
+        std::string why(names[f]);
+        if constexpr (requires { filters.explain(Config(t.trajectory[i].q)); })
+          why = filters.explain(Config(t.trajectory[i].q));
         bad.pairs.push_back({{tour[1 + 2 * k], tour[2 + 2 * k]},
-                             "contour \"" + t.contour + "\" sample " + std::to_string(i) + ": " + std::string(names[f])});
+                             "contour \"" + t.contour + "\" sample " + std::to_string(i) + ": " + why});
+        bad.filtered_contours.push_back(g.contour[static_cast<std::size_t>(tour[1 + 2 * k])]);
         break;
       }
     }

@@ -101,6 +101,14 @@ struct GuardedFilter {
   }
   [[nodiscard]] std::string_view name() const noexcept { return sampling::detail::filter_name(filter); }
   [[nodiscard]] std::string label() const { return "the validity filter '" + std::string(name()) + "'"; }
+  template <class Q>
+  [[nodiscard]] std::string explain(const Q& q) const {
+    try {
+      return sampling::explain_rejection(filter, q);
+    } catch (...) {
+      rethrow_from(label());
+    }
+  }
 };
 
 /// A filter set that is not a FilterChain, behind one guard.
@@ -137,6 +145,19 @@ struct GuardedFilterSet {
     return first_rejecting(q, known) == kSize;
   }
   [[nodiscard]] auto names() const { return filters.names(); }
+  template <class Q>
+  [[nodiscard]] std::string explain(const Q& q) const {
+    try {
+      if constexpr (requires { filters.explain(q); }) {
+        return std::string(filters.explain(q));
+      } else {
+        const std::size_t bad = filters.first_rejecting(q);
+        return bad < kSize ? std::string(filters.names()[bad]) : std::string();
+      }
+    } catch (...) {
+      rethrow_from("the validity filters");
+    }
+  }
 };
 
 /// The guarded type of a filter set: a FilterChain of guarded filters, or one guard around another set.

@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# The hard parts through the tool: make-workpiece walls, plan it skipping what cannot be processed, check the
+# plan with --collision; then a corrupted copy (one intertask move bent down through the table) must fail
+# `check --collision` naming the move and the bodies.
+set -euo pipefail
+tool=$1
+dir=$2
+rm -rf "$dir" && mkdir -p "$dir"
+"$tool" make-workpiece walls --out "$dir/walls" > /dev/null
+"$tool" plan --contours "$dir/walls/contours.json" --cell "$dir/walls/cell.json" --skip-unreachable \
+  --samples 40 --samples-per-layer 30 --threads 2 -q --out "$dir/plan.json" > "$dir/plan.txt"
+grep -q "T9: .*beam blocked by clamp" "$dir/plan.txt" || { cat "$dir/plan.txt"; echo "FAIL: T9 not skipped for the clamp"; exit 1; }
+"$tool" check "$dir/plan.json" --collision -q > "$dir/check.txt" || { cat "$dir/check.txt"; echo "FAIL: check --collision"; exit 1; }
+grep -q "^collision: OK" "$dir/check.txt" || { cat "$dir/check.txt"; echo "FAIL: no collision verdict"; exit 1; }
+# A move through the table: a2 (shoulder) and a3 turned far down half way along the first move.
+python3 - "$dir/plan.json" "$dir/bent.json" <<'PY'
+import json, sys
+plan = json.load(open(sys.argv[1]))
+move = plan["intertask"][0]
+mid = move["trajectory"][len(move["trajectory"]) // 2]
+mid[2] += 50.0  # [t, a1, a2, a3, …] in degrees
+mid[3] += 40.0
+json.dump(plan, open(sys.argv[2], "w"))
+PY
+set +e
+"$tool" check "$dir/bent.json" --collision -q > "$dir/bent.txt"
+rc=$?
+set -e
+[ $rc -eq 1 ] || { cat "$dir/bent.txt"; echo "FAIL: exit $rc for a move through an obstacle"; exit 1; }
+grep -q "the move from .*collision of .* and " "$dir/bent.txt" || { cat "$dir/bent.txt"; echo "FAIL: the colliding move is not named"; exit 1; }
+echo "PASS: hard parts"
