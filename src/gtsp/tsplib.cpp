@@ -582,7 +582,7 @@ DenseInstance read_gtsplib(const std::filesystem::path& path) {
   return read_gtsplib(in, path.string());
 }
 
-std::vector<int> read_tour(std::istream& in, const std::string& source) {
+std::vector<int> read_tour(std::istream& in, const std::string& source, std::string* name) {
   const std::string text = read_all(in);
   if (in.bad()) throw Error(source + ": read error");
   Cursor cur(text, source);
@@ -597,7 +597,8 @@ std::vector<int> read_tour(std::istream& in, const std::string& source) {
     if (key.empty()) throw cur.error_at(line, "expected a keyword, found " + Cursor::found(tok));
     if (key == "EOF") break;
     if (key == "NAME" || key == "COMMENT") {
-      cur.value();
+      const std::string v(cur.value());
+      if (key == "NAME" && name != nullptr) *name = v;
     } else if (key == "TYPE") {
       const std::string v = upper(cur.value());
       if (v != "TOUR") throw cur.error_at(line, "expected TYPE : TOUR, found " + Cursor::found(v));
@@ -631,12 +632,12 @@ std::vector<int> read_tour(std::istream& in, const std::string& source) {
   return tour;
 }
 
-std::vector<int> read_tour(const std::filesystem::path& path) {
+std::vector<int> read_tour(const std::filesystem::path& path, std::string* name) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) throw Error(path.string() + ": is a directory, expected a TOUR file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(path.string() + ": cannot open the TOUR file for reading");
-  return read_tour(in, path.string());
+  return read_tour(in, path.string(), name);
 }
 
 void write_tour(std::ostream& out, std::span<const int> tour, const std::string& name, double cost) {

@@ -3,6 +3,8 @@
 // length in laserseq's files; trajectories are rows [t, q…].
 #include "laserseq/io/plan_file.hpp"
 
+#include "laserseq/core/digest.hpp"
+
 #include <cinttypes>
 #include <cmath>
 #include <cstdio>
@@ -381,15 +383,7 @@ void write_plan(const std::filesystem::path& file, const PlanDescription& plan, 
 }
 
 std::string file_digest(const std::filesystem::path& file) {
-  const std::string bytes = detail::read_text_file(file);
-  std::uint64_t h = 0xcbf29ce484222325ULL;
-  for (char c : bytes) {
-    h ^= static_cast<unsigned char>(c);
-    h *= 0x100000001b3ULL;
-  }
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "fnv1a64:%016" PRIx64, h);
-  return buf;
+  return Fnv1a64().text(detail::read_text_file(file)).str();
 }
 
 }  // namespace laserseq::io

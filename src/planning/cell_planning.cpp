@@ -11,6 +11,28 @@ namespace laserseq::planning {
 
 using Default = BasicCellPlanning<cost::PerJointTime<9>, sampling::UniformSampler>;
 
+namespace {
+constexpr std::string_view kPrefix = "laserseq-";
+constexpr std::size_t kHexDigits = 16;
+}  // namespace
+
+std::string instance_name(const std::string& identity) {
+  const auto colon = identity.find(':');
+  return std::string(kPrefix) + (colon == std::string::npos ? identity : identity.substr(colon + 1));
+}
+
+TourIdentity tour_identity(std::string_view tour_name, const std::string& identity) {
+  if (!identity.empty() && tour_name.find(instance_name(identity)) != std::string_view::npos)
+    return TourIdentity::kMatches;
+  for (auto at = tour_name.find(kPrefix); at != std::string_view::npos; at = tour_name.find(kPrefix, at + 1)) {
+    const std::string_view rest = tour_name.substr(at + kPrefix.size());
+    if (rest.size() >= kHexDigits &&
+        rest.substr(0, kHexDigits).find_first_not_of("0123456789abcdef") == std::string_view::npos)
+      return TourIdentity::kOther;
+  }
+  return TourIdentity::kUnknown;
+}
+
 struct CellPlanning::Impl {
   Impl(io::CellDescription cell, const std::vector<geometry::Contour>& contours, sequencing::PlanOptions options,
        const CellPlanningOptions& checks)
@@ -45,6 +67,10 @@ Interruption CellPlanning::Prepared::interrupted() const noexcept {
 
 std::optional<sequencing::Step> CellPlanning::Prepared::interrupted_in() const noexcept {
   return impl_ ? impl_->prepared.interrupted_in : std::nullopt;
+}
+const std::string& CellPlanning::Prepared::identity() const noexcept {
+  static const std::string none;
+  return impl_ ? impl_->prepared.identity : none;
 }
 
 CellPlanning::CellPlanning(io::CellDescription cell, const std::vector<geometry::Contour>& contours,
@@ -83,7 +109,9 @@ sequencing::PlanResult CellPlanning::plan(const sequencing::PlanControl& control
 double CellPlanning::write_gtsplib(const Prepared& p, const std::filesystem::path& file,
                                    const std::string& comment) const {
   if (!p.impl_) throw Error("CellPlanning::write_gtsplib: nothing was prepared");
-  const auto inst = p.impl_->prepared.instance();
+  const auto& prepared = p.impl_->prepared;
+  if (!prepared.graph) throw Error("CellPlanning::write_gtsplib: no E-GTSP was built (" + prepared.message + ")");
+  const auto inst = sequencing::make_instance(prepared.graph, instance_name(prepared.identity));
   gtsp::GtsplibWriteOptions wo;
   wo.scale = gtsp::gtsplib_scale_to_fit(inst);
   wo.comment = comment + "; costs times " + std::to_string(wo.scale);

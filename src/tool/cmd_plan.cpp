@@ -239,7 +239,22 @@ int run_plan(PlanArgs& a) {
   sequencing::PlanResult r;
   if (!a.import_tour.empty()) {
     printer.finish();
-    const std::vector<int> tour = gtsp::read_tour(a.import_tour);
+    std::string name;
+    const std::vector<int> tour = gtsp::read_tour(a.import_tour, &name);
+    switch (planning::tour_identity(name, prepared.identity())) {
+      case planning::TourIdentity::kMatches:
+        break;
+      case planning::TourIdentity::kOther:
+        throw Error(a.import_tour + ": the tour is of another E-GTSP (its NAME \"" + name + "\" names " +
+                    "another instance than this run's " + planning::instance_name(prepared.identity()) +
+                    ": another seed, other options or contours; export with --export-gtsp and solve it again)");
+      case planning::TourIdentity::kUnknown:
+        std::fprintf(stderr,
+                     "laserseq: warning: %s: its NAME carries no laserseq instance identity: it cannot be told "
+                     "whether the tour is of this run's E-GTSP (%s); it is checked like a solved one\n",
+                     a.import_tour.c_str(), planning::instance_name(prepared.identity()).c_str());
+        break;
+    }
     r = planning.decode(prepared, tour);
   } else {
     r = planning.solve(prepared, control);
@@ -247,7 +262,8 @@ int run_plan(PlanArgs& a) {
   printer.finish();
   stopped(r.interrupted, r.interrupted_in);
   const bool cancelled = signals.signal() != 0;
-  if (!a.write_tour.empty() && !r.tour.empty()) gtsp::write_tour(a.write_tour, r.tour, "laserseq", r.tour_cost);
+  if (!a.write_tour.empty() && !r.tour.empty())
+    gtsp::write_tour(a.write_tour, r.tour, planning::instance_name(prepared.identity()) + ".tour", r.tour_cost);
   if (!r.ok() && !r.has_plan()) {
     std::fprintf(stderr, "laserseq: plan: %s: %s\n", sequencing::to_string(r.status), r.message.c_str());
     if (cancelled) return 130;

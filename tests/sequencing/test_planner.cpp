@@ -292,6 +292,36 @@ TEST(Planner, GtsplibExportImportRoundTripGivesTheSamePlan) {
   EXPECT_EQ(back.tour_cost, r.tour_cost);
 }
 
+// An imported tour is held to the checks of a solved one, and a run's E-GTSP has an identity that tells a
+// tour of another run apart.
+TEST(Planner, ImportedTourIsVerifiedAndTheInstanceHasAnIdentity) {
+  const Sheet& s = sheet();
+  const auto sys = laserseq::io::make_system(s.cell);
+  const auto world = laserseq::io::contours_in_world(s.cell, s.w.contours);
+  const laserseq::cost::PerJointTime<9> metric(sys.limits());
+  const laserseq::sequencing::Planner a(sys, small_options(3), metric);
+  const auto pa = a.prepare(world);
+  const PlanResult ra = a.solve(pa);
+  ASSERT_TRUE(ra.ok()) << ra.message;
+  EXPECT_EQ(pa.identity.rfind("fnv1a64:", 0), 0u) << pa.identity;
+  EXPECT_EQ(pa.identity.size(), 8u + 16u);
+  EXPECT_EQ(a.prepare(world).identity, pa.identity);  // deterministic
+  const laserseq::sequencing::Planner other(sys, small_options(4), metric);
+  EXPECT_NE(other.prepare(world).identity, pa.identity);  // another seed: another instance
+  // The same tour decodes to the same plan; a planner whose move check rejects every move refuses it.
+  const PlanResult back = a.decode(pa, ra.tour);
+  ASSERT_TRUE(back.ok()) << back.message;
+  expect_same_plan(ra.plan, back.plan);
+  laserseq::sequencing::Planner strict(sys, small_options(3), metric);
+  strict.set_move_check([](const Eigen::VectorXd&, const Eigen::VectorXd&) { return std::string("rejected by the test"); });
+  const auto ps = strict.prepare(world);
+  EXPECT_EQ(ps.identity, pa.identity);  // the move check is not part of the instance
+  const PlanResult refused = strict.decode(ps, ra.tour);
+  EXPECT_EQ(refused.status, PlanStatus::kInfeasible);
+  EXPECT_NE(refused.message.find("rejected by the test"), std::string::npos) << refused.message;
+  EXPECT_TRUE(refused.plan.sequence.empty());
+}
+
 TEST(Planner, ForbiddenTourIsInfeasibleAndNamed) {
   const Sheet& s = sheet();
   CellPlanning planning(s.cell, s.w.contours, small_options(4));

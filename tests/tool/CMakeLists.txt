@@ -74,7 +74,8 @@ laserseq_add_check_test(cli_check_bad_option 2 "max_gap must be finite and > 0"
 set(sheet ${PROJECT_SOURCE_DIR}/examples/sheet)
 set(plandir ${work}/plan)
 file(MAKE_DIRECTORY ${plandir})
-set(small --samples 40 --samples-per-layer 30 --entry-candidates 24 --time-limit inf --iterations 30 --seed 3 -q)
+set(small_sizes --samples 40 --samples-per-layer 30 --entry-candidates 24 --time-limit inf --iterations 30 -q)
+set(small ${small_sizes} --seed 3)
 laserseq_add_cli_test(cli_plan_sheet 0 "check: plan OK.*wrote .*sheet-plan\\.json and .*sheet-plan\\.svg"
   plan --contours ${sheet}/contours.json --cell ${sheet}/cell.json ${small} --out ${plandir}/sheet-plan.json
   --svg ${plandir}/sheet-plan.svg --export-gtsp ${plandir}/sheet.gtsp --write-tour ${plandir}/sheet.tour)
@@ -84,7 +85,12 @@ laserseq_add_cli_test(cli_plan_checked_by_check 0 "plan OK"
 laserseq_add_cli_test(cli_plan_import_tour 0 "check: plan OK"
   plan --contours ${sheet}/contours.json --cell ${sheet}/cell.json ${small} --import-tour ${plandir}/sheet.tour
   --out ${plandir}/sheet-plan-imported.json --svg ${plandir}/sheet-plan-imported.svg)
-set_tests_properties(cli_plan_checked_by_check cli_plan_import_tour PROPERTIES FIXTURES_REQUIRED plan_files TIMEOUT 300)
+# The tour of seed 3 imported into a run of seed 4: its NAME carries the other instance's identity.
+laserseq_add_cli_test(cli_plan_import_tour_other_instance 1 "sheet\\.tour: the tour is of another E-GTSP"
+  plan --contours ${sheet}/contours.json --cell ${sheet}/cell.json ${small_sizes} --seed 4
+  --import-tour ${plandir}/sheet.tour)
+set_tests_properties(cli_plan_checked_by_check cli_plan_import_tour cli_plan_import_tour_other_instance PROPERTIES
+                     FIXTURES_REQUIRED plan_files TIMEOUT 300)
 laserseq_add_cli_test(cli_plan_missing_file nonzero "does not exist|not exist"
   plan --contours ${work}/no-such-file.json --cell ${sheet}/cell.json)
 laserseq_add_cli_test(cli_plan_contours_without_cell 1 "both --contours and --cell"

@@ -62,12 +62,13 @@ void write_gtsplib(std::ostream& out, const Instance<Cost>& inst, const GtsplibW
 template <CostFunction Cost>
 void write_gtsplib(const std::filesystem::path& path, const Instance<Cost>& inst, const GtsplibWriteOptions& opt = {});
 
-/// Reads a TSPLIB TOUR file (as GLKH writes it): the node ids of TOUR_SECTION, 0-based, up to the -1.
-/// Throws `Error` naming the file and line for a malformed file or a missing TOUR_SECTION.
-std::vector<int> read_tour(const std::filesystem::path& path);
+/// Reads a TSPLIB TOUR file (as GLKH writes it): the node ids of TOUR_SECTION, 0-based, up to the -1; its
+/// NAME into `*name` when given (left alone when the file has none). Throws `Error` naming the file and line
+/// for a malformed file or a missing TOUR_SECTION.
+std::vector<int> read_tour(const std::filesystem::path& path, std::string* name = nullptr);
 
 /// Reads TOUR text from a stream; `source` names it in error messages.
-std::vector<int> read_tour(std::istream& in, const std::string& source);
+std::vector<int> read_tour(std::istream& in, const std::string& source, std::string* name = nullptr);
 
 /// Writes a TSPLIB TOUR file for the 0-based node sequence `tour` (written 1-based), with the tour's
 /// cost in the COMMENT line when `cost` is finite.

@@ -23,6 +23,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "laserseq/core/stop.hpp"
@@ -33,6 +34,17 @@
 #include "laserseq/sequencing/result.hpp"
 
 namespace laserseq::planning {
+
+/// The GTSPLIB NAME of an exported E-GTSP of `identity` (CellPlanning::Prepared::identity):
+/// "laserseq-" and its 16 hex digits.
+[[nodiscard]] std::string instance_name(const std::string& identity);
+
+/// What a TOUR file's NAME says of the instance it was made for: kMatches when it carries `identity`
+/// (GLKH writes "NAME : <instance name>.<cost>.tour"), kOther when it carries another laserseq identity,
+/// kUnknown when it carries none (a tour from a tool that does not keep the name).
+enum class TourIdentity { kMatches, kOther, kUnknown };
+/// See TourIdentity.
+[[nodiscard]] TourIdentity tour_identity(std::string_view tour_name, const std::string& identity);
 
 /// The pipeline on a cell description, default metric and sampler, compiled (see the file comment).
 ///
@@ -56,6 +68,10 @@ class CellPlanning {
     [[nodiscard]] Interruption interrupted() const noexcept;
     /// The step it stopped, when it did.
     [[nodiscard]] std::optional<sequencing::Step> interrupted_in() const noexcept;
+    /// The E-GTSP's identity ("fnv1a64:" and 16 hex digits; empty when none was built): write_gtsplib names
+    /// the instance "laserseq-" and those digits, GLKH keeps the name in its tours, and `laserseq plan
+    /// --import-tour` compares it.
+    [[nodiscard]] const std::string& identity() const noexcept;
     /// Private state.
     struct Impl;
 
@@ -83,12 +99,13 @@ class CellPlanning {
   /// Solves with the built-in solver, decodes and verifies; the plan embeds the cell.
   [[nodiscard]] sequencing::PlanResult solve(const Prepared& p, const sequencing::PlanControl& control = {}) const;
   /// Decodes a tour from elsewhere (one node per cluster of the E-GTSP, in visiting order; the plan embeds
-  /// the cell). Throws laserseq::Error when it is not a tour of the instance.
+  /// the cell) and verifies its plan with every check a solved plan gets (status kInfeasible, no plan, when
+  /// it fails). Throws laserseq::Error when it is not a tour of the instance.
   [[nodiscard]] sequencing::PlanResult decode(const Prepared& p, std::span<const int> tour) const;
   /// The whole pipeline.
   [[nodiscard]] sequencing::PlanResult plan(const sequencing::PlanControl& control = {}) const;
-  /// Writes the prepared E-GTSP as a GTSPLIB file (AGTSP, integer costs scaled to fit; the scale and
-  /// `comment` in its COMMENT) that GLKH reads; returns the scale. Throws laserseq::Error when no E-GTSP
+  /// Writes the prepared E-GTSP as a GTSPLIB file (AGTSP, integer costs scaled to fit; NAME "laserseq-" and
+  /// the identity's hex digits, the scale and `comment` in its COMMENT) that GLKH reads; returns the scale. Throws laserseq::Error when no E-GTSP
   /// was built or the file cannot be written.
   double write_gtsplib(const Prepared& p, const std::filesystem::path& file, const std::string& comment) const;
 

@@ -90,6 +90,9 @@ struct Prepared {
   std::optional<Step> interrupted_in;               ///< the step it stopped
   StepTimes times;                                  ///< steps 1–3 and the build of step 4
   std::uint64_t seed = 0;                           ///< the seed of the run
+  /// The E-GTSP's identity (sequencing::instance_identity, "fnv1a64:…"), empty when none was built: what
+  /// an exported instance and a tour of it carry, so that a tour of another run is told apart.
+  std::string identity;
 
   /// The configuration E-GTSP (asymmetric). Throws laserseq::Error when none was built.
   [[nodiscard]] ConfigInstance<Config, Metric> instance() const {
@@ -182,14 +185,29 @@ class Planner {
   }
 
   /// Decodes a tour of the prepared E-GTSP (one node per cluster, in visiting order, from any cluster) into
-  /// a plan (step 5, without verification). Throws laserseq::Error when `tour` is not a tour of the
-  /// instance; a tour that uses a forbidden transition gives status kInfeasible with the transition named.
+  /// a plan (step 5) and verifies it as a solved one is verified — every trajectory sample through the
+  /// filters, the verifier, every move through the move check — but does not re-solve: a plan that fails
+  /// gives status kInfeasible naming the first failure, and no plan. Throws laserseq::Error when `tour` is
+  /// not a tour of the instance; a tour that uses a forbidden transition gives status kInfeasible with the
+  /// transition named.
   PlanResult decode(const PreparedType& p, std::span<const int> tour, const gtsp::SolverStats& stats = {}) const {
     if (p.status != PlanStatus::kOk) return unplanned(p);
     if (const std::string why = gtsp::tour_error(make_instance(p.graph), tour); !why.empty())
       throw Error("plan: the tour is not a tour of the E-GTSP: " + why);
     PlanResult r = base_result(p);
-    guarded(r, Step::kDecode, [&] { decoded(p, p.connectivity, p.graph, tour, stats, r); });
+    Failures failures;
+    guarded(r, Step::kDecode, [&] {
+      decoded(p, p.connectivity, p.graph, tour, stats, r);
+      if (r.status == PlanStatus::kOk)
+        failures = verify_plan(r.plan, r.tour, *p.graph, filters_, verifier_, move_check_);
+    });
+    r.verification.rounds = 1;
+    if (r.status == PlanStatus::kOk && !failures.empty()) {
+      r.status = PlanStatus::kInfeasible;
+      r.message = "the plan of the given tour fails the checks: " + failures.first();
+      r.plan.sequence.clear();
+      r.plan.intertask.clear();
+    }
     record_run(r);
     return r;
   }
@@ -405,6 +423,8 @@ class Planner {
       interrupted(p, control.stop.check(), Step::kSolve);
       p.status = status_of(p.interrupted);
       p.message = std::string("stopped while the E-GTSP was built (") + to_string(p.interrupted) + ")";
+    } else {
+      p.identity = instance_identity(*p.graph, metric_.name());
     }
     p.times.at(Step::kSolve) = seconds_since(t0);
     return p;

@@ -22,10 +22,13 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
 #include "laserseq/connectivity/reachability.hpp"
+#include "laserseq/core/digest.hpp"
 #include "laserseq/gtsp/instance.hpp"
 
 namespace laserseq::sequencing {
@@ -133,10 +136,37 @@ using ConfigInstance = gtsp::Instance<ConfigCost<Config, Metric>>;
 
 /// The instance over `graph` (shared, not copied).
 template <class Config, class Metric>
-ConfigInstance<Config, Metric> make_instance(std::shared_ptr<const ConfigGraph<Config, Metric>> graph) {
+ConfigInstance<Config, Metric> make_instance(std::shared_ptr<const ConfigGraph<Config, Metric>> graph,
+                                             std::string name = "laserseq configuration E-GTSP") {
   gtsp::Clustering clustering(graph->node_count(), graph->clusters);
   return ConfigInstance<Config, Metric>(std::move(clustering), ConfigCost<Config, Metric>{std::move(graph)},
-                                        gtsp::Symmetry::Asymmetric, "laserseq configuration E-GTSP");
+                                        gtsp::Symmetry::Asymmetric, std::move(name));
+}
+
+/// The identity of the configuration E-GTSP of `g`: a digest of everything its costs are computed from —
+/// the nodes (configurations, contours, roles, ends), the clusters, the reachability bits, the forbidden
+/// moves, the penalty — and `metric` (the metric's name). An exported instance carries it (in its NAME) so
+/// that a tour imported for it can be told apart from a tour of another run (another seed, other options or
+/// contours). O(nodes × joints + pairs).
+template <class Config, class Metric>
+[[nodiscard]] std::string instance_identity(const ConfigGraph<Config, Metric>& g, std::string_view metric) {
+  Fnv1a64 h;
+  h.text(metric).value(g.q.size()).value(g.penalty);
+  for (std::size_t v = 0; v < g.q.size(); ++v) {
+    for (Eigen::Index j = 0; j < g.q[v].size(); ++j) h.value(static_cast<double>(g.q[v][j]));
+    h.value(g.contour[v]).value(static_cast<int>(g.role[v])).value(static_cast<int>(g.end[v])).value(g.local[v]);
+  }
+  for (const auto& c : g.clusters) {
+    h.value(c.size());
+    for (const int v : c) h.value(v);
+  }
+  for (const auto* set : {&g.from_a, &g.from_b})
+    for (const ReachBits& b : *set) {
+      h.value(b.entries).value(b.exits);
+      if (!b.bits.empty()) h.bytes(b.bits.data(), b.bits.size());
+    }
+  for (const std::uint64_t m : g.forbidden_moves) h.value(m);
+  return h.str();
 }
 
 }  // namespace laserseq::sequencing
