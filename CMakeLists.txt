@@ -23,6 +23,7 @@ include(laserseqWarnings)
 laserseq_find_core_dependencies()
 
 add_library(laserseq
+  src/core/input_file.cpp
   src/gtsp/tsplib.cpp
   src/geometry/workpiece.cpp
   src/io/json_util.cpp

@@ -1,7 +1,9 @@
 // The collision world of a cell file.
 #include "laserseq/collision/cell_world.hpp"
 
+#include <algorithm>
 #include <map>
+#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -16,7 +18,8 @@ namespace {
 
 Shape to_shape(const io::CollisionObject& o, const Pose& parent, const std::string& fallback_name,
                const std::filesystem::path& folder,
-               std::map<std::pair<std::string, double>, std::shared_ptr<const TriangleMesh>>& meshes) {
+               std::map<std::pair<std::string, double>, std::shared_ptr<const TriangleMesh>>& meshes,
+               std::vector<std::string>* warnings) {
   Shape s;
   s.name = o.name.empty() ? fallback_name : o.name;
   s.pose = parent * o.pose;
@@ -34,7 +37,7 @@ Shape to_shape(const io::CollisionObject& o, const Pose& parent, const std::stri
       const std::filesystem::path file = (folder / o.path).lexically_normal();
       const double scale = io::metres_per(o.mesh_unit);
       auto& m = meshes[{file.string(), scale}];
-      if (!m) m = std::make_shared<const TriangleMesh>(read_stl(file, scale));
+      if (!m) m = std::make_shared<const TriangleMesh>(read_stl(file, scale, warnings));
       if (m->empty()) throw Error(file.string() + ": the mesh of \"" + s.name + "\" has no triangle");
       s.geometry = Mesh{m};
       break;
@@ -43,17 +46,33 @@ Shape to_shape(const io::CollisionObject& o, const Pose& parent, const std::stri
   return s;
 }
 
+// Link meshes 20× smaller than the arm are in the wrong unit (a KR 120's in metres declared as mm are 1000×).
+void check_link_mesh_size(const RobotGeometry& g, const kinematics::OpwParameters& p, const std::filesystem::path& folder) {
+  double largest = 0;
+  for (const auto& link : g.links)
+    for (const auto& shape : link)
+      if (const auto* m = std::get_if<Mesh>(&shape.geometry)) largest = std::max(largest, m->mesh->bounds().sizes().maxCoeff());
+  const double arm = p.c2 + p.c3;
+  if (largest < 0.05 * arm) {
+    std::ostringstream s;
+    s << folder.string() << ": the robot's link meshes span at most " << largest << " m, for an arm (c2 + c3) of "
+      << arm << " m: is their unit right (robot.collision.unit)?";
+    throw Error(s.str());
+  }
+}
+
 }  // namespace
 
-std::vector<Shape> environment_shapes(const io::CellDescription& cell, const std::filesystem::path& cell_folder) {
+std::vector<Shape> environment_shapes(const io::CellDescription& cell, const std::filesystem::path& cell_folder,
+                                      std::vector<std::string>* warnings) {
   std::map<std::pair<std::string, double>, std::shared_ptr<const TriangleMesh>> meshes;
   std::vector<Shape> out;
   for (std::size_t i = 0; i < cell.workpiece.collision.size(); ++i)
     out.push_back(to_shape(cell.workpiece.collision[i], cell.workpiece.pose, "workpiece[" + std::to_string(i) + "]",
-                           cell_folder, meshes));
+                           cell_folder, meshes, warnings));
   for (std::size_t i = 0; i < cell.obstacles.size(); ++i)
     out.push_back(to_shape(cell.obstacles[i], Pose::Identity(), "obstacle[" + std::to_string(i) + "]", cell_folder,
-                           meshes));
+                           meshes, warnings));
   return out;
 }
 
@@ -68,10 +87,14 @@ RobotGeometry robot_geometry(const io::CellDescription& cell, const std::filesys
   if (meshes) {
     if (options.robot == RobotShapes::kMeshes) {
       if (options.mesh_folder.empty()) throw Error("collision::CellWorldOptions: kMeshes needs a mesh_folder");
-      return robot_meshes(options.mesh_folder, names, options.mesh_metres_per_unit);
+      RobotGeometry g = robot_meshes(options.mesh_folder, names, options.mesh_metres_per_unit, options.mesh_warnings);
+      check_link_mesh_size(g, robot.parameters(), options.mesh_folder);
+      return g;
     }
-    return robot_meshes((cell_folder / described->meshes).lexically_normal(), names,
-                        io::metres_per(described->mesh_unit));
+    const std::filesystem::path folder = (cell_folder / described->meshes).lexically_normal();
+    RobotGeometry g = robot_meshes(folder, names, io::metres_per(described->mesh_unit), options.mesh_warnings);
+    check_link_mesh_size(g, robot.parameters(), folder);
+    return g;
   }
   std::vector<double> radii;
   if (options.capsule_radii) {
@@ -98,7 +121,7 @@ World make_world(const io::CellDescription& cell, const std::filesystem::path& c
     housing.size = *cell.scanner.housing;
   }
   return make_world(system, robot_geometry(cell, cell_folder, options), {housing.shape()},
-                    environment_shapes(cell, cell_folder), options.world);
+                    environment_shapes(cell, cell_folder, options.mesh_warnings), options.world);
 }
 
 }  // namespace laserseq::collision

@@ -11,7 +11,7 @@
 namespace laserseq::collision {
 
 RobotGeometry robot_meshes(const std::filesystem::path& folder, const std::vector<std::string>& link_names,
-                           double metres_per_unit) {
+                           double metres_per_unit, std::vector<std::string>* warnings) {
   RobotGeometry g;
   g.links.resize(link_names.size());
   for (std::size_t i = 0; i < link_names.size(); ++i) {
@@ -22,7 +22,7 @@ RobotGeometry robot_meshes(const std::filesystem::path& folder, const std::vecto
       for (const auto& n : link_names) expected += (expected.empty() ? "" : ", ") + n + ".stl";
       throw Error(file.string() + ": missing link mesh (the robot mesh folder holds " + expected + ")");
     }
-    auto mesh = std::make_shared<const TriangleMesh>(read_stl(file, metres_per_unit));
+    auto mesh = std::make_shared<const TriangleMesh>(read_stl(file, metres_per_unit, warnings));
     if (mesh->empty()) throw Error(file.string() + ": the link mesh has no triangle");
     g.links[i].push_back(make_shape(name, Mesh{std::move(mesh)}));
   }

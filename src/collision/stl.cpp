@@ -10,7 +10,9 @@
 #include <unordered_map>
 
 #include "laserseq/collision/mesh.hpp"
+#include "laserseq/core/detail/input_guard.hpp"
 #include "laserseq/core/error.hpp"
+#include "laserseq/core/input_file.hpp"
 
 namespace laserseq::collision {
 
@@ -20,22 +22,26 @@ static_assert(std::endian::native == std::endian::little, "STL reading assumes a
 
 constexpr std::size_t kHeader = 84;
 constexpr std::size_t kRecord = 50;
+// The largest coordinate magnitude of a mesh, m (the largest length of a cell file, docs/file-formats.md).
+constexpr double kMaxMeshCoordinate = 100.0;
 
 [[noreturn]] void fail(std::string_view source, const std::string& what) {
   throw Error(std::string(source) + ": " + what);
 }
 
-// Merges bitwise-equal vertices while a mesh is read.
+// Merges bitwise-equal vertices while a mesh is read, and drops degenerate (zero-area) facets.
 class MeshBuilder {
  public:
   MeshBuilder(std::string_view source, double scale) : source_(source), scale_(scale) {}
+  // Facets read, and of them dropped as degenerate (with the first one's index).
+  std::size_t facets = 0, degenerate = 0, first_degenerate = 0;
   void reserve(std::size_t triangles) {
     mesh_.triangles.reserve(triangles);
     index_.reserve(triangles);
   }
   void add(const std::array<std::array<double, 3>, 3>& v) {
-    const std::size_t t = mesh_.triangles.size();
-    std::array<std::uint32_t, 3> tri{};
+    const std::size_t t = facets++;
+    std::array<Vec3, 3> corners;
     for (int k = 0; k < 3; ++k) {
       const auto& p = v[static_cast<std::size_t>(k)];
       for (double c : p) {
@@ -44,12 +50,37 @@ class MeshBuilder {
           s << "triangle " << t << " (0-based) has a coordinate that is not finite (" << c << ")";
           fail(source_, s.str());
         }
+        if (!(std::abs(c * scale_) <= kMaxMeshCoordinate)) {
+          std::ostringstream s;
+          s << "triangle " << t << " (0-based) has a coordinate of " << c * scale_ << " m, beyond ±"
+            << kMaxMeshCoordinate << " m (larger than any cell: is the mesh's unit right?)";
+          fail(source_, s.str());
+        }
       }
-      tri[static_cast<std::size_t>(k)] = vertex(Vec3(p[0] * scale_, p[1] * scale_, p[2] * scale_));
+      corners[static_cast<std::size_t>(k)] = Vec3(p[0] * scale_, p[1] * scale_, p[2] * scale_);
     }
+    // A facet of zero area has no inside or outside and contributes nothing to collision tests.
+    if ((corners[1] - corners[0]).cross(corners[2] - corners[0]).squaredNorm() == 0.0) {
+      if (degenerate++ == 0) first_degenerate = t;
+      return;
+    }
+    std::array<std::uint32_t, 3> tri{};
+    for (std::size_t k = 0; k < 3; ++k) tri[k] = vertex(corners[k]);
     mesh_.triangles.push_back(tri);
   }
-  TriangleMesh take() { return std::move(mesh_); }
+  // The mesh; the facets dropped are reported to `warnings` (when not null); no facet left is an error.
+  TriangleMesh take(std::vector<std::string>* warnings) {
+    if (mesh_.empty()) {
+      fail(source_, facets == 0 ? std::string("the STL file has no facet")
+                                : "every one of its " + std::to_string(facets) + " facets has zero area");
+    }
+    if (degenerate > 0 && warnings != nullptr) {
+      warnings->push_back(std::string(source_) + ": " + std::to_string(degenerate) + " of " +
+                          std::to_string(facets) + " facets have zero area and were dropped (the first: triangle " +
+                          std::to_string(first_degenerate) + ", 0-based)");
+    }
+    return std::move(mesh_);
+  }
 
  private:
   struct Key {
@@ -84,7 +115,8 @@ float read_float(const char* p) noexcept {
   return f;
 }
 
-TriangleMesh parse_binary(std::string_view bytes, std::string_view source, double scale, std::uint32_t n) {
+TriangleMesh parse_binary(std::string_view bytes, std::string_view source, double scale, std::uint32_t n,
+                          std::vector<std::string>* warnings) {
   MeshBuilder b(source, scale);
   b.reserve(n);
   for (std::uint32_t t = 0; t < n; ++t) {
@@ -94,7 +126,7 @@ TriangleMesh parse_binary(std::string_view bytes, std::string_view source, doubl
       for (std::size_t c = 0; c < 3; ++c) v[k][c] = static_cast<double>(read_float(rec + 4 * (3 * k + c)));
     b.add(v);
   }
-  return b.take();
+  return b.take(warnings);
 }
 
 // Whitespace-separated tokens with line numbers.
@@ -122,7 +154,8 @@ class Tokens {
   int line_ = 1;
 };
 
-TriangleMesh parse_ascii(std::string_view text, std::string_view source, double scale) {
+TriangleMesh parse_ascii(std::string_view text, std::string_view source, double scale,
+                         std::vector<std::string>* warnings) {
   Tokens tok(text);
   (void)tok.next();  // "solid"
   tok.skip_line();   // its optional name
@@ -173,7 +206,7 @@ TriangleMesh parse_ascii(std::string_view text, std::string_view source, double 
     b.add(v);
     ++facet;
   }
-  return b.take();
+  return b.take(warnings);
 }
 
 bool looks_like_text(std::string_view bytes) noexcept {
@@ -183,6 +216,34 @@ bool looks_like_text(std::string_view bytes) noexcept {
     if (c == 0 || (c < 32 && !std::isspace(c))) return false;
   }
   return true;
+}
+
+TriangleMesh parse_stl_bytes(std::string_view bytes, std::string_view source, double metres_per_unit,
+                             std::vector<std::string>* warnings) {
+  if (!(metres_per_unit > 0) || !std::isfinite(metres_per_unit)) {
+    std::ostringstream s;
+    s << "the unit scale must be positive (value " << metres_per_unit << ")";
+    fail(source, s.str());
+  }
+  std::uint32_t n = 0;
+  if (bytes.size() >= kHeader) {
+    std::memcpy(&n, bytes.data() + 80, sizeof n);
+    if (bytes.size() == kHeader + kRecord * static_cast<std::size_t>(n))
+      return parse_binary(bytes, source, metres_per_unit, n, warnings);
+  }
+  std::size_t lead = 0;
+  while (lead < bytes.size() && std::isspace(static_cast<unsigned char>(bytes[lead]))) ++lead;
+  if (bytes.substr(lead, 5) == "solid" && looks_like_text(bytes)) return parse_ascii(bytes, source, metres_per_unit, warnings);
+  if (bytes.size() < kHeader)
+    fail(source, "not an STL file: " + std::to_string(bytes.size()) +
+                     " bytes, too short for a binary STL header, and no ASCII \"solid\"");
+  const std::size_t expect = kHeader + kRecord * static_cast<std::size_t>(n);
+  if (bytes.size() < expect)
+    fail(source, "truncated binary STL: its header announces " + std::to_string(n) + " triangles (" +
+                     std::to_string(expect) + " bytes), the file has " + std::to_string(bytes.size()) + " bytes");
+  fail(source, "not an STL file: " + std::to_string(bytes.size()) + " bytes, but a binary STL of the " +
+                   std::to_string(n) + " triangles its header would announce has " + std::to_string(expect) +
+                   ", and it does not start with an ASCII \"solid\"");
 }
 
 }  // namespace
@@ -197,39 +258,16 @@ TriangleMesh box_mesh(const Vec3& size) {
   return m;
 }
 
-TriangleMesh parse_stl(std::string_view bytes, std::string_view source, double metres_per_unit) {
-  if (!(metres_per_unit > 0) || !std::isfinite(metres_per_unit)) {
-    std::ostringstream s;
-    s << "the unit scale must be positive (value " << metres_per_unit << ")";
-    fail(source, s.str());
-  }
-  std::uint32_t n = 0;
-  if (bytes.size() >= kHeader) {
-    std::memcpy(&n, bytes.data() + 80, sizeof n);
-    if (bytes.size() == kHeader + kRecord * static_cast<std::size_t>(n))
-      return parse_binary(bytes, source, metres_per_unit, n);
-  }
-  std::size_t lead = 0;
-  while (lead < bytes.size() && std::isspace(static_cast<unsigned char>(bytes[lead]))) ++lead;
-  if (bytes.substr(lead, 5) == "solid" && looks_like_text(bytes)) return parse_ascii(bytes, source, metres_per_unit);
-  if (bytes.size() < kHeader)
-    fail(source, "not an STL file: " + std::to_string(bytes.size()) +
-                     " bytes, too short for a binary STL header, and no ASCII \"solid\"");
-  const std::size_t expect = kHeader + kRecord * static_cast<std::size_t>(n);
-  if (bytes.size() < expect)
-    fail(source, "truncated binary STL: its header announces " + std::to_string(n) + " triangles (" +
-                     std::to_string(expect) + " bytes), the file has " + std::to_string(bytes.size()) + " bytes");
-  fail(source, "not an STL file: " + std::to_string(bytes.size()) + " bytes, but a binary STL of the " +
-                   std::to_string(n) + " triangles its header would announce has " + std::to_string(expect) +
-                   ", and it does not start with an ASCII \"solid\"");
+TriangleMesh parse_stl(std::string_view bytes, std::string_view source, double metres_per_unit,
+                       std::vector<std::string>* warnings) {
+  return laserseq::detail::guard_input(source, [&] { return parse_stl_bytes(bytes, source, metres_per_unit, warnings); });
 }
 
-TriangleMesh read_stl(const std::filesystem::path& file, double metres_per_unit) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw Error(file.string() + ": cannot open the STL file");
-  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) throw Error(file.string() + ": cannot read the STL file");
-  return parse_stl(bytes, file.string(), metres_per_unit);
+TriangleMesh read_stl(const std::filesystem::path& file, double metres_per_unit, std::vector<std::string>* warnings,
+                      const ReadLimits& limits) {
+  const std::string source = file.string();
+  return laserseq::detail::guard_input(
+      source, [&] { return parse_stl(read_input_file(file, limits.stl, "STL"), source, metres_per_unit, warnings); });
 }
 
 std::string format_stl(const TriangleMesh& mesh, StlFormat format, std::string_view name) {

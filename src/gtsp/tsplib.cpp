@@ -18,6 +18,9 @@
 #include <system_error>
 #include <utility>
 
+#include "laserseq/core/detail/input_guard.hpp"
+#include "laserseq/core/input_file.hpp"
+
 namespace laserseq::gtsp {
 namespace {
 
@@ -66,18 +69,29 @@ std::string upper(std::string_view s) {
     if (c >= 'a' && c <= 'z') c = static_cast<char>(c - 'a' + 'A');
   return out;
 }
+// The shortest text that reads back as v.
+std::string number_text(double v) {
+  std::array<char, 32> buf{};
+  const auto r = std::to_chars(buf.data(), buf.data() + buf.size(), v);
+  return std::string(buf.data(), r.ptr);
+}
 std::string_view trim(std::string_view s) {
   while (!s.empty() && is_space(s.front())) s.remove_prefix(1);
   while (!s.empty() && is_space(s.back())) s.remove_suffix(1);
   return s;
 }
 
-std::string read_all(std::istream& in) {
+// The whole stream, refused once it holds more than `max_bytes` bytes.
+std::string read_all(std::istream& in, const std::string& source, std::uint64_t max_bytes, const char* kind) {
   std::string text;
   std::array<char, 1 << 16> chunk{};
   while (in.read(chunk.data(), static_cast<std::streamsize>(chunk.size())) || in.gcount() > 0) {
     text.append(chunk.data(), static_cast<std::size_t>(in.gcount()));
+    if (text.size() > max_bytes)
+      throw Error(source + ": more than " + std::to_string(max_bytes) + " bytes, the limit for " + kind +
+                  " files (raise laserseq::ReadLimits to read it)");
   }
+  if (in.bad()) throw Error(source + ": read error");
   return text;
 }
 
@@ -133,6 +147,8 @@ class Cursor {
   }
 
   [[nodiscard]] int line() const noexcept { return line_; }
+  /// Bytes of the text after the cursor.
+  [[nodiscard]] std::size_t bytes_left() const noexcept { return text_.size() - pos_; }
   /// The line of the last token read (for errors found at the end of the text).
   [[nodiscard]] int last_line() const noexcept { return last_line_; }
   [[nodiscard]] bool at_end() { return !skip_space(); }
@@ -266,6 +282,10 @@ double distance(WeightType type, const Coord& a, const Coord& b) {
 }
 
 constexpr int kMaxDimension = 1'000'000;  // beyond this a dense matrix cannot be held anyway
+// The largest weight or coordinate magnitude read: beyond 2^53 ≈ 9e15 doubles no longer hold every integer,
+// and sums of a tour's weights must stay finite.
+constexpr double kMaxWeight = 1e15;
+constexpr double kMaxCoordinate = 1e12;
 
 struct Header {
   std::string name;
@@ -309,28 +329,34 @@ void read_coords(Cursor& cur, int n, int section_line, std::vector<Coord>& coord
     seen[i] = 1;
     coords[i].x = cur.real("the x coordinate of node " + std::to_string(id));
     coords[i].y = cur.real("the y coordinate of node " + std::to_string(id));
+    if (!(std::abs(coords[i].x) <= kMaxCoordinate && std::abs(coords[i].y) <= kMaxCoordinate)) {
+      throw cur.error_at(cur.last_line(), "NODE_COORD_SECTION: node " + std::to_string(id) +
+                                   " has a coordinate beyond ±1e12 (its distances would not be exact)");
+    }
   }
 }
 
-void read_weights(Cursor& cur, int n, WeightFormat format, int section_line, DenseCost& cost) {
-  const auto nn = static_cast<std::size_t>(n);
-  std::size_t expected = 0;
+// The number of weights a section of `format` holds for n nodes.
+std::uint64_t weight_count(int n, WeightFormat format) {
+  const auto nn = static_cast<std::uint64_t>(n);
   switch (format) {
     case WeightFormat::FullMatrix:
-      expected = nn * nn;
-      break;
+      return nn * nn;
     case WeightFormat::UpperRow:
     case WeightFormat::LowerRow:
-      expected = nn * (nn - 1) / 2;
-      break;
+      return nn * (nn - 1) / 2;
     case WeightFormat::UpperDiagRow:
     case WeightFormat::LowerDiagRow:
-      expected = nn * (nn + 1) / 2;
-      break;
+      return nn * (nn + 1) / 2;
     case WeightFormat::Function:
     case WeightFormat::Unset:
       break;
   }
+  return 0;
+}
+
+void read_weights(Cursor& cur, int n, WeightFormat format, int section_line, DenseCost& cost) {
+  const std::uint64_t expected = weight_count(n, format);
   std::size_t count = 0;
   const bool mirror = format != WeightFormat::FullMatrix;  // triangular formats give both directions
   auto put = [&](int i, int j) {
@@ -342,6 +368,11 @@ void read_weights(Cursor& cur, int n, WeightFormat format, int section_line, Den
     }
     const double w = cur.real("a number (weight of " + std::to_string(i + 1) + " -> " + std::to_string(j + 1) +
                               ") in EDGE_WEIGHT_SECTION");
+    if (!(w >= 0 && w <= kMaxWeight) && i != j) {  // (the diagonal is never used: files put anything there)
+      throw cur.error_at(cur.last_line(), "EDGE_WEIGHT_SECTION: the weight of " + std::to_string(i + 1) + " -> " +
+                                              std::to_string(j + 1) + " is " + number_text(w) +
+                                              "; expected a weight in [0, 1e15]");
+    }
     cost.at(i, j) = w;
     if (mirror) cost.at(j, i) = w;
     ++count;
@@ -380,6 +411,10 @@ std::vector<std::vector<int>> read_sets(Cursor& cur, const Header& h, int sectio
   std::vector<int> id_line;                                // line where each set id was given (0 = not given)
   std::vector<int> owner(static_cast<std::size_t>(n), 0);  // 1-based set id of each node, 0 = none
   int groups = 0;
+  if (h.sets && *h.sets > n) {
+    throw cur.error_at(h.sets_line, "GTSP_SETS : " + std::to_string(*h.sets) + " exceeds DIMENSION " +
+                                        std::to_string(n) + " (every set holds at least one node)");
+  }
   while (starts_numeric(cur.peek())) {
     const int at = cur.line();
     const long long id = cur.integer("a set id");
@@ -445,11 +480,33 @@ std::vector<std::vector<int>> read_sets(Cursor& cur, const Header& h, int sectio
   return by_id;
 }
 
-}  // namespace
+// DIMENSION n, checked against the text and memory before anything of size n or n² is allocated: every
+// node is named in GTSP_SET_SECTION (at least 2 bytes each: a digit and a separator), and the dense cost
+// matrix has n² doubles.
+void check_dimension(const Cursor& cur, int line, int n, std::size_t text_bytes, const ReadLimits& limits) {
+  const auto nn = static_cast<std::uint64_t>(n);
+  if (2 * nn > text_bytes + 1) {
+    throw cur.error_at(line, "DIMENSION " + std::to_string(n) + " cannot be right: a GTSP_SET_SECTION of " +
+                                 std::to_string(n) + " nodes needs at least " + std::to_string(2 * nn - 1) +
+                                 " bytes, the whole file has " + std::to_string(text_bytes));
+  }
+  if (nn * nn * sizeof(double) > limits.dense_matrix) {
+    throw cur.error_at(line, "DIMENSION " + std::to_string(n) + ": its dense cost matrix would take " +
+                                 std::to_string(nn * nn * sizeof(double)) + " bytes, more than the limit of " +
+                                 std::to_string(limits.dense_matrix) + " (laserseq::ReadLimits::dense_matrix)");
+  }
+}
 
-DenseInstance read_gtsplib(std::istream& in, const std::string& source) {
-  const std::string text = read_all(in);
-  if (in.bad()) throw Error(source + ": read error");
+// A weight section of `expected` numbers needs at least 2·expected − 1 bytes of the text after it.
+void check_weight_count(const Cursor& cur, int line, int n, std::uint64_t expected, std::size_t bytes_left) {
+  if (expected > 0 && 2 * expected - 1 > bytes_left) {
+    throw cur.error_at(line, "EDGE_WEIGHT_SECTION: DIMENSION " + std::to_string(n) + " needs " +
+                                 std::to_string(expected) + " weights (at least " + std::to_string(2 * expected - 1) +
+                                 " bytes), only " + std::to_string(bytes_left) + " bytes follow");
+  }
+}
+
+DenseInstance parse_gtsplib(std::string_view text, const std::string& source, const ReadLimits& limits) {
   Cursor cur(text, source);
   Header h;
   std::vector<Coord> coords;
@@ -483,6 +540,7 @@ DenseInstance read_gtsplib(std::istream& in, const std::string& source) {
       }
     } else if (key == "DIMENSION") {
       h.dimension = positive_int(cur, cur.value(), "DIMENSION", kMaxDimension);
+      check_dimension(cur, line, *h.dimension, text.size(), limits);
     } else if (key == "GTSP_SETS") {
       h.sets = positive_int(cur, cur.value(), "GTSP_SETS", kMaxDimension);
       h.sets_line = line;
@@ -524,6 +582,7 @@ DenseInstance read_gtsplib(std::istream& in, const std::string& source) {
                            "EDGE_WEIGHT_SECTION, found " +
                                std::string(h.format == WeightFormat::Unset ? "none" : "FUNCTION"));
       }
+      check_weight_count(cur, line, n, weight_count(n, h.format), cur.bytes_left());
       cost = DenseCost(n);
       read_weights(cur, n, h.format, line, cost);
       have_weights = true;
@@ -574,17 +633,7 @@ DenseInstance read_gtsplib(std::istream& in, const std::string& source) {
   return {std::move(clustering), std::move(cost), sym, std::move(name)};
 }
 
-DenseInstance read_gtsplib(const std::filesystem::path& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw Error(path.string() + ": is a directory, expected a GTSPLIB file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(path.string() + ": cannot open the GTSPLIB file for reading");
-  return read_gtsplib(in, path.string());
-}
-
-std::vector<int> read_tour(std::istream& in, const std::string& source) {
-  const std::string text = read_all(in);
-  if (in.bad()) throw Error(source + ": read error");
+std::vector<int> parse_tour(std::string_view text, const std::string& source) {
   Cursor cur(text, source);
   std::optional<int> dimension;
   int dimension_line = 0;
@@ -631,12 +680,28 @@ std::vector<int> read_tour(std::istream& in, const std::string& source) {
   return tour;
 }
 
-std::vector<int> read_tour(const std::filesystem::path& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw Error(path.string() + ": is a directory, expected a TOUR file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(path.string() + ": cannot open the TOUR file for reading");
-  return read_tour(in, path.string());
+}  // namespace
+
+DenseInstance read_gtsplib(std::istream& in, const std::string& source, const ReadLimits& limits) {
+  return laserseq::detail::guard_input(
+      source, [&] { return parse_gtsplib(read_all(in, source, limits.gtsplib, "GTSPLIB"), source, limits); });
+}
+
+DenseInstance read_gtsplib(const std::filesystem::path& path, const ReadLimits& limits) {
+  const std::string source = path.string();
+  return laserseq::detail::guard_input(
+      source, [&] { return parse_gtsplib(read_input_file(path, limits.gtsplib, "GTSPLIB"), source, limits); });
+}
+
+std::vector<int> read_tour(std::istream& in, const std::string& source, const ReadLimits& limits) {
+  return laserseq::detail::guard_input(source,
+                                       [&] { return parse_tour(read_all(in, source, limits.tour, "TOUR"), source); });
+}
+
+std::vector<int> read_tour(const std::filesystem::path& path, const ReadLimits& limits) {
+  const std::string source = path.string();
+  return laserseq::detail::guard_input(
+      source, [&] { return parse_tour(read_input_file(path, limits.tour, "TOUR"), source); });
 }
 
 void write_tour(std::ostream& out, std::span<const int> tour, const std::string& name, double cost) {

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <sstream>
 #include <utility>
 
 #include "cell_json.hpp"
@@ -27,6 +28,41 @@ double positive(const Node& n, double value, const char* what) {
   return value;
 }
 
+// A number of a joint limit, in range for a revolute joint (degrees in the file) or a prismatic one (unit).
+double joint_value(const Node& n, bool angular, double scale) {
+  if (angular) {
+    const double max_deg = kMaxJointTurns * 360.0;
+    std::ostringstream s;
+    s << "a joint limit must lie within ±" << max_deg << "° (" << kMaxJointTurns << " turns)";
+    return n.within(-max_deg, max_deg, s.str()) * scale;
+  }
+  return n.bounded_length();
+}
+
+// The most a speed (per = "/s") or an acceleration (per = "/s²") may be: `max_angular` °/s… or `max_linear` m/s….
+struct RateBound {
+  double max_angular;
+  double max_linear;
+  const char* per;
+};
+constexpr RateBound kSpeedBound{kMaxAngularSpeedDeg, kMaxLinearSpeed, "/s"};
+constexpr RateBound kAccelerationBound{kMaxAngularAccelerationDeg, kMaxLinearAcceleration, "/s²"};
+
+// A speed or acceleration limit: positive, and within `bound`.
+double rate(const Node& n, bool angular, double scale, const RateBound& bound, const char* what) {
+  const double max_angular = bound.max_angular, max_linear = bound.max_linear;
+  const double v = positive(n, n.number() * scale, what);
+  const double max = angular ? max_angular * kDeg : max_linear;
+  if (!(v <= max)) {
+    std::ostringstream s;
+    s << what << " must be at most " << (angular ? max_angular : max_linear / n.context().metres_per_unit)
+      << (angular ? "°" : (n.context().metres_per_unit == 1.0 ? " m" : " mm"))
+      << bound.per << " (value " << describe(n.json()) << ")";
+    n.fail(s.str());
+  }
+  return v;
+}
+
 // Limits of `joints` joints. `angular[j]`: joint j is an angle (degrees in the file) or a length (unit).
 JointLimitsDescription read_limits(const Node& n, const std::vector<bool>& angular, const char* lo_key,
                                    const char* hi_key, const char* v_key, const char* a_key) {
@@ -39,9 +75,10 @@ JointLimitsDescription read_limits(const Node& n, const std::vector<bool>& angul
   const double k = n.context().metres_per_unit;
   for (std::size_t j = 0; j < count; ++j) {
     const double s = angular[j] ? kDeg : k;
-    l.lower.push_back(lo[j].number() * s);
-    l.upper.push_back(hi[j].number() * s);
-    l.max_velocity.push_back(positive(v[j], v[j].number() * s, "a speed limit"));
+    l.lower.push_back(joint_value(lo[j], angular[j], s));
+    l.upper.push_back(joint_value(hi[j], angular[j], s));
+    l.max_velocity.push_back(
+        rate(v[j], angular[j], s, kSpeedBound, "a speed limit"));
     if (l.lower[j] > l.upper[j])
       lo[j].fail("lower limit " + describe(lo[j].json()) + " exceeds upper limit " + describe(hi[j].json()) + " (" +
                  hi.path() + "[" + std::to_string(j) + "])");
@@ -49,8 +86,8 @@ JointLimitsDescription read_limits(const Node& n, const std::vector<bool>& angul
   if (const auto a = n.find(a_key)) {
     a->expect_size(count);
     for (std::size_t j = 0; j < count; ++j)
-      l.max_acceleration.push_back(
-          positive((*a)[j], (*a)[j].number() * (angular[j] ? kDeg : k), "an acceleration limit"));
+      l.max_acceleration.push_back(rate((*a)[j], angular[j], angular[j] ? kDeg : k, kAccelerationBound,
+                                        "an acceleration limit"));
   }
   return l;
 }
@@ -69,16 +106,16 @@ CollisionObject read_object(const Node& n) {
   if (t == "box") {
     o.shape = CollisionObject::Shape::kBox;
     const Node s = n.at("size");
-    o.size = s.vec3(n.context().metres_per_unit);
+    o.size = s.position();
     for (std::size_t i = 0; i < 3; ++i) positive(s[i], o.size[static_cast<Eigen::Index>(i)], "a box side");
     reject({"radius", "length", "path", "unit"});
   } else if (t == "sphere" || t == "cylinder") {
     o.shape = t == "sphere" ? CollisionObject::Shape::kSphere : CollisionObject::Shape::kCylinder;
     const Node r = n.at("radius");
-    o.radius = positive(r, r.length(), "the radius");
+    o.radius = positive(r, r.bounded_length(), "the radius");
     if (t == "cylinder") {
       const Node l = n.at("length");
-      o.length = positive(l, l.length(), "the length");
+      o.length = positive(l, l.bounded_length(), "the length");
       reject({"size", "path", "unit"});
     } else {
       reject({"size", "length", "path", "unit"});
@@ -136,7 +173,7 @@ RobotCollisionDescription read_robot_collision(const Node& n) {
     if (const auto u = n.find("unit")) u->fail("not a field of capsules (the unit goes with \"meshes\")");
     if (const auto r = n.find("radii")) {
       r->expect_size(7);
-      for (std::size_t i = 0; i < 7; ++i) c.capsule_radii.push_back(positive((*r)[i], (*r)[i].length(), "a radius"));
+      for (std::size_t i = 0; i < 7; ++i) c.capsule_radii.push_back(positive((*r)[i], (*r)[i].bounded_length(), "a radius"));
     }
   }
   return c;
@@ -175,16 +212,19 @@ RobotDescription read_robot(const Node& n) {
   if (params) {
     params->expect_fields({"a1", "a2", "b", "c1", "c2", "c3", "c4", "offsets_deg", "signs"});
     OpwDescription p;
-    p.a1 = params->at("a1").length();
-    p.a2 = params->at("a2").length();
-    p.b = params->at("b").length();
-    p.c1 = params->at("c1").length();
-    p.c2 = positive(params->at("c2"), params->at("c2").length(), "c2");
-    p.c3 = params->at("c3").length();
-    p.c4 = params->at("c4").length();
+    p.a1 = params->at("a1").bounded_length();
+    p.a2 = params->at("a2").bounded_length();
+    p.b = params->at("b").bounded_length();
+    p.c1 = params->at("c1").bounded_length();
+    p.c2 = positive(params->at("c2"), params->at("c2").bounded_length(), "c2");
+    p.c3 = params->at("c3").bounded_length();
+    p.c4 = params->at("c4").bounded_length();
     if (p.c4 < 0) params->at("c4").fail("must be >= 0 (value " + describe(params->at("c4").json()) + ")");
     if (!(std::hypot(p.a2, p.c3) > 0)) params->at("c3").fail("a2 and c3 must not both be 0");
-    const auto off = params->at("offsets_deg").numbers(6, kDeg);
+    const Node offsets = params->at("offsets_deg");
+    offsets.expect_size(6);
+    std::array<double, 6> off{};
+    for (std::size_t j = 0; j < 6; ++j) off[j] = joint_value(offsets[j], true, kDeg);
     const Node signs = params->at("signs");
     const auto sg = signs.numbers(6);
     for (std::size_t j = 0; j < 6; ++j) {
@@ -212,8 +252,9 @@ ScannerDescription read_scanner(const Node& n) {
   if (s.kind != "two_mirror")
     kind.fail("expected \"two_mirror\" (the only scanner kind so far), got " + describe(kind.json()));
   s.mount = read_pose(n.at("mount"));
-  s.mirror_spacing = positive(n.at("mirror_spacing"), n.at("mirror_spacing").length(), "mirror_spacing");
-  s.working_distance = positive(n.at("working_distance"), n.at("working_distance").length(), "working_distance");
+  s.mirror_spacing = positive(n.at("mirror_spacing"), n.at("mirror_spacing").bounded_length(), "mirror_spacing");
+  s.working_distance =
+      positive(n.at("working_distance"), n.at("working_distance").bounded_length(), "working_distance");
   const Node m = n.at("mirrors");
   m.expect_fields({"lower_deg", "upper_deg", "speed_deg_s", "acceleration_deg_s2"});
   const JointLimitsDescription ml =
@@ -221,14 +262,14 @@ ScannerDescription read_scanner(const Node& n) {
   const Node f = n.at("focus");
   f.expect_fields({"lower", "upper", "speed", "acceleration"});
   JointLimitsDescription fl;
-  fl.lower = {f.at("lower").length()};
-  fl.upper = {f.at("upper").length()};
-  fl.max_velocity = {positive(f.at("speed"), f.at("speed").length(), "the focus speed")};
+  fl.lower = {f.at("lower").bounded_length()};
+  fl.upper = {f.at("upper").bounded_length()};
+  fl.max_velocity = {rate(f.at("speed"), false, n.context().metres_per_unit, kSpeedBound, "the focus speed")};
   if (fl.lower[0] > fl.upper[0])
     f.at("lower").fail("lower limit " + describe(f.at("lower").json()) + " exceeds upper limit " +
                        describe(f.at("upper").json()));
   if (const auto a = f.find("acceleration"))
-    fl.max_acceleration = {positive(*a, a->length(), "the focus acceleration")};
+    fl.max_acceleration = {rate(*a, false, n.context().metres_per_unit, kAccelerationBound, "the focus acceleration")};
   if (ml.max_acceleration.empty() != fl.max_acceleration.empty())
     n.fail("give accelerations for both the mirrors and the focus, or for neither");
   s.limits = ml;
@@ -239,7 +280,7 @@ ScannerDescription read_scanner(const Node& n) {
   if (const auto h = n.find("housing")) {
     h->expect_fields({"size"});
     const Node size = h->at("size");
-    const Vec3 v = size.vec3(n.context().metres_per_unit);
+    const Vec3 v = size.position();
     for (std::size_t i = 0; i < 3; ++i) positive(size[i], v[static_cast<Eigen::Index>(i)], "a housing side");
     s.housing = v;
   }
@@ -391,13 +432,15 @@ void validate_cell(const CellDescription& c, const std::string& where) {
 }  // namespace detail
 
 CellDescription parse_cell(std::string_view text, std::string_view source, Warnings* warnings) {
-  Context ctx{std::string(source), warnings, 1.0};
-  const Json doc = detail::parse_document(text, ctx);
-  return detail::read_cell_node(Node(doc, "", ctx));
+  return detail::guard_json(source, [&] {
+    Context ctx{std::string(source), warnings, 1.0};
+    const Json doc = detail::parse_document(text, ctx);
+    return detail::read_cell_node(Node(doc, "", ctx));
+  });
 }
 
-CellDescription read_cell(const std::filesystem::path& file, Warnings* warnings) {
-  return parse_cell(detail::read_text_file(file), file.string(), warnings);
+CellDescription read_cell(const std::filesystem::path& file, Warnings* warnings, const ReadLimits& limits) {
+  return parse_cell(detail::read_text_file(file, limits.cell, "cell"), file.string(), warnings);
 }
 
 std::string format_cell(const CellDescription& cell, const WriteOptions& options) {

@@ -27,9 +27,8 @@ geometry::Contour read_contour(const Node& n, const geometry::ProcessData& defau
   geometry::Closure closure = geometry::Closure::kDetect;
   if (const auto c = n.find("closed")) closure = c->boolean() ? geometry::Closure::kClosed : geometry::Closure::kOpen;
   const Node pts = n.at("points");
-  const double k = n.context().metres_per_unit;
   std::vector<Vec3> points(pts.size());
-  for (std::size_t i = 0; i < points.size(); ++i) points[i] = pts[i].vec3(k);
+  for (std::size_t i = 0; i < points.size(); ++i) points[i] = pts[i].position();
   const auto normals_node = n.find("normals");
   const auto normal_node = n.find("normal");
   if (normals_node && normal_node) normal_node->fail("give either \"normal\" or \"normals\", not both");
@@ -37,13 +36,13 @@ geometry::Contour read_contour(const Node& n, const geometry::ProcessData& defau
     n.fail("missing required field: \"normal\" (one for a planar contour) or \"normals\" (one per point)");
   std::vector<Vec3> normals;
   if (normal_node) {
-    normals.push_back(normal_node->vec3(1.0));
+    normals.push_back(normal_node->direction());
   } else {
     if (normals_node->size() != points.size())
       normals_node->fail("expected one normal per point (" + std::to_string(points.size()) + "), got " +
                          std::to_string(normals_node->size()));
     normals.resize(points.size());
-    for (std::size_t i = 0; i < normals.size(); ++i) normals[i] = (*normals_node)[i].vec3(1.0);
+    for (std::size_t i = 0; i < normals.size(); ++i) normals[i] = (*normals_node)[i].direction();
   }
   geometry::ProcessData process = defaults;
   if (const auto p = n.find("process")) process = detail::read_process(*p, defaults);
@@ -56,9 +55,8 @@ geometry::Contour read_contour(const Node& n, const geometry::ProcessData& defau
   }
 }
 
-}  // namespace
-
-std::vector<geometry::Contour> parse_contours(std::string_view text, std::string_view source, Warnings* warnings) {
+std::vector<geometry::Contour> parse_contours_text(std::string_view text, std::string_view source,
+                                                   Warnings* warnings) {
   Context ctx{std::string(source), warnings, 1.0};
   const Json doc = detail::parse_document(text, ctx);
   const Node root(doc, "", ctx);
@@ -81,9 +79,15 @@ std::vector<geometry::Contour> parse_contours(std::string_view text, std::string
   }
   return out;
 }
+}  // namespace
 
-std::vector<geometry::Contour> read_contours(const std::filesystem::path& file, Warnings* warnings) {
-  return parse_contours(detail::read_text_file(file), file.string(), warnings);
+std::vector<geometry::Contour> parse_contours(std::string_view text, std::string_view source, Warnings* warnings) {
+  return detail::guard_json(source, [&] { return parse_contours_text(text, source, warnings); });
+}
+
+std::vector<geometry::Contour> read_contours(const std::filesystem::path& file, Warnings* warnings,
+                                             const ReadLimits& limits) {
+  return parse_contours(detail::read_text_file(file, limits.contours, "contour"), file.string(), warnings);
 }
 
 std::string format_contours(const std::vector<geometry::Contour>& contours, const WriteOptions& o) {

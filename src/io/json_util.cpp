@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "laserseq/core/error.hpp"
+#include "laserseq/core/input_file.hpp"
 
 namespace laserseq::io::detail {
 
@@ -130,6 +131,41 @@ std::vector<double> Node::numbers(std::size_t n, double scale) const {
   return v;
 }
 
+double Node::within(double lo, double hi, const std::string& what) const {
+  const double v = number();
+  if (!(v >= lo && v <= hi)) fail(what + " (value " + describe(*j_) + ")");
+  return v;
+}
+
+namespace {
+std::string length_range(const Context& ctx) {
+  std::ostringstream s;
+  s << "must lie within ±" << kMaxLength / ctx.metres_per_unit << " "
+    << (ctx.metres_per_unit == 1.0 ? "m" : "mm") << " (" << kMaxLength << " m, larger than any cell)";
+  return s.str();
+}
+}  // namespace
+
+double Node::bounded_length() const {
+  const double v = length();
+  if (!(std::abs(v) <= kMaxLength)) fail(length_range(*ctx_) + ", got " + describe(*j_));
+  return v;
+}
+
+Vec3 Node::position() const {
+  expect_size(3);
+  return Vec3((*this)[0].bounded_length(), (*this)[1].bounded_length(), (*this)[2].bounded_length());
+}
+
+Vec3 Node::direction() const {
+  Vec3 v = vec3(1.0);
+  // Scaled by the largest component first, so that [1e308, 1e308, 1e308] or [1e-320, 0, 0] keep their
+  // direction instead of overflowing or underflowing to a zero vector.
+  // (A zero vector is returned as it is, for the geometry's own message.)
+  const double m = v.cwiseAbs().maxCoeff();
+  return m > 0 && (m > 1e100 || m < 1e-100) ? Vec3(v / m) : v;
+}
+
 Vec3 Node::vec3(double scale) const {
   const auto v = numbers(3, scale);
   return Vec3(v[0], v[1], v[2]);
@@ -194,7 +230,7 @@ LengthUnit read_unit(const Node& root) {
 Pose read_pose(const Node& n) {
   n.expect_fields({"position", "rpy_deg", "quaternion_wxyz"});
   Pose p = Pose::Identity();
-  p.translation() = n.at("position").vec3(n.context().metres_per_unit);
+  p.translation() = n.at("position").position();
   const auto rpy = n.find("rpy_deg");
   const auto quat = n.find("quaternion_wxyz");
   if (rpy && quat) quat->fail("give either rpy_deg or quaternion_wxyz, not both");
@@ -314,12 +350,8 @@ std::string pretty(const OJson& j) {
   return out;
 }
 
-std::string read_text_file(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw Error(file.string() + ": cannot open the file for reading");
-  std::string s((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) throw Error(file.string() + ": read error");
-  return s;
+std::string read_text_file(const std::filesystem::path& file, std::uint64_t max_bytes, std::string_view kind) {
+  return read_input_file(file, max_bytes, kind);
 }
 
 void write_text_file(const std::filesystem::path& file, const std::string& text) {

@@ -12,6 +12,8 @@
 #include <string_view>
 #include <vector>
 
+#include "laserseq/core/detail/input_guard.hpp"
+#include "laserseq/core/error.hpp"
 #include "laserseq/core/types.hpp"
 #include "laserseq/io/common.hpp"
 
@@ -19,6 +21,15 @@ namespace laserseq::io::detail {
 
 using Json = nlohmann::json;
 using OJson = nlohmann::ordered_json;
+
+// The sense checks of values in files (docs/file-formats.md, "Value ranges"): larger values are typing
+// errors or wrong units, and would make the planner's loops run for ever or its arithmetic overflow.
+inline constexpr double kMaxLength = 100.0;             // m: any length, position or size in a cell
+inline constexpr double kMaxLinearSpeed = 1000.0;       // m/s
+inline constexpr double kMaxLinearAcceleration = 1e6;   // m/s²
+inline constexpr double kMaxJointTurns = 10.0;          // |joint limit| in turns (3600°)
+inline constexpr double kMaxAngularSpeedDeg = 360000.0; // °/s (1000 turns/s; a galvo mirror: ~35,000 °/s)
+inline constexpr double kMaxAngularAccelerationDeg = 1e9;  // °/s²
 
 // What every node of one document shares.
 struct Context {
@@ -53,6 +64,14 @@ class Node {
   // Scalars.
   [[nodiscard]] double number() const;  // finite
   [[nodiscard]] double length() const { return number() * ctx_->metres_per_unit; }
+  // A length (unit applied) with |value| <= kMaxLength m.
+  [[nodiscard]] double bounded_length() const;
+  // Three lengths (unit applied), each with |value| <= kMaxLength m: a position or a size.
+  [[nodiscard]] Vec3 position() const;
+  // A direction: three numbers, rescaled when their length would overflow or underflow a double.
+  [[nodiscard]] Vec3 direction() const;
+  // number() with lo <= value <= hi; `what` names the quantity and the range in the message.
+  [[nodiscard]] double within(double lo, double hi, const std::string& what) const;
   [[nodiscard]] double angle() const;  // degrees in the file, rad returned
   [[nodiscard]] std::string string() const;
   [[nodiscard]] bool boolean() const;
@@ -91,7 +110,21 @@ OJson out_angles(const std::vector<double>& v, const WriteOptions& o);
 // Two-space-indented JSON in which arrays of numbers stay on one line.
 std::string pretty(const OJson& j);
 
-std::string read_text_file(const std::filesystem::path& file);
+// The text of a file of `kind` ("contour", "cell", "plan"), a regular file of at most max_bytes bytes.
+std::string read_text_file(const std::filesystem::path& file, std::uint64_t max_bytes, std::string_view kind);
+
+// Runs `read()`, turning nlohmann::json exceptions and the standard library's input failures (see
+// core/detail/input_guard.hpp) into laserseq::Error naming `source`.
+template <class Read>
+decltype(auto) guard_json(std::string_view source, Read&& read) {
+  return laserseq::detail::guard_input(source, [&]() -> decltype(auto) {
+    try {
+      return std::forward<Read>(read)();
+    } catch (const Json::exception& e) {
+      throw Error(std::string(source) + ": invalid JSON value: " + e.what());
+    }
+  });
+}
 void write_text_file(const std::filesystem::path& file, const std::string& text);
 
 }  // namespace laserseq::io::detail

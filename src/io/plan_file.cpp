@@ -264,16 +264,20 @@ OJson trajectory_json(const std::vector<TrajectoryPoint>& v, const JointScale& j
   return a;
 }
 
-}  // namespace
-
-PlanDescription parse_plan(std::string_view text, std::string_view source, Warnings* warnings) {
+PlanDescription parse_plan_text(std::string_view text, std::string_view source, Warnings* warnings) {
   Context ctx{std::string(source), warnings, 1.0};
   const Json doc = detail::parse_document(text, ctx);
   return read_plan_node(Node(doc, "", ctx));
 }
 
-PlanDescription read_plan(const std::filesystem::path& file, Warnings* warnings) {
-  return parse_plan(detail::read_text_file(file), file.string(), warnings);
+}  // namespace
+
+PlanDescription parse_plan(std::string_view text, std::string_view source, Warnings* warnings) {
+  return detail::guard_json(source, [&] { return parse_plan_text(text, source, warnings); });
+}
+
+PlanDescription read_plan(const std::filesystem::path& file, Warnings* warnings, const ReadLimits& limits) {
+  return parse_plan(detail::read_text_file(file, limits.plan, "plan"), file.string(), warnings);
 }
 
 std::vector<kinematics::JointInfo> plan_joints(const PlanDescription& plan) {
@@ -380,8 +384,8 @@ void write_plan(const std::filesystem::path& file, const PlanDescription& plan, 
   detail::write_text_file(file, format_plan(plan, options));
 }
 
-std::string file_digest(const std::filesystem::path& file) {
-  const std::string bytes = detail::read_text_file(file);
+std::string file_digest(const std::filesystem::path& file, std::uint64_t max_bytes) {
+  const std::string bytes = detail::read_text_file(file, max_bytes, "referenced");
   std::uint64_t h = 0xcbf29ce484222325ULL;
   for (char c : bytes) {
     h ^= static_cast<unsigned char>(c);

@@ -1,6 +1,7 @@
 // Private: process data in files (contour files, and the defaults at their top).
 #pragma once
 
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <sstream>
@@ -16,7 +17,11 @@ inline geometry::ProcessData read_process(const Node& n, geometry::ProcessData b
   n.expect_fields(
       {"speed", "max_travel_deg", "max_work_deg", "travel_deg", "work_deg", "max_incidence_deg", "rotation_deg"});
   auto range = [](const Node& r, double& lo, double& hi) {
-    const auto v = r.numbers(2, std::numbers::pi / 180.0);
+    r.expect_size(2);
+    const double max_deg = kMaxJointTurns * 360.0;
+    const std::string what = "an angle here must lie within ±" + std::to_string(static_cast<int>(max_deg)) + "°";
+    const std::array<double, 2> v{r[0].within(-max_deg, max_deg, what) * std::numbers::pi / 180.0,
+                                  r[1].within(-max_deg, max_deg, what) * std::numbers::pi / 180.0};
     if (v[0] > v[1]) {
       std::ostringstream s;
       s << "lower limit " << r[0].number() << "° exceeds upper limit " << r[1].number() << "°";
@@ -34,6 +39,9 @@ inline geometry::ProcessData read_process(const Node& n, geometry::ProcessData b
   if (const auto s = n.find("speed")) {
     base.speed = s->length();
     if (!(base.speed > 0)) s->fail("speed must be positive (value " + describe(s->json()) + ")");
+    if (!(base.speed <= kMaxLinearSpeed))
+      s->fail("speed must be at most " + std::to_string(static_cast<int>(kMaxLinearSpeed)) + " m/s (value " +
+              describe(s->json()) + ")");
   }
   const auto cone = n.find("max_incidence_deg");
   const bool box = n.has("max_travel_deg") || n.has("max_work_deg") || n.has("travel_deg") || n.has("work_deg");

@@ -124,9 +124,46 @@ TEST(CellWorld, MeshObstaclesAreReadOnceAndNamedWhenMissing) {
     (void)make_world(cell, folder);
     ADD_FAILURE();
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("missing.stl: cannot open"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("missing.stl: the STL file does not exist"), std::string::npos) << e.what();
   }
+  // A mesh path that is a directory names it; zero-area facets go to the warning list.
+  std::filesystem::create_directories(folder / "sub");
+  cell.obstacles[1].path = "sub";
+  try {
+    (void)environment_shapes(cell, folder);
+    ADD_FAILURE();
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()), (folder / "sub").string() + ": is a directory, expected a STL file");
+  }
+  TriangleMesh sliver = box_mesh(Vec3(200, 100, 50));
+  sliver.triangles.push_back({0, 0, 1});
+  write_stl(folder / "sliver.stl", sliver, StlFormat::kAscii);
+  cell.obstacles[1].path = "sliver.stl";
+  std::vector<std::string> warnings;
+  const auto shapes = environment_shapes(cell, folder, &warnings);
+  EXPECT_EQ(std::get<Mesh>(shapes[8].geometry).mesh->size(), 12u);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_EQ(warnings[0], (folder / "sliver.stl").string() +
+                             ": 1 of 13 facets have zero area and were dropped (the first: triangle 12, 0-based)");
   std::filesystem::remove_all(folder);
+}
+
+TEST(CellWorld, LinkMeshesOfTheWrongUnitAreRefused) {
+  io::CellDescription cell = reference_cell();
+  // The KR 120's meshes are in metres: declared as mm, the robot would be 1000× too small.
+  cell.robot.collision =
+      io::RobotCollisionDescription{testing::kr120_mesh_folder().string(), io::LengthUnit::kMillimetre, {}};
+  try {
+    (void)robot_geometry(cell, kCellFolder);
+    ADD_FAILURE();
+  } catch (const Error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("the robot's link meshes span at most 0.00"), std::string::npos) << what;
+    EXPECT_NE(what.find("is their unit right (robot.collision.unit)?"), std::string::npos) << what;
+  }
+  CellWorldOptions o = mesh_options();
+  o.mesh_metres_per_unit = 1e-3;
+  EXPECT_THROW((void)robot_geometry(cell, kCellFolder, o), Error);
 }
 
 TEST(CellWorld, FilteredSamplingKeepsFreeConfigurationsThatSeeTheirSpot) {

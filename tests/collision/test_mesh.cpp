@@ -1,7 +1,11 @@
 // STL reading and writing: round trips in both encodings, the KR 120 meshes against their own headers,
-// and the errors for truncated, non-STL and non-finite files.
+// and the errors for truncated, non-STL, non-finite, out-of-range, degenerate and non-regular files.
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -11,7 +15,9 @@
 #include <laserseq/core/error.hpp>
 #include <laserseq/core/random.hpp>
 #include <limits>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "collision/collision_test_util.hpp"
 
@@ -170,3 +176,66 @@ TEST(Stl, BoxMeshIsAClosedOutwardSurface) {
 }
 
 }  // namespace
+
+namespace {
+
+// An ASCII STL of the given facets (corners in the file's unit).
+std::string ascii_stl(const std::vector<std::array<Vec3, 3>>& facets) {
+  std::ostringstream s;
+  s.precision(17);
+  s << "solid t\n";
+  for (const auto& f : facets) {
+    s << "facet normal 0 0 0\nouter loop\n";
+    for (const Vec3& v : f) s << "vertex " << v.x() << ' ' << v.y() << ' ' << v.z() << '\n';
+    s << "endloop\nendfacet\n";
+  }
+  s << "endsolid t\n";
+  return s.str();
+}
+
+}  // namespace
+
+TEST(Stl, ZeroAreaFacetsAreDroppedWithAWarning) {
+  const Vec3 o(0, 0, 0), x(1, 0, 0), y(0, 1, 0), z(0, 0, 1);
+  const std::string text = ascii_stl({{o, y, x}, {o, x, x}, {o, x, z}, {o, x, 2.0 * x}, {o, z, y}, {x, y, z}});
+  std::vector<std::string> warnings;
+  const TriangleMesh m = parse_stl(text, "part.stl", 1.0, &warnings);
+  EXPECT_EQ(m.size(), 4u);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_EQ(warnings[0], "part.stl: 2 of 6 facets have zero area and were dropped (the first: triangle 1, 0-based)");
+  EXPECT_EQ(parse_stl(text).size(), 4u);  // without a warning list: dropped all the same
+  // Nothing left, or nothing at all: an error.
+  EXPECT_EQ(error_of(ascii_stl({{o, x, x}, {o, x, 2.0 * x}})),
+            "part.stl: every one of its 2 facets has zero area");
+  EXPECT_EQ(error_of("solid e\nendsolid e\n"), "part.stl: the STL file has no facet");
+}
+
+TEST(Stl, CoordinatesBeyondACellAreRefusedNamingTheTriangle) {
+  const Vec3 o(0, 0, 0), x(1, 0, 0), y(0, 1, 0);
+  const std::string text = ascii_stl({{o, x, y}, {Vec3(-1e200, -1e200, 0), Vec3(1e200, -1e200, 0), Vec3(0, 1e200, 0)}});
+  EXPECT_EQ(error_of(text).rfind("part.stl: triangle 1 (0-based) has a coordinate of -1e+200 m, beyond ±100 m", 0), 0u)
+      << error_of(text);
+  // The bound is on metres: 200,000 units are 20 m at 0.1 mm per unit, 200 m in mm.
+  const std::string big = ascii_stl({{o, Vec3(200000, 0, 0), Vec3(0, 1, 0)}});
+  EXPECT_NO_THROW((void)parse_stl(big, "big.stl", 1e-4));
+  EXPECT_THROW((void)parse_stl(big, "big.stl", 1e-3), laserseq::Error);
+}
+
+TEST(Stl, OnlyRegularFilesAreRead) {
+  const auto dir = std::filesystem::temp_directory_path() / ("laserseq_stl_fifo_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const auto fifo = dir / "pipe.stl";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  auto message = [](const std::filesystem::path& f) {
+    try {
+      (void)laserseq::collision::read_stl(f);
+    } catch (const laserseq::Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(message(fifo), fifo.string() + ": is a FIFO (named pipe), expected a STL file");
+  EXPECT_EQ(message(dir), dir.string() + ": is a directory, expected a STL file");
+  EXPECT_EQ(message("/dev/zero"), "/dev/zero: is a character device, expected a STL file");
+  std::filesystem::remove_all(dir);
+}

@@ -133,7 +133,7 @@ TEST(RobotMeshes, ReadOneFilePerLinkName) {
   EXPECT_EQ(g.links[1][0].name, "carriage");
   EXPECT_TRUE(std::get<Mesh>(g.links[0][0].geometry).mesh->bounds().max().isApprox(Vec3(2.0, 0.15, 0.1), 1e-12));
   try {
-    (void)robot_meshes(folder, {"rail", "carriage", "link_1"});
+    (void)robot_meshes(folder, {"rail", "carriage", "link_1"}, 1e-3);
     ADD_FAILURE();
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("link_1.stl: missing link mesh"), std::string::npos) << e.what();

@@ -275,10 +275,11 @@ TEST(GtsplibExplicit, FullMatrixKeepsAsymmetryAndZeroesTheDiagonal) {
 }
 
 TEST(GtsplibExplicit, RealWeightsAreRead) {
-  const DenseInstance inst = parse(explicit_file("UPPER_ROW", "1.5 2e1 -3\n4.25 +5\n6\n"));
+  // (Negative weights are refused: tests/io/test_hostile_input.cpp.)
+  const DenseInstance inst = parse(explicit_file("UPPER_ROW", "1.5 2e1 3e-1\n4.25 +5\n6\n"));
   EXPECT_EQ(inst.cost(0, 1), 1.5);
   EXPECT_EQ(inst.cost(2, 0), 20.0);
-  EXPECT_EQ(inst.cost(0, 3), -3.0);
+  EXPECT_EQ(inst.cost(0, 3), 0.3);
   EXPECT_EQ(inst.cost(1, 3), 5.0);
 }
 

@@ -15,6 +15,7 @@
 
 #include <filesystem>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "laserseq/collision/robot.hpp"
@@ -42,15 +43,20 @@ struct CellWorldOptions {
   /// The head housing; when absent, the cell's `scanner.housing` size, else HeadHousing{}.
   std::optional<HeadHousing> housing;
   WorldOptions world;  ///< allowed pairs, beam margin
+  /// Where the meshes' warnings go (facets of zero area dropped, see read_stl); null: nowhere. The library
+  /// never prints: a tool prints what it collects here.
+  std::vector<std::string>* mesh_warnings = nullptr;
 };
 
 /// The environment of a cell in the world frame: the workpiece's collision objects (placed by the
 /// workpiece pose) and the obstacles, named as in the file ("workpiece[i]" / "obstacle[i]" when unnamed).
 /// Mesh paths are relative to `cell_folder`; each file is read once, however often it is used. Throws
-/// laserseq::Error naming the file for an unreadable or invalid mesh.
-std::vector<Shape> environment_shapes(const io::CellDescription& cell, const std::filesystem::path& cell_folder);
+/// laserseq::Error naming the file for an unreadable or invalid mesh; read_stl's warnings go to `warnings`.
+std::vector<Shape> environment_shapes(const io::CellDescription& cell, const std::filesystem::path& cell_folder,
+                                      std::vector<std::string>* warnings = nullptr);
 
-/// The robot link geometry make_world would use.
+/// The robot link geometry make_world would use. Link meshes must be of the robot's size: a set whose largest
+/// extent is below 5 % of the arm length (c2 + c3) is refused as being in the wrong unit (metres read as mm).
 RobotGeometry robot_geometry(const io::CellDescription& cell, const std::filesystem::path& cell_folder,
                              const CellWorldOptions& options = {});
 

@@ -12,6 +12,7 @@
 #include <string_view>
 #include <vector>
 
+#include "laserseq/core/input_file.hpp"
 #include "laserseq/core/types.hpp"
 
 namespace laserseq::collision {
@@ -55,13 +56,18 @@ enum class StlFormat {
 
 /// Reads an STL file, binary or ASCII (detected from the size the binary header announces, then the
 /// `solid` keyword). Coordinates are multiplied by `metres_per_unit` (1e-3 for a file in mm). Vertices that
-/// are bitwise equal are merged; the triangle count and order are the file's. Throws laserseq::Error naming
-/// the file for a file that cannot be read, is not an STL file, is truncated (binary: fewer bytes than its
-/// triangle count needs; ASCII: a facet cut off), or has a NaN or infinite coordinate (naming the triangle).
-TriangleMesh read_stl(const std::filesystem::path& file, double metres_per_unit = 1.0);
+/// are bitwise equal are merged; facets of zero area are dropped, with a message appended to `warnings`
+/// (when not null) that says how many; the other triangles keep the file's order. Throws laserseq::Error
+/// naming the file for a file that cannot be read, is not a regular file or is larger than `limits.stl`, is
+/// not an STL file, is truncated (binary: fewer bytes than its triangle count needs; ASCII: a facet cut
+/// off), has a NaN or infinite coordinate or one beyond ±100 m once scaled (naming the triangle), or has
+/// no facet of non-zero area.
+TriangleMesh read_stl(const std::filesystem::path& file, double metres_per_unit = 1.0,
+                      std::vector<std::string>* warnings = nullptr, const ReadLimits& limits = {});
 
 /// read_stl from the bytes of a file; `source` names it in messages.
-TriangleMesh parse_stl(std::string_view bytes, std::string_view source = "<stl>", double metres_per_unit = 1.0);
+TriangleMesh parse_stl(std::string_view bytes, std::string_view source = "<stl>", double metres_per_unit = 1.0,
+                       std::vector<std::string>* warnings = nullptr);
 
 /// The bytes of an STL file for `mesh` (coordinates in metres; binary stores floats). `name` goes into the
 /// binary header or after `solid`.

@@ -35,9 +35,9 @@ struct RobotGeometry {
 
 /// The link meshes of a folder holding `<name>.stl` for each of `link_names` (base link first), each in its
 /// link frame, coordinates in `metres_per_unit`. Shapes are named after the links. Throws laserseq::Error
-/// naming the file when one is missing or invalid.
+/// naming the file when one is missing or invalid; read_stl's warnings go to `warnings`.
 RobotGeometry robot_meshes(const std::filesystem::path& folder, const std::vector<std::string>& link_names,
-                           double metres_per_unit = 1.0);
+                           double metres_per_unit = 1.0, std::vector<std::string>* warnings = nullptr);
 
 /// robot_meshes for the layout of the KR 120 R2500 pro collision meshes: `base_link.stl`, `link_1.stl` …
 /// `link_6.stl` (kKr120LinkNames).

@@ -22,18 +22,21 @@
 #include <vector>
 
 #include "laserseq/core/error.hpp"
+#include "laserseq/core/input_file.hpp"
 #include "laserseq/gtsp/instance.hpp"
 
 namespace laserseq::gtsp {
 
 /// Reads a GTSPLIB file. Throws `Error` ("FILE:LINE: expected ..., found ...") when the file is malformed:
 /// a missing section, a non-numeric weight, a truncated matrix, a node in two clusters or in none, an
-/// unsupported edge-weight type. The diagonal is set to 0; symmetry is decided by the matrix, not TYPE;
-/// the name is NAME, else the file stem.
-DenseInstance read_gtsplib(const std::filesystem::path& path);
+/// unsupported edge-weight type, a weight outside [0, 1e15] or a coordinate beyond ±1e12, a DIMENSION the
+/// file is too short for or whose dense matrix exceeds `limits.dense_matrix`, GTSP_SETS above DIMENSION, a
+/// file that is not a regular file or is larger than `limits.gtsplib`. The diagonal is set to 0; symmetry is
+/// decided by the matrix, not TYPE; the name is NAME, else the file stem.
+DenseInstance read_gtsplib(const std::filesystem::path& path, const ReadLimits& limits = {});
 
 /// Reads GTSPLIB text from a stream; `source` names it in error messages.
-DenseInstance read_gtsplib(std::istream& in, const std::string& source);
+DenseInstance read_gtsplib(std::istream& in, const std::string& source, const ReadLimits& limits = {});
 
 /// How real costs become the integers of a GTSPLIB file.
 struct GtsplibWriteOptions {
@@ -63,11 +66,12 @@ template <CostFunction Cost>
 void write_gtsplib(const std::filesystem::path& path, const Instance<Cost>& inst, const GtsplibWriteOptions& opt = {});
 
 /// Reads a TSPLIB TOUR file (as GLKH writes it): the node ids of TOUR_SECTION, 0-based, up to the -1.
-/// Throws `Error` naming the file and line for a malformed file or a missing TOUR_SECTION.
-std::vector<int> read_tour(const std::filesystem::path& path);
+/// Throws `Error` naming the file and line for a malformed file or a missing TOUR_SECTION, or naming the
+/// file for one that is not a regular file or is larger than `limits.tour`.
+std::vector<int> read_tour(const std::filesystem::path& path, const ReadLimits& limits = {});
 
 /// Reads TOUR text from a stream; `source` names it in error messages.
-std::vector<int> read_tour(std::istream& in, const std::string& source);
+std::vector<int> read_tour(std::istream& in, const std::string& source, const ReadLimits& limits = {});
 
 /// Writes a TSPLIB TOUR file for the 0-based node sequence `tour` (written 1-based), with the tour's
 /// cost in the COMMENT line when `cost` is finite.

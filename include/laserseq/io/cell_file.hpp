@@ -12,6 +12,7 @@
 #include <utility>
 #include <vector>
 
+#include "laserseq/core/input_file.hpp"
 #include "laserseq/core/types.hpp"
 #include "laserseq/io/common.hpp"
 
@@ -144,8 +145,11 @@ struct CellDescription {
 
 /// The cell of a cell file. Throws laserseq::Error naming the file and JSON path for malformed JSON, a wrong
 /// format or version, a missing or mistyped field, or a value out of range (lower > upper, a non-positive
-/// speed or length, a sign other than ±1, a pose that is not a rotation); unknown fields as in common.hpp.
-CellDescription read_cell(const std::filesystem::path& file, Warnings* warnings = nullptr);
+/// speed or length, a sign other than ±1, a pose that is not a rotation, a value outside the ranges of
+/// docs/file-formats.md, "Value ranges"), a file that is not a regular file or is larger than `limits.cell`;
+/// unknown fields as in common.hpp.
+CellDescription read_cell(const std::filesystem::path& file, Warnings* warnings = nullptr,
+                          const ReadLimits& limits = {});
 
 /// read_cell from text; `source` names it in messages.
 CellDescription parse_cell(std::string_view text, std::string_view source = "<cell>", Warnings* warnings = nullptr);

@@ -8,6 +8,7 @@
 #include <string_view>
 #include <vector>
 
+#include "laserseq/core/input_file.hpp"
 #include "laserseq/geometry/contour.hpp"
 #include "laserseq/io/common.hpp"
 
@@ -15,8 +16,10 @@ namespace laserseq::io {
 
 /// The contours of a contour file. Throws laserseq::Error naming the file and JSON path for malformed JSON,
 /// a wrong format or version, a missing or mistyped field, an out-of-range value, a duplicate id or bad
-/// geometry (see geometry::Contour); unknown fields as described in common.hpp.
-std::vector<geometry::Contour> read_contours(const std::filesystem::path& file, Warnings* warnings = nullptr);
+/// geometry (see geometry::Contour), a value out of its range (docs/file-formats.md, "Value ranges"), a file
+/// that is not a regular file or is larger than `limits.contours`; unknown fields as described in common.hpp.
+std::vector<geometry::Contour> read_contours(const std::filesystem::path& file, Warnings* warnings = nullptr,
+                                             const ReadLimits& limits = {});
 
 /// read_contours from text; `source` names it in messages.
 std::vector<geometry::Contour> parse_contours(std::string_view text, std::string_view source = "<contours>",

@@ -116,8 +116,9 @@ struct PlanDescription {
 /// The plan of a plan file. Throws laserseq::Error naming the file and JSON path for malformed JSON, a wrong
 /// format or version, a missing or mistyped field, a configuration without one value per joint, a σ outside [0, 1],
 /// negative or decreasing times, or an intertask move that does not join consecutive tasks; unknown fields as
-/// in common.hpp.
-PlanDescription read_plan(const std::filesystem::path& file, Warnings* warnings = nullptr);
+/// in common.hpp; a file that is not a regular file or is larger than `limits.plan`.
+PlanDescription read_plan(const std::filesystem::path& file, Warnings* warnings = nullptr,
+                          const ReadLimits& limits = {});
 
 /// read_plan from text; `source` names it in messages.
 PlanDescription parse_plan(std::string_view text, std::string_view source = "<plan>", Warnings* warnings = nullptr);
@@ -130,7 +131,8 @@ std::string format_plan(const PlanDescription& plan, const WriteOptions& options
 void write_plan(const std::filesystem::path& file, const PlanDescription& plan, const WriteOptions& options = {});
 
 /// A digest of a file's bytes, "fnv1a64:" and 16 hex digits: enough to notice that a referenced cell or
-/// contour file changed (not a cryptographic hash). Throws laserseq::Error when the file cannot be read.
-std::string file_digest(const std::filesystem::path& file);
+/// contour file changed (not a cryptographic hash). Throws laserseq::Error when the file cannot be read, is
+/// not a regular file or is larger than `max_bytes`.
+std::string file_digest(const std::filesystem::path& file, std::uint64_t max_bytes = ReadLimits{}.contours);
 
 }  // namespace laserseq::io

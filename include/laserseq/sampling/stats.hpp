@@ -57,6 +57,20 @@ struct SamplingStats {
   [[nodiscard]] double valid_per_draw() const noexcept {
     return draws == 0 ? 0.0 : static_cast<double>(valid) / static_cast<double>(draws);
   }
+  /// The draws after which `hopeless` may give up on a point.
+  static constexpr std::uint64_t kHopelessDraws = 4096;
+  /// True when at least `min_draws` draws gave no valid configuration and every one of them was rejected
+  /// for the same reason (all outside the limits, all without IK, or every solution by the same filter):
+  /// a point where nothing can be valid, which the whole draw budget would not change. A caller may stop
+  /// drawing there and report the point (with these counts) at once.
+  [[nodiscard]] bool hopeless(std::uint64_t min_draws = kHopelessDraws) const noexcept {
+    if (draws < min_draws || valid > 0) return false;
+    if (outside_limits == draws || no_ik == draws) return true;
+    if (draws_with_solutions != draws) return false;
+    for (std::size_t i = 0; i < filter_count; ++i)
+      if (rejected[i] == solutions) return true;
+    return false;
+  }
   /// Adds the counts of another call with the same filters (`complete` becomes the conjunction).
   SamplingStats& operator+=(const SamplingStats& o) noexcept {
     draws += o.draws;

@@ -118,6 +118,7 @@ ConfigurationSets<typename System::Config> sample_configurations(
   out.reasons.assign(m, {});
   out.finished.assign(m, 0);
   std::vector<char> point_done(2 * m, 0);
+  std::vector<std::uint64_t> reverse_refused(2 * m, 0);
   const unsigned workers = laserseq::detail::worker_count(options.threads, 2 * m);
   std::vector<sampling::SamplingWorkspace<System>> ws(workers);
   std::size_t done = 0;
@@ -139,14 +140,25 @@ ConfigurationSets<typename System::Config> sample_configurations(
         const bool open = !input[c].closed();
         const geometry::Contour& other = end == 0 ? processed.backward[c] : processed.forward[c];
         const Pose kerf_other = other.frame(other.size() - 1);
-        auto usable = [&](const Config& q) { return !open || detail::admits_at(system, q, kerf_other, limits); };
+        std::uint64_t& refused = reverse_refused[job];  // valid here, but not in the other direction
+        auto usable = [&](const Config& q) {
+          const bool ok = !open || detail::admits_at(system, q, kerf_other, limits);
+          if (!ok) ++refused;
+          return ok;
+        };
         sampling::SamplingStats& st = out.stats[job];
         st = cs.empty_stats();
+        // Nothing the budget could change: one reason for every draw, or every valid configuration refused
+        // by the other direction (a range that does not hold under reversal, such as a fixed Z_R).
+        auto hopeless = [&] {
+          return found.empty() && (st.hopeless() || (st.draws >= sampling::SamplingStats::kHopelessDraws &&
+                                                     st.valid > 0 && refused == st.valid));
+        };
         std::uint64_t draws = 0;
         bool stopped = false;
         if (options.postures == Postures::kAll) {
           // In chunks of draws (the same draws as one call), looking at the stop condition between them.
-          while (found.size() < options.samples_per_point && draws < options.max_draws_per_point) {
+          while (found.size() < options.samples_per_point && draws < options.max_draws_per_point && !hopeless()) {
             if (stop.stop_requested()) {
               stopped = true;
               break;
@@ -161,7 +173,7 @@ ConfigurationSets<typename System::Config> sample_configurations(
           }
         } else {
           // One configuration per draw: the IK solution nearest to the reference posture.
-          while (found.size() < options.samples_per_point && draws < options.max_draws_per_point) {
+          while (found.size() < options.samples_per_point && draws < options.max_draws_per_point && !hopeless()) {
             if (draws % detail::kDrawsPerCheck == 0 && stop.stop_requested()) {
               stopped = true;
               break;
@@ -208,10 +220,17 @@ ConfigurationSets<typename System::Config> sample_configurations(
       continue;
     }
     const bool closed = input[c].closed();
-    if (out.a[c].empty())
-      out.reasons[c] = detail::no_configuration(out.stats[2 * c], closed ? "its entry point (entry set)" : "its first end (A)");
-    else if (out.b[c].empty())
-      out.reasons[c] = detail::no_configuration(out.stats[2 * c + 1], closed ? "its entry point (exit set)" : "its last end (B)");
+    for (std::size_t j = 2 * c; j < 2 * c + 2; ++j) {
+      if (!(j == 2 * c ? out.a[c] : out.b[c]).empty()) continue;
+      const char* where = closed ? (j == 2 * c ? "its entry point (entry set)" : "its entry point (exit set)")
+                                 : (j == 2 * c ? "its first end (A)" : "its last end (B)");
+      out.reasons[c] = detail::no_configuration(out.stats[j], where);
+      if (reverse_refused[j] > 0 && reverse_refused[j] == out.stats[j].valid)
+        out.reasons[c] += ": all " + std::to_string(reverse_refused[j]) +
+                          " valid configurations fail the limits of the other direction (an open contour's end "
+                          "serves both; its rotation_deg or incidence range does not hold when reversed)";
+      break;
+    }
   }
   return out;
 }
