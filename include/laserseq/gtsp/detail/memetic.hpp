@@ -104,6 +104,7 @@ class Memetic {
   };
   static constexpr double kEps = 1e-9;
   static constexpr int kNeighbours = 16;
+  static constexpr std::uint64_t kStepsPerCheck = 256;  // local-search steps between looks at the limits
   static constexpr double kNeighbourBudget = 2.5e7;  // cost evaluations for the neighbour lists
 
   double c(int i, int j) const { return static_cast<double>(inst_.cost()(i, j)); }
@@ -128,8 +129,8 @@ class Memetic {
       stats_.stop_reason = r;
     }
   }
-  // Time and target are checked after every local search, so that a run never overshoots its time
-  // limit by more than one local search.
+  // Time and target are checked after every local search and every kStepsPerCheck steps within one, so
+  // that a run never overshoots its time limit by more than a few hundred improvement steps.
   bool should_stop() {
     if (stopped_) return true;
     if (best_.cost <= opt_.target + kEps)
@@ -246,6 +247,14 @@ class Memetic {
   // edge next to it, so that after the first sweep only the neighbourhood of changes is searched again.
   // `parents`, when given, are tours whose edges T mostly inherits: only the clusters at edges of T
   // that neither parent has are searched at first (their other edges are local optima already).
+  // Empties the queue of clusters to improve (a stopped local search leaves them).
+  void drop_queue() {
+    while (head_ != tail_) {
+      queued_[static_cast<std::size_t>(queue_[head_])] = 0;
+      head_ = head_ + 1 == queue_.size() ? 0 : head_ + 1;
+    }
+  }
+
   void local_search(Tour& T, const Tour* p1 = nullptr, const Tour* p2 = nullptr) {
     ++stats_.local_searches;
     if (p1) {
@@ -269,13 +278,20 @@ class Memetic {
     } else {
       for (int k = 0; k < m_; ++k) activate(cluster(T.t[static_cast<std::size_t>((k + offset) % m_)]));
     }
+    std::uint64_t steps = 0;
     for (;;) {
       while (head_ != tail_) {
+        // On a large instance one local search can take seconds: the limits are looked at inside it too.
+        if (++steps % kStepsPerCheck == 0 && should_stop()) {
+          drop_queue();
+          break;
+        }
         const int C = queue_[head_];
         head_ = head_ + 1 == queue_.size() ? 0 : head_ + 1;
         queued_[static_cast<std::size_t>(C)] = 0;
         if (improve_at(T, C)) activate(C);
       }
+      if (stopped_) break;
       scratch_nodes_ = T.t;
       if (!cluster_optimize(T)) break;
       index_positions(T.t);
