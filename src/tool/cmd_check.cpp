@@ -24,23 +24,33 @@ struct CheckArgs {
   std::string cell;
   sequencing::CheckOptions options;
   bool quiet = false;
+  bool allow_changed = false;  // a referenced file whose digest differs is a warning, not an error
+  bool allow_empty = false;    // a plan that processes no contour passes
 };
 
-// A file the plan refers to, relative to the plan's folder; warns when it changed since the plan was made.
-fs::path referenced(const fs::path& plan_file, const std::string& path, const std::string& digest, const char* what) {
+// A file the plan refers to, relative to the plan's folder. One that changed since the plan was made is an
+// error (the plan was not made for it), or with `allow_changed` a warning.
+fs::path referenced(const fs::path& plan_file, const std::string& path, const std::string& digest, const char* what,
+                    bool allow_changed) {
   fs::path p = fs::path(path).is_absolute() ? fs::path(path) : plan_file.parent_path() / path;
   if (!fs::exists(p))
     throw Error(plan_file.string() + ": the " + what + " file it was planned with, " + p.string() +
                 ", does not exist (give --" + what + " FILE)");
-  if (!digest.empty() && io::file_digest(p) != digest)
-    std::fprintf(stderr, "laserseq: warning: %s has changed since the plan was made (digest %s, plan records %s)\n",
-                 p.string().c_str(), io::file_digest(p).c_str(), digest.c_str());
+  if (digest.empty()) return p;
+  const std::string now = io::file_digest(p);
+  if (now == digest) return p;
+  const std::string msg = p.string() + " has changed since the plan was made (digest " + now + ", plan " +
+                          plan_file.string() + " records " + digest + ")";
+  if (!allow_changed) throw Error(msg + "; --allow-changed-files checks the plan against it as it is now");
+  std::fprintf(stderr, "laserseq: warning: %s\n", msg.c_str());
   return p;
 }
 
-// A file named on the command line; a missing one is bad input (exit 2) like a malformed one.
+// A file named on the command line; a missing one is bad input (exit 2) like a malformed one (the reader
+// refuses one that is not a regular file, naming what it is).
 fs::path given(const std::string& path, const char* what) {
-  if (!fs::is_regular_file(path)) throw Error(path + ": the " + std::string(what) + " file does not exist");
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw Error(path + ": the " + std::string(what) + " file does not exist");
   return path;
 }
 
@@ -58,7 +68,7 @@ int check(const CheckArgs& a) {
     cell = *plan.cell.cell;
     cell_source = "embedded in the plan";
   } else if (!plan.cell.path.empty()) {
-    cell_file = referenced(plan_file, plan.cell.path, plan.cell.digest, "cell");
+    cell_file = referenced(plan_file, plan.cell.path, plan.cell.digest, "cell", a.allow_changed);
   } else {
     throw Error(plan_file.string() + ": the plan records no cell (give --cell FILE)");
   }
@@ -71,7 +81,7 @@ int check(const CheckArgs& a) {
   if (!a.contours.empty()) {
     contours_file = given(a.contours, "contour");
   } else if (!plan.contours_path.empty()) {
-    contours_file = referenced(plan_file, plan.contours_path, plan.contours_digest, "contours");
+    contours_file = referenced(plan_file, plan.contours_path, plan.contours_digest, "contours", a.allow_changed);
   } else if (!cell.workpiece.contours.empty() && !cell_file.empty()) {
     contours_file = cell_file.parent_path() / cell.workpiece.contours;  // the cell's own reference
   } else {
@@ -87,7 +97,13 @@ int check(const CheckArgs& a) {
     std::printf("cell       %s\n", cell_source.c_str());
   }
   std::fputs(report.summary().c_str(), stdout);
-  return report.ok() ? 0 : 1;
+  if (!report.ok()) return 1;
+  if (plan.sequence.empty() && !a.allow_empty) {
+    std::printf("plan FAILED: it processes no contour (%zu skipped); --allow-empty passes such a plan\n",
+                plan.skipped.size());
+    return 1;
+  }
+  return 0;
 }
 
 int run_check(const CheckArgs& a) {
@@ -128,7 +144,11 @@ Command add_check_command(CLI::App& app) {
   sub->add_option("--max-violations", o.max_violations, "Violations listed (the rest are counted)")
       ->capture_default_str();
   sub->add_flag("-q,--quiet", args->quiet, "Print only the verdict, not the files checked");
-  return {sub, [args] { return run_check(*args); }};
+  sub->add_flag("--allow-changed-files", args->allow_changed,
+                "Check against the recorded cell or contour file even if it changed since the plan was made "
+                "(a warning instead of exit 2)");
+  sub->add_flag("--allow-empty", args->allow_empty, "Pass a plan that processes no contour (otherwise a violation)");
+  return {sub, [args] { return run_check(*args); }, 2};
 }
 
 }  // namespace laserseq::tool

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <laserseq/core/error.hpp>
 #include <laserseq/gtsp.hpp>
 #include <limits>
 #include <memory>
@@ -28,6 +29,11 @@ struct GtspArgs {
 int run_gtsp(const GtspArgs& a) {
   const gtsp::DenseInstance inst = gtsp::read_gtsplib(a.file);
   gtsp::SolverOptions opt;
+  if (!(a.time_limit >= 0)) throw Error("gtsp: --time-limit must be >= 0 s (0 for none), got " + std::to_string(a.time_limit));
+  if (a.time_limit == 0 && a.iterations == 0 && !(a.stop_at_optimum && std::isfinite(a.optimum)))
+    throw Error("gtsp: --time-limit 0 (none) needs --iterations N or --stop-at-optimum with --optimum, or the "
+                "solver never stops");
+  if (a.iterations < 0) throw Error("gtsp: --iterations must be >= 0 (0 for none)");
   opt.time_limit = a.time_limit > 0 ? a.time_limit : std::numeric_limits<double>::infinity();
   opt.iteration_limit = a.iterations;
   opt.seed = a.seed;

@@ -139,6 +139,21 @@ class SignalStop {
   std::thread watcher_;
 };
 
+// Points far closer together than the trajectory step only cost memory and time (a 10⁶-point circle takes
+// half a gigabyte before it is found unreachable): such a contour is refused with the reason.
+void check_point_spacing(const std::vector<geometry::Contour>& contours, double resolution, const std::string& file) {
+  constexpr double kFactor = 100.0;
+  for (const auto& c : contours) {
+    if (c.segment_count() < 100) continue;
+    const double spacing = c.length() / static_cast<double>(c.segment_count());
+    if (spacing < resolution / kFactor)
+      throw Error(file + ": contour \"" + c.id() + "\": its " + std::to_string(c.size()) + " points are " +
+                  std::to_string(spacing * 1e6) + " µm apart on average, more than " +
+                  std::to_string(static_cast<int>(kFactor)) + "× closer than the trajectory resolution (" +
+                  std::to_string(resolution * 1e3) + " mm, --resolution): resample it to fewer points");
+  }
+}
+
 void print_summary(const sequencing::PlanResult& r, double wall) {
   std::printf("\nsteps (wall time, s)\n");
   for (const sequencing::Step s : sequencing::kSteps)
@@ -197,12 +212,16 @@ int run_plan(PlanArgs& a) {
     cell = io::read_cell(a.cell, &warnings);
     for (const auto& w : warnings) std::fprintf(stderr, "laserseq: warning: %s\n", w.c_str());
     source = a.contours;
+    check_point_spacing(contours, a.options.ladder.resolution, a.contours);
     // Mesh paths in a cell are relative to the cell file's folder, not to the working directory.
     checks.cell_folder = std::filesystem::absolute(a.cell).parent_path();
   }
   if (!a.quiet) std::fprintf(stderr, "planning %zu contours of %s\n", contours.size(), source.c_str());
   const SignalStop signals;
+  std::vector<std::string> mesh_warnings;
+  checks.world.mesh_warnings = &mesh_warnings;
   const planning::CellPlanning planning(cell, contours, a.options, checks);
+  for (const auto& w : mesh_warnings) std::fprintf(stderr, "laserseq: warning: %s\n", w.c_str());
   ProgressPrinter printer(a.quiet);
   sequencing::PlanControl control;
   control.progress = [&printer](const sequencing::PlanProgress& p) { printer(p); };
@@ -293,7 +312,9 @@ Command add_plan_command(CLI::App& app) {
   sub->add_option("--svg", a.svg, "SVG picture of the plan to write (empty: none)")->capture_default_str();
   sub->add_option("--unit", a.unit, "Length unit of the plan file")->check(CLI::IsMember({"mm", "m"}))->capture_default_str();
   sub->add_option("--seed", a.options.seed, "Seed of every randomised step")->capture_default_str();
-  sub->add_option("--threads", a.options.threads, "Worker threads (0: all cores)")->capture_default_str();
+  sub->add_option("--threads", a.options.threads, "Worker threads (0: all cores)")
+      ->check(CLI::Range(0u, 1024u))
+      ->capture_default_str();
   sub->add_option("--deadline", a.deadline,
                   "Wall-clock bound of the whole run, s: the best checked plan found by then is written (inf: none)")
       ->capture_default_str();
@@ -308,14 +329,18 @@ Command add_plan_command(CLI::App& app) {
   sub->add_option("--population", a.options.population_size,
                   "Tours in the E-GTSP solver's population (0: picked from the instance size)")
       ->capture_default_str();
-  sub->add_option("--entry-candidates", a.options.entry_candidates, "Candidate entry points per closed contour")
+  sub->add_option("--entry-candidates", a.options.entry_candidates,
+                  "Candidate entry points per closed contour (1 … 10000)")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{10000}))
       ->capture_default_str();
   sub->add_option("--entry-stall", a.options.entry_stall,
                   "Stop the entry-point solver after this many generations without improvement")
       ->capture_default_str();
   sub->add_option("--standoff", a.options.standoff, "Projection of the entry candidates along the normal, m")
       ->capture_default_str();
-  sub->add_option("--samples", a.options.samples_per_point, "Configurations per entry and exit point")->capture_default_str();
+  sub->add_option("--samples", a.options.samples_per_point, "Configurations per entry and exit point (1 … 10000)")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{10000}))
+      ->capture_default_str();
   sub->add_option("--resolution", a.options.ladder.resolution, "Trajectory and motion-check step along a contour, m")
       ->capture_default_str();
   sub->add_option("--layer-spacing", a.options.ladder.layer_spacing, "Distance between connectivity layers, m")

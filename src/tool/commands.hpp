@@ -11,6 +11,9 @@ namespace laserseq::tool {
 struct Command {
   CLI::App* app = nullptr;
   std::function<int()> run;
+  /// The exit code for invalid input (a bad option, a file that cannot be read): 1, or 2 for `check`,
+  /// whose 1 means "violations".
+  int input_error = 1;
 };
 
 /// `laserseq gtsp FILE`: solves a GTSPLIB instance with the built-in solver.

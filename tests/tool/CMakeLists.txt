@@ -10,6 +10,14 @@ function(laserseq_add_cli_test name rc regex)
   set_tests_properties(${name} PROPERTIES TIMEOUT 120)
 endfunction()
 
+# The same, run in the working directory `workdir`.
+function(laserseq_add_cli_test_in workdir name rc regex)
+  add_test(NAME ${name}
+    COMMAND ${CMAKE_COMMAND} "-DCMD=$<TARGET_FILE:laserseq_tool>;${ARGN}" -DEXPECT_RC=${rc}
+            "-DEXPECT_REGEX=${regex}" -DWORKDIR=${workdir} -P ${CMAKE_CURRENT_SOURCE_DIR}/run_cli.cmake)
+  set_tests_properties(${name} PROPERTIES TIMEOUT 120)
+endfunction()
+
 set(work ${CMAKE_CURRENT_BINARY_DIR})
 set(example ${PROJECT_SOURCE_DIR}/examples/gtsp/40d198.gtsp)
 laserseq_add_cli_test(cli_gtsp_solves_example 0 "value +10557.*gap 0\\.0000 %"
@@ -45,9 +53,22 @@ laserseq_add_check_test(cli_check_valid_plan 0 "plan OK.*4 processed, 1 skipped.
 # The embedded cell; the contours given.
 laserseq_add_check_test(cli_check_embedded_cell 0 "cell +embedded in the plan.*plan OK"
   ${checkdir}/plan_embedded.json --contours ${checkdir}/contours.json)
-# A changed cell file is a warning (the check itself uses the file as it is now).
-laserseq_add_check_test(cli_check_stale_digest 0 "plan OK.*warning: .*cell\\.json has changed since the plan was made"
+# A changed cell file is an error (the plan was not made for it); --allow-changed-files makes it a warning
+# and checks against the file as it is now.
+laserseq_add_check_test(cli_check_stale_digest 2
+  "error: .*cell\\.json has changed since the plan was made .*plan_stale_digest\\.json records.*--allow-changed-files"
   ${checkdir}/plan_stale_digest.json)
+laserseq_add_check_test(cli_check_stale_digest_allowed 0 "plan OK.*warning: .*cell\\.json has changed since the plan was made"
+  ${checkdir}/plan_stale_digest.json --allow-changed-files)
+# A plan that processes nothing fails unless --allow-empty says that is expected.
+laserseq_add_check_test(cli_check_empty_plan 1 "plan FAILED: it processes no contour \\(5 skipped\\).*--allow-empty"
+  ${checkdir}/plan_empty.json)
+laserseq_add_check_test(cli_check_empty_plan_allowed 0 "plan OK" ${checkdir}/plan_empty.json --allow-empty)
+# Paths relative to the plan, whatever the working directory: run from a folder holding garbage files named
+# like the plan's cell and contour files.
+laserseq_add_cli_test_in(${work}/hostile/decoy/a/b cli_check_paths_relative_to_plan 0 "plan OK"
+  check ${checkdir}/plan.json)
+set_tests_properties(cli_check_paths_relative_to_plan PROPERTIES FIXTURES_REQUIRED "check_files;hostile_files")
 laserseq_add_check_test(cli_check_off_contour 1
   "plan FAILED.*\\[off contour\\] task 1 \\(contour \"rect\"\\), sample 20: the focus is [0-9.e-]+ m from the contour"
   ${checkdir}/plan_off_contour.json)
@@ -89,7 +110,7 @@ laserseq_add_cli_test(cli_plan_missing_file nonzero "does not exist|not exist"
   plan --contours ${work}/no-such-file.json --cell ${sheet}/cell.json)
 laserseq_add_cli_test(cli_plan_contours_without_cell 1 "both --contours and --cell"
   plan --contours ${sheet}/contours.json)
-laserseq_add_cli_test(cli_plan_bad_option 1 "samples_per_point must be at least 1"
+laserseq_add_cli_test(cli_plan_bad_option 1 "--samples: Value 0 not in range 1 to 10000"
   plan --contours ${sheet}/contours.json --cell ${sheet}/cell.json --samples 0)
 # With no --contours/--cell: the built-in reference workpiece (plateaus38), at reduced sizes.
 laserseq_add_cli_test(cli_plan_builtin_reference 0 "check: plan OK.*planning 38 contours of the built-in reference"
@@ -112,3 +133,102 @@ foreach(sig_delay INT:1 TERM:2.5)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/interrupt.sh $<TARGET_FILE:laserseq_tool> ${plandir} ${sig} ${delay})
   set_tests_properties(cli_plan_sig${sig} PROPERTIES TIMEOUT 120 PASS_REGULAR_EXPRESSION "PASS: SIG${sig}")
 endforeach()
+
+# Hostile input (issue 18): every file kind, every option, exit codes 0/1/2 and a message naming the file
+# and the place. hostile_inputs_writer.cpp describes the files.
+add_executable(hostile_inputs_writer hostile_inputs_writer.cpp)
+target_link_libraries(hostile_inputs_writer PRIVATE laserseq::collision)
+target_compile_definitions(hostile_inputs_writer PRIVATE LASERSEQ_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+laserseq_set_warnings(hostile_inputs_writer)
+set(hostile ${work}/hostile)
+add_test(NAME cli_hostile_fixture COMMAND hostile_inputs_writer ${hostile} ${LASERSEQ_SHARED_DATA_DIR})
+set_tests_properties(cli_hostile_fixture PROPERTIES FIXTURES_SETUP hostile_files TIMEOUT 120)
+function(laserseq_add_hostile_test name rc regex)
+  laserseq_add_cli_test(${name} ${rc} "${regex}" ${ARGN})
+  set_tests_properties(${name} PROPERTIES FIXTURES_REQUIRED hostile_files)
+endfunction()
+set(tiny --samples 10 --samples-per-layer 10 --entry-candidates 8 --iterations 10 --seed 1 -q --out "" --svg "")
+set(circle --contours ${hostile}/contours.json)
+# The hostile files' baseline: the circle in the sheet cell plans and passes.
+laserseq_add_hostile_test(cli_hostile_baseline 0 "check: plan OK" plan ${circle} --cell ${hostile}/cell.json ${tiny})
+# Cell joint limits of ±1e308°: refused at once, naming the file and the JSON path.
+laserseq_add_hostile_test(cli_hostile_huge_joint_limits 1
+  "huge_limits_cell\\.json: robot\\.joint_limits\\.lower_deg\\[0\\]: a joint limit must lie within ±3600°"
+  plan ${circle} --cell ${hostile}/huge_limits_cell.json ${tiny})
+# A FIFO nobody writes to, /dev/zero and a directory as the cell or contour file: refused without reading.
+laserseq_add_hostile_test(cli_hostile_cell_fifo 1 "fifo\\.json: is a FIFO \\(named pipe\\), expected a cell file"
+  plan ${circle} --cell ${hostile}/fifo.json ${tiny})
+laserseq_add_hostile_test(cli_hostile_contours_fifo 1 "fifo\\.json: is a FIFO \\(named pipe\\), expected a contour file"
+  plan --contours ${hostile}/fifo.json --cell ${hostile}/cell.json ${tiny})
+laserseq_add_hostile_test(cli_hostile_contours_dev_zero 1 "/dev/zero: is a character device, expected a contour file"
+  plan --contours /dev/zero --cell ${hostile}/cell.json ${tiny})
+laserseq_add_hostile_test(cli_hostile_cell_dev_zero 1 "/dev/zero: is a character device, expected a cell file"
+  plan ${circle} --cell /dev/zero ${tiny})
+laserseq_add_hostile_test(cli_hostile_cell_directory 1 "--cell: .*(directory|Directory)"
+  plan ${circle} --cell ${hostile}/meshdir ${tiny})
+laserseq_add_hostile_test(cli_check_plan_fifo 2 "fifo\\.json: is a FIFO \\(named pipe\\), expected a plan file"
+  check ${hostile}/fifo.json)
+laserseq_add_hostile_test(cli_check_cell_dev_zero 2 "/dev/zero: is a character device, expected a cell file"
+  check ${checkdir}/plan.json --cell /dev/zero)
+set_tests_properties(cli_check_cell_dev_zero PROPERTIES FIXTURES_REQUIRED "check_files;hostile_files")
+# Obstacle meshes: a directory, a FIFO, a triangle of ±1e200 mm are errors naming the file; zero-area
+# facets are dropped with a warning (printed by the tool).
+laserseq_add_hostile_test(cli_hostile_mesh_directory 1 "meshdir: is a directory, expected a STL file"
+  plan ${circle} --cell ${hostile}/obstacle_dir_cell.json ${tiny})
+laserseq_add_hostile_test(cli_hostile_mesh_fifo 1 "fifo\\.stl: is a FIFO \\(named pipe\\), expected a STL file"
+  plan ${circle} --cell ${hostile}/obstacle_fifo_cell.json ${tiny})
+laserseq_add_hostile_test(cli_hostile_mesh_huge 1
+  "huge\\.stl: triangle 0 \\(0-based\\) has a coordinate of -1e\\+197 m, beyond ±100 m.*unit"
+  plan ${circle} --cell ${hostile}/obstacle_huge_cell.json ${tiny})
+laserseq_add_hostile_test(cli_hostile_mesh_degenerate 0
+  "check: plan OK.*warning: .*degenerate\\.stl: 2 of 6 facets have zero area and were dropped \\(the first: triangle 4"
+  plan ${circle} --cell ${hostile}/obstacle_degenerate_cell.json ${tiny})
+# Robot link meshes in metres declared as mm: a robot 1000× too small is refused.
+laserseq_add_hostile_test(cli_hostile_robot_meshes_unit 1
+  "collision: the robot's link meshes span at most 0\\.00[0-9]+ m, for an arm \\(c2 \\+ c3\\) of 2\\.15 m: is their unit right"
+  plan ${circle} --cell ${hostile}/robot_mm_cell.json ${tiny})
+# Nothing reachable: reported after a few thousand draws per point, not the whole budget.
+laserseq_add_hostile_test(cli_hostile_unreachable_fast 2 "unreachable contour: contour \"c\": no valid configuration at its entry point \\(entry set\\) in 4096 draws \\(no IK: 4096"
+  plan ${circle} --cell ${hostile}/unreachable_cell.json ${tiny})
+set_tests_properties(cli_hostile_unreachable_fast PROPERTIES TIMEOUT 60)
+# A fixed rotation ([30, 30]) on an open contour: its ends serve both directions, and reversed Z_R is 210°.
+# Said after a few thousand draws, with that reason, not after the whole budget.
+laserseq_add_hostile_test(cli_hostile_fixed_rotation 2
+  "unreachable.*\"l\": no valid configuration at its first end \\(A\\) in 4096 draws.*fail the limits of the other direction"
+  plan --contours ${hostile}/rotation_fixed.json --cell ${hostile}/cell.json ${tiny})
+set_tests_properties(cli_hostile_fixed_rotation PROPERTIES TIMEOUT 60)
+# 10⁶ points 1.3 µm apart: refused with the reason, before any planning.
+laserseq_add_hostile_test(cli_hostile_dense_contour 1
+  "dense_circle\\.json: contour \"dense\": its 1000000 points are 1\\.25[0-9]* µm apart on average.*--resolution"
+  plan --contours ${hostile}/dense_circle.json --cell ${hostile}/cell.json ${tiny})
+set_tests_properties(cli_hostile_dense_contour PROPERTIES TIMEOUT 60)
+# A normal of [1e308, 1e308, 1e308] is a direction (drawn fine); a coordinate of 1e300 is refused.
+laserseq_add_hostile_test(cli_hostile_huge_normal 0 "drew 1 contours" draw --contours ${hostile}/huge_normal.json
+  --svg ${hostile}/huge_normal.svg)
+laserseq_add_hostile_test(cli_hostile_huge_coordinate 1
+  "huge_coordinate\\.json: contours\\[0\\]\\.points\\[0\\]\\[0\\]: must lie within ±100000 mm"
+  draw --contours ${hostile}/huge_coordinate.json --svg ${hostile}/huge_coordinate.svg)
+# GTSPLIB: a DIMENSION the file is far too short for; weights of 1e308 and −7.
+laserseq_add_hostile_test(cli_hostile_gtsp_huge_dimension 1
+  "huge_dimension\\.gtsp:3: DIMENSION 1000000 cannot be right" gtsp ${hostile}/huge_dimension.gtsp)
+laserseq_add_hostile_test(cli_hostile_gtsp_huge_weight 1
+  "huge_weight\\.gtsp:9: EDGE_WEIGHT_SECTION: the weight of 2 -> 3 is 1e\\+308" gtsp ${hostile}/huge_weight.gtsp)
+laserseq_add_hostile_test(cli_hostile_gtsp_negative_weight 1
+  "negative_weight\\.gtsp:9: EDGE_WEIGHT_SECTION: the weight of 2 -> 3 is -7" gtsp ${hostile}/negative_weight.gtsp)
+# Options: out of range or malformed values exit with the tool's codes, not CLI11's (104, 105, …).
+laserseq_add_cli_test(cli_plan_samples_too_many 1 "--samples: Value 100000 not in range"
+  plan --contours ${sheet}/contours.json --cell ${sheet}/cell.json --samples 100000)
+laserseq_add_cli_test(cli_plan_threads_negative 1 "--threads" plan --threads -1)
+laserseq_add_cli_test(cli_draw_missing_contours 1 "--contours is required" draw --svg ${work}/x.svg)
+laserseq_add_cli_test(cli_check_unknown_option 2 "--no-such-option" check ${example} --no-such-option)
+laserseq_add_cli_test(cli_no_subcommand 1 "subcommand")
+laserseq_add_cli_test(cli_help 0 "Usage" --help)
+laserseq_add_cli_test(cli_gtsp_time_limit_zero 1 "--time-limit 0 \\(none\\) needs --iterations"
+  gtsp ${example} --time-limit 0)
+laserseq_add_cli_test(cli_gtsp_time_limit_negative 1 "--time-limit must be >= 0" gtsp ${example} --time-limit -5)
+laserseq_add_cli_test(cli_gtsp_time_limit_zero_iterations 0 "value" gtsp ${example} --time-limit 0 --iterations 2)
+# Paths relative to the cell file, whatever the working directory: from decoy/a/b, which holds garbage files
+# named like the cell's obstacle mesh and contour file, the plan uses rel/'s (and its robot mesh folder).
+laserseq_add_cli_test_in(${hostile}/decoy/a/b cli_plan_paths_relative_to_cell 0 "check: plan OK"
+  plan --contours ../../../rel/contours.json --cell ../../../rel/cell.json ${tiny})
+set_tests_properties(cli_plan_paths_relative_to_cell PROPERTIES FIXTURES_REQUIRED hostile_files TIMEOUT 300)

@@ -5,6 +5,7 @@
 //   DIR/plan_stale_digest.json             valid, but it records another digest of cell.json
 //   DIR/plan_off_contour.json              sample 20 of task 1 ("rect") 2 mm off the contour
 //   DIR/plan_missing_contour.json          the last task dropped: "line" is neither processed nor skipped
+//   DIR/plan_empty.json                    every contour skipped: a plan that processes nothing
 
 #include <cstdio>
 #include <exception>
@@ -50,6 +51,13 @@ int main(int argc, char** argv) {
     missing.intertask.pop_back();
     missing.metrics = {};
     io::write_plan(dir / "plan_missing_contour.json", missing);
+
+    io::PlanDescription empty = p;
+    for (const auto& t : empty.sequence) empty.skipped.push_back({t.contour, "unreachable (test)"});
+    empty.sequence.clear();
+    empty.intertask.clear();
+    empty.metrics = {};
+    io::write_plan(dir / "plan_empty.json", empty);
     std::printf("wrote the check fixture to %s\n", dir.string().c_str());
     return 0;
   } catch (const std::exception& e) {

@@ -1,6 +1,10 @@
 # Runs one command of the laserseq tool and checks its exit code and its output.
 #   -DCMD="exe;arg;..." -DEXPECT_RC=N|nonzero -DEXPECT_REGEX=...   (stdout and stderr are matched together)
-execute_process(COMMAND ${CMD} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+#   [-DWORKDIR=DIR]   the working directory of the command (default: the test's)
+if(NOT DEFINED WORKDIR)
+  set(WORKDIR ".")
+endif()
+execute_process(COMMAND ${CMD} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err WORKING_DIRECTORY ${WORKDIR})
 if(EXPECT_RC STREQUAL "nonzero")
   if(rc EQUAL 0)
     message(FATAL_ERROR "exit code 0, expected a failure\nstdout:\n${out}\nstderr:\n${err}")
