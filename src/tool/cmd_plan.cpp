@@ -327,7 +327,8 @@ Command add_plan_command(CLI::App& app) {
                   "Stop the solver after this many generations without improvement (0: never)")
       ->capture_default_str();
   sub->add_option("--population", a.options.population_size,
-                  "Tours in the E-GTSP solver's population (0: picked from the instance size)")
+                  "Tours in the E-GTSP solver's population (0: picked from the instance size; at most 10000)")
+      ->check(CLI::Range(0, 10000))
       ->capture_default_str();
   sub->add_option("--entry-candidates", a.options.entry_candidates,
                   "Candidate entry points per closed contour (1 … 10000)")
@@ -341,11 +342,18 @@ Command add_plan_command(CLI::App& app) {
   sub->add_option("--samples", a.options.samples_per_point, "Configurations per entry and exit point (1 … 10000)")
       ->check(CLI::Range(std::size_t{1}, std::size_t{10000}))
       ->capture_default_str();
-  sub->add_option("--resolution", a.options.ladder.resolution, "Trajectory and motion-check step along a contour, m")
+  // Ranges that keep the connectivity step's loops (steps per contour, samples per layer) bounded.
+  sub->add_option("--resolution", a.options.ladder.resolution,
+                  "Trajectory and motion-check step along a contour, m (1e-5 … 0.1)")
+      ->check(CLI::Range(1e-5, 0.1))
       ->capture_default_str();
-  sub->add_option("--layer-spacing", a.options.ladder.layer_spacing, "Distance between connectivity layers, m")
+  sub->add_option("--layer-spacing", a.options.ladder.layer_spacing,
+                  "Distance between connectivity layers, m (1e-4 … 10)")
+      ->check(CLI::Range(1e-4, 10.0))
       ->capture_default_str();
-  sub->add_option("--samples-per-layer", a.options.ladder.samples_per_layer, "Sampled configurations per layer")
+  sub->add_option("--samples-per-layer", a.options.ladder.samples_per_layer,
+                  "Sampled configurations per layer (1 … 10000)")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{10000}))
       ->capture_default_str();
   sub->add_flag("--skip-unreachable", a.options.skip_unreachable,
                 "Leave out contours that cannot be processed (listed in the plan) instead of failing");

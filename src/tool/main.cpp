@@ -38,10 +38,10 @@ int main(int argc, char** argv) {
     return input_error();
   } catch (const std::bad_alloc&) {
     std::fprintf(stderr, "laserseq: error: out of memory (try smaller sizes: --samples, --entry-candidates)\n");
-    return 1;
-  } catch (const std::exception& e) {
+    return input_error();
+  } catch (const std::exception& e) {  // a bug: still one of the documented codes
     std::fprintf(stderr, "laserseq: internal error: %s\n", e.what());
-    return 1;
+    return input_error();
   }
   return 0;
 }

@@ -67,7 +67,7 @@ laserseq_add_check_test(cli_check_empty_plan_allowed 0 "plan OK" ${checkdir}/pla
 # Paths relative to the plan, whatever the working directory: run from a folder holding garbage files named
 # like the plan's cell and contour files.
 laserseq_add_cli_test_in(${work}/hostile/decoy/a/b cli_check_paths_relative_to_plan 0 "plan OK"
-  check ${checkdir}/plan.json)
+  check ../../../../check/plan.json)
 set_tests_properties(cli_check_paths_relative_to_plan PROPERTIES FIXTURES_REQUIRED "check_files;hostile_files")
 laserseq_add_check_test(cli_check_off_contour 1
   "plan FAILED.*\\[off contour\\] task 1 \\(contour \"rect\"\\), sample 20: the focus is [0-9.e-]+ m from the contour"
@@ -219,6 +219,7 @@ laserseq_add_hostile_test(cli_hostile_gtsp_negative_weight 1
 laserseq_add_cli_test(cli_plan_samples_too_many 1 "--samples: Value 100000 not in range"
   plan --contours ${sheet}/contours.json --cell ${sheet}/cell.json --samples 100000)
 laserseq_add_cli_test(cli_plan_threads_negative 1 "--threads" plan --threads -1)
+laserseq_add_cli_test(cli_plan_resolution_tiny 1 "--resolution: Value 1e-9 not in range" plan --resolution 1e-9)
 laserseq_add_cli_test(cli_draw_missing_contours 1 "--contours is required" draw --svg ${work}/x.svg)
 laserseq_add_cli_test(cli_check_unknown_option 2 "--no-such-option" check ${example} --no-such-option)
 laserseq_add_cli_test(cli_no_subcommand 1 "subcommand")
