@@ -10,6 +10,7 @@ option(LASERSEQ_BUILD_BENCHMARKS "Build the Google Benchmark kernels and end-to-
 option(LASERSEQ_BUILD_EXAMPLES "Build the example programs" ${LASERSEQ_TOP_LEVEL})
 option(LASERSEQ_BUILD_TOOL "Build the laserseq command-line tool" ${LASERSEQ_TOP_LEVEL})
 option(LASERSEQ_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(LASERSEQ_BUILD_FUZZERS "Build the libFuzzer harnesses of the readers (clang; see scripts/fuzz.sh)" OFF)
 
 if(LASERSEQ_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -69,6 +70,10 @@ endif()
 
 if(LASERSEQ_BUILD_EXAMPLES)
   add_subdirectory(examples)
+endif()
+
+if(LASERSEQ_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()
 
 include(laserseqInstall)

@@ -1,0 +1,8 @@
+// libFuzzer harness: the contours reader (see targets.hpp).
+#include "targets.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  (void)laserseq::fuzz::run(laserseq::fuzz::Target::kContours,
+                            std::string_view(reinterpret_cast<const char*>(data), size));
+  return 0;
+}
