@@ -1,7 +1,7 @@
 // Hard parts through the compiled pipeline (planning::CellPlanning): the box part "walls" (walls at 30° to
 // 75°, a clamp over its top) and the pipe (non-planar contours) plan everything that can be processed and
 // skip exactly the contours that cannot, each with its reason (the clamp that blocks the beam, the link that
-// collides, no IK); every plan passes the checker, the interpolation tolerance between samples and a
+// collides, no IK; a kink too sharp for the joint speeds and an incidence too tight to hold, on the sheet); every plan passes the checker, the interpolation tolerance between samples and a
 // collision check of every sample and move; the reference workpiece's trajectories stay within the
 // interpolation tolerance.
 
@@ -133,6 +133,23 @@ TEST(HardParts, AKinkTooSharpForTheJointsIsNamedWithTheSpeed) {
   EXPECT_NE(p.message().find("contour \"kink\""), std::string::npos) << p.message();
   EXPECT_NE(p.message().find(" speed ×"), std::string::npos) << p.message();
   EXPECT_NE(p.message().find("along the contour"), std::string::npos) << p.message();
+}
+
+// A straight cut at ±0.001° of incidence: the sampled ends hold it, but no motion along the line does (the
+// robot's joints move linearly, which tilts the head by more than that). Known answer: the incidence is named.
+TEST(HardParts, IncidenceTooTightToHoldWhileMovingIsNamed) {
+  const auto w = laserseq::geometry::make_sheet_workpiece();
+  const auto cell = laserseq::io::example_cell(w);
+  laserseq::geometry::ProcessData proc;
+  const double tight = 0.001 * 3.14159265358979 / 180.0;
+  proc.incidence = laserseq::geometry::IncidenceLimits::symmetric(tight, tight);
+  const laserseq::geometry::Contour line("line", {{0.2, 0.2, 0}, {0.4, 0.2, 0}}, {laserseq::Vec3::UnitZ()},
+                                         laserseq::geometry::Closure::kOpen, proc);
+  const CellPlanning planning(cell, {line}, options(false));
+  const auto p = planning.prepare();
+  ASSERT_EQ(p.status(), sq::PlanStatus::kUnreachable) << p.message();
+  EXPECT_NE(p.message().find("contour \"line\""), std::string::npos) << p.message();
+  EXPECT_NE(p.message().find("incidence outside the limits ×"), std::string::npos) << p.message();
 }
 
 TEST(HardParts, ReferenceTrajectoriesStayOnTheContourBetweenSamples) {
