@@ -16,6 +16,7 @@
 #include <cstdio>
 #include <cstring>
 #include <laserseq/collision.hpp>
+#include <laserseq/core/digest.hpp>
 #include <laserseq/core/random.hpp>
 #include <laserseq/io.hpp>
 #include <laserseq/kinematics/robots.hpp>
@@ -39,11 +40,8 @@ constexpr const char* kCellFolder = LASERSEQ_SOURCE_DIR "/examples/plateaus38";
 
 // FNV-1a over the answers, so that two builds can be compared by one number per workload.
 struct Hash {
-  std::uint64_t h = 1469598103934665603ull;
-  void add(std::string_view s) {
-    for (const char c : s) h = (h ^ static_cast<unsigned char>(c)) * 1099511628211ull;
-    h = (h ^ 0xffu) * 1099511628211ull;
-  }
+  laserseq::Fnv1a64 f;
+  void add(std::string_view s) { f.text(s).value(static_cast<unsigned char>(0xff)); }  // 0xff ends a name
   void add(const std::optional<std::string_view>& s) { add(s ? *s : std::string_view("-")); }
   void add(const std::optional<lc::Contact>& c) {
     if (!c) {
@@ -96,7 +94,7 @@ void workload(const char* name, std::size_t n, int passes, Query&& query) {
   const auto t0 = std::chrono::steady_clock::now();
   run_queries(n, passes, hash, query);
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::printf("%-20s %9zu queries  hash %016llx  %8.1f ns/query\n", name, n, static_cast<unsigned long long>(hash.h),
+  std::printf("%-20s %9zu queries  hash %016llx  %8.1f ns/query\n", name, n, static_cast<unsigned long long>(hash.f.digest()),
               1e9 * s / (static_cast<double>(n) * passes));
 }
 

@@ -5,14 +5,14 @@
 
 #include <cstdio>
 #include <filesystem>
-#include <limits>
 #include <Eigen/Core>
-#include <cmath>
 #include <laserseq/collision/cell_world.hpp>
+#include <laserseq/collision/checkers.hpp>
 #include <laserseq/collision/world.hpp>
 #include <laserseq/core/error.hpp>
 #include <laserseq/io.hpp>
 #include <laserseq/sequencing/check.hpp>
+#include <laserseq/sequencing/move_path.hpp>
 #include <memory>
 #include <string>
 #include <vector>
@@ -32,7 +32,7 @@ struct CheckArgs {
   sequencing::CheckOptions options;
   bool interpolation_given = false;
   bool collision = false;
-  double move_step = 0.01;
+  double move_step = sequencing::kMovePathStep;
   std::size_t max_violations = 20;
   bool quiet = false;
   bool allow_changed = false;  // a referenced file whose digest differs is a warning, not an error
@@ -79,20 +79,21 @@ struct CollisionVerdict {
 CollisionVerdict check_collision(const io::PlanDescription& plan, const io::CellDescription& cell,
                                  const fs::path& folder, double step, std::size_t max_problems) {
   const collision::World world = collision::make_world(cell, folder);
+  const collision::CollisionChecker collides(world);
+  const collision::BeamChecker beam(world);
   CollisionVerdict v;
   v.bodies = world.bodies();
-  auto& ws = collision::thread_workspace();
   auto problem = [&](std::string what) {
     if (v.problems.size() < max_problems)
       v.problems.push_back(std::move(what));
     else
       ++v.omitted;
   };
+  // Empty, or what is wrong with q: its size, or the bodies that touch (the checkers' own words).
   auto contact = [&](const Eigen::VectorXd& q) -> std::string {
-    if (q.size() != world.dof()) return "a configuration of " + std::to_string(q.size()) + " joints for a world of " +
-                                        std::to_string(world.dof());
-    const auto c = world.first_contact(q, ws);
-    return c ? "collision of " + std::string(c->first) + " and " + std::string(c->second) : std::string();
+    if (q.size() != world.dof())
+      return "a configuration of " + std::to_string(q.size()) + " joints for a world of " + std::to_string(world.dof());
+    return collides(q) ? std::string() : collides.explain(q);
   };
   for (std::size_t k = 0; k < plan.sequence.size(); ++k) {
     const io::PlanTask& t = plan.sequence[k];
@@ -100,9 +101,7 @@ CollisionVerdict check_collision(const io::PlanDescription& plan, const io::Cell
       const Eigen::VectorXd& q = t.trajectory[i].q;
       ++v.samples;
       std::string why = contact(q);
-      if (why.empty() && q.size() == world.dof()) {
-        if (const auto b = world.beam_obstruction(q)) why = "the beam is blocked by " + std::string(*b);
-      }
+      if (why.empty() && !beam(q)) why = beam.explain(q);
       if (why.empty() && i > 0) {
         ++v.between;
         why = contact(0.5 * (t.trajectory[i - 1].q + q));
@@ -116,19 +115,21 @@ CollisionVerdict check_collision(const io::PlanDescription& plan, const io::Cell
   const int robot = world.dof() - 3;
   for (std::size_t k = 0; k < plan.intertask.size() && k + 1 < plan.sequence.size(); ++k) {
     const io::IntertaskMove& m = plan.intertask[k];
-    std::vector<Eigen::VectorXd> path;
-    for (const auto& p : m.trajectory) path.push_back(p.q);
-    if (path.empty()) path = {plan.sequence[k].exit, plan.sequence[k + 1].entry};
+    // Its samples, or the joint-linear move between the tasks when it has none.
+    const std::size_t points = m.trajectory.empty() ? 2 : m.trajectory.size();
+    auto at = [&](std::size_t i) -> const Eigen::VectorXd& {
+      if (!m.trajectory.empty()) return m.trajectory[i].q;
+      return i == 0 ? plan.sequence[k].exit : plan.sequence[k + 1].entry;
+    };
     std::string why;
-    for (std::size_t i = 0; i + 1 < path.size() && why.empty(); ++i) {
-      const Eigen::VectorXd& a = path[i];
-      const Eigen::VectorXd& b = path[i + 1];
+    for (std::size_t i = 0; i + 1 < points && why.empty(); ++i) {
+      const Eigen::VectorXd& a = at(i);
+      const Eigen::VectorXd& b = at(i + 1);
       if (a.size() != world.dof() || b.size() != world.dof()) {
         why = contact(a.size() != world.dof() ? a : b);
         break;
       }
-      const double span = (b.head(robot) - a.head(robot)).cwiseAbs().maxCoeff();
-      const auto n = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(span / step)));
+      const std::size_t n = sequencing::move_steps(a, b, robot, step);
       for (std::size_t j = i == 0 ? 0 : 1; j <= n && why.empty(); ++j) {
         const double f = static_cast<double>(j) / static_cast<double>(n);
         ++v.move_samples;
@@ -178,12 +179,8 @@ int check(const CheckArgs& a) {
   for (const auto& w : warnings) std::fprintf(stderr, "laserseq: warning: %s\n", w.c_str());
 
   sequencing::CheckOptions options = a.options;
-  if (!a.interpolation_given) {
-    // The tolerance the plan was refined to (0: not refined, not checked); the default for a plan that
-    // records none.
-    if (const auto it = plan.metrics.extra.find("interpolation_tolerance"); it != plan.metrics.extra.end())
-      options.interpolation_tolerance = it->second > 0 ? it->second : std::numeric_limits<double>::infinity();
-  }
+  // The tolerance the plan was refined to, unless given.
+  if (!a.interpolation_given) options.interpolation_tolerance = sequencing::check_options_for(plan).interpolation_tolerance;
   const sequencing::CheckReport report = sequencing::check_plan(plan, contours, cell, options);
   if (!a.quiet) {
     std::printf("plan       %s\n", plan_file.string().c_str());

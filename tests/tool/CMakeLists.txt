@@ -141,9 +141,13 @@ foreach(sig_delay INT:1 TERM:2.5)
 endforeach()
 
 # Hard parts: the box part with walls and a clamp planned with the unreachable contours skipped, its plan
-# passing `check --collision`, and a corrupted copy (a move through the table) failing it.
+# passing `check --collision`, and a corrupted copy (a move bent through the cell) failing it.
+add_executable(bend_plan bend_plan.cpp)
+target_link_libraries(bend_plan PRIVATE laserseq::laserseq)
+laserseq_set_warnings(bend_plan)
 add_test(NAME cli_plan_hard_parts_collision
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hard_parts.sh $<TARGET_FILE:laserseq_tool> ${work}/hard)
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hard_parts.sh $<TARGET_FILE:laserseq_tool> $<TARGET_FILE:bend_plan>
+                 ${work}/hard)
 set_tests_properties(cli_plan_hard_parts_collision PROPERTIES TIMEOUT 300 PASS_REGULAR_EXPRESSION "PASS: hard parts")
 
 # Hostile input (issue 18): every file kind, every option, exit codes 0/1/2 and a message naming the file

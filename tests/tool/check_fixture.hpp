@@ -12,6 +12,7 @@
 #include <laserseq/io/cell_system.hpp>
 #include <laserseq/io/plan_file.hpp>
 #include <laserseq/kinematics.hpp>
+#include <laserseq/sequencing/check.hpp>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -121,7 +122,7 @@ inline CheckFixture make_check_fixture() {
   p.sequence.push_back(fixture_task(sys, world[3], Direction::kForward, 0.0));  // line
   p.skipped.push_back({"blocked", "no collision-free configuration at σ 0.5 (fixture)"});
   // Sampled every millimetre of arc, not at the corners, and not refined (docs/file-formats.md).
-  p.metrics.extra["interpolation_tolerance"] = 0;
+  p.metrics.extra[sequencing::kInterpolationToleranceKey] = 0;
   double process = 0, inter = 0;
   for (const auto& t : p.sequence) process += t.trajectory.back().t - t.trajectory.front().t;
   for (std::size_t i = 0; i + 1 < p.sequence.size(); ++i) {

@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # The hard parts through the tool: make-workpiece walls, plan it skipping what cannot be processed, check the
-# plan with --collision; then a corrupted copy (one intertask move bent down through the table) must fail
+# plan with --collision; then a corrupted copy (one intertask move bent down through the cell, by bend_plan) must fail
 # `check --collision` naming the move and the bodies.
 set -euo pipefail
 tool=$1
-dir=$2
+bend=$2
+dir=$3
 rm -rf "$dir" && mkdir -p "$dir"
 "$tool" make-workpiece walls --out "$dir/walls" > /dev/null
 "$tool" plan --contours "$dir/walls/contours.json" --cell "$dir/walls/cell.json" --skip-unreachable \
@@ -12,16 +13,8 @@ rm -rf "$dir" && mkdir -p "$dir"
 grep -q "T9: .*beam blocked by clamp" "$dir/plan.txt" || { cat "$dir/plan.txt"; echo "FAIL: T9 not skipped for the clamp"; exit 1; }
 "$tool" check "$dir/plan.json" --collision -q > "$dir/check.txt" || { cat "$dir/check.txt"; echo "FAIL: check --collision"; exit 1; }
 grep -q "^collision: OK" "$dir/check.txt" || { cat "$dir/check.txt"; echo "FAIL: no collision verdict"; exit 1; }
-# A move through the table: a2 (shoulder) and a3 turned far down half way along the first move.
-python3 - "$dir/plan.json" "$dir/bent.json" <<'PY'
-import json, sys
-plan = json.load(open(sys.argv[1]))
-move = plan["intertask"][0]
-mid = move["trajectory"][len(move["trajectory"]) // 2]
-mid[2] += 50.0  # [t, a1, a2, a3, …] in degrees
-mid[3] += 40.0
-json.dump(plan, open(sys.argv[2], "w"))
-PY
+# A move through the cell: a2 and a3 turned far down half way along the first move.
+"$bend" "$dir/plan.json" "$dir/bent.json"
 set +e
 "$tool" check "$dir/bent.json" --collision -q > "$dir/bent.txt"
 rc=$?

@@ -34,6 +34,7 @@
 #include "laserseq/sampling/filters.hpp"
 #include "laserseq/sampling/samplers.hpp"
 #include "laserseq/sequencing/check_system.hpp"
+#include "laserseq/sequencing/move_path.hpp"
 #include "laserseq/sequencing/planner.hpp"
 
 namespace laserseq::planning {
@@ -118,19 +119,16 @@ class CheckedPlanning {
 
  private:
   // Collision along the joint-linear move between two configurations, at steps of at most move_step in
-  // every robot joint: empty, or which bodies touch and where.
+  // every robot joint (sequencing::move_steps): empty, or which bodies touch and where.
   sequencing::MoveCheck move_check() const {
-    return [this](const Eigen::VectorXd& a, const Eigen::VectorXd& b) -> std::string {
-      const collision::World& world = *world_;
-      const double span = (b.head(System::kRobotDof) - a.head(System::kRobotDof)).cwiseAbs().maxCoeff();
-      const auto n = static_cast<std::size_t>(std::ceil(span / checks_.move_step));
+    return [this, check = collision::CollisionChecker(*world_)](const Eigen::VectorXd& a,
+                                                                const Eigen::VectorXd& b) -> std::string {
+      const std::size_t n = sequencing::move_steps(a, b, System::kRobotDof, checks_.move_step);
       for (std::size_t i = 1; i < n; ++i) {
         const double s = static_cast<double>(i) / static_cast<double>(n);
         const Config q = a + s * (b - a);
-        const auto c = world.first_contact(q, collision::thread_workspace());
-        if (!c) continue;
-        return "collision of " + std::string(c->first) + " and " + std::string(c->second) + " at " +
-               std::to_string(static_cast<int>(std::lround(100 * s))) + " % of the move";
+        if (check(q)) continue;
+        return check.explain(q) + " at " + std::to_string(static_cast<int>(std::lround(100 * s))) + " % of the move";
       }
       return {};
     };

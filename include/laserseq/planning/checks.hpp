@@ -13,6 +13,7 @@
 #include "laserseq/core/error.hpp"
 #include "laserseq/sampling/concepts.hpp"
 #include "laserseq/sampling/filters.hpp"
+#include "laserseq/sequencing/move_path.hpp"
 
 namespace laserseq::planning {
 
@@ -35,7 +36,7 @@ struct PlanChecks {
   bool check_moves = true;
   /// Largest step of any robot joint between the checked configurations of a move (rad for a revolute
   /// joint, m for a prismatic one).
-  double move_step = 0.01;
+  double move_step = sequencing::kMovePathStep;
   /// Verify every plan with the independent checker (sequencing::check_plan) before it is returned; a task
   /// it rejects is re-planned without its entry/exit pair.
   bool check_plans = true;

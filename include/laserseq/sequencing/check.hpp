@@ -83,6 +83,16 @@ struct CheckOptions {
   return o;
 }
 
+/// The name in a plan's `metrics.extra` of the interpolation tolerance it was refined to (m; 0: not refined).
+inline constexpr const char* kInterpolationToleranceKey = "interpolation_tolerance";
+
+/// The checks a plan is held to: `check_options_for` the interpolation tolerance it records under
+/// kInterpolationToleranceKey, or the defaults for a plan that records none.
+[[nodiscard]] inline CheckOptions check_options_for(const io::PlanDescription& plan) {
+  const auto it = plan.metrics.extra.find(kInterpolationToleranceKey);
+  return it == plan.metrics.extra.end() ? CheckOptions{} : check_options_for(it->second);
+}
+
 /// What a violation is about.
 enum class ViolationKind {
   kUnknownContour,    ///< an id in the sequence or the skipped list that is not in the contour set

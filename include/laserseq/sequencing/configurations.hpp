@@ -25,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "laserseq/core/detail/counts.hpp"
 #include "laserseq/core/detail/parallel.hpp"
 #include "laserseq/core/random.hpp"
 #include "laserseq/core/stop.hpp"
@@ -93,17 +94,6 @@ inline std::string no_configuration(const sampling::SamplingStats& st, const cha
   return o.str();
 }
 
-// "a ×3, b ×1" from counts, most frequent first (ties in order of first appearance), at most `top` items.
-inline std::string tally(const std::vector<std::pair<std::string, std::size_t>>& counts, std::size_t top = 3) {
-  std::vector<std::pair<std::string, std::size_t>> v = counts;
-  std::stable_sort(v.begin(), v.end(), [](const auto& a, const auto& b) { return a.second > b.second; });
-  std::string out;
-  for (std::size_t i = 0; i < v.size() && i < top; ++i)
-    out += (i ? ", " : "") + v[i].first + " ×" + std::to_string(v[i].second);
-  if (v.size() > top) out += ", …";
-  return out;
-}
-
 // Draws at most this many samples between two looks at the stop condition.
 inline constexpr std::uint64_t kDrawsPerCheck = 4096;
 
@@ -125,8 +115,7 @@ std::string explain_filters_at(const System& system, const Filters& filters, con
   sampling::SamplingWorkspace<System> ws;
   std::vector<Config> found;
   (void)cs.collect(kerf, configurations, draws, policy, ws, found);
-  std::vector<std::pair<std::string, std::size_t>> counts;
-  std::size_t rejected = 0;
+  laserseq::detail::NamedCounts counts;
   for (const Config& q : found) {
     std::string why;
     if constexpr (requires { filters.explain(q); }) {
@@ -135,16 +124,11 @@ std::string explain_filters_at(const System& system, const Filters& filters, con
       if (filters(q)) continue;
       why = "rejected by the filters";
     }
-    if (why.empty()) continue;
-    ++rejected;
-    auto it = std::find_if(counts.begin(), counts.end(), [&](const auto& c) { return c.first == why; });
-    if (it == counts.end())
-      counts.emplace_back(why, 1);
-    else
-      ++it->second;
+    if (!why.empty()) laserseq::detail::count_one(counts, why);
   }
-  if (rejected == 0) return {};
-  return detail::tally(counts) + " (of " + std::to_string(found.size()) + " configurations valid but for the checks)";
+  if (counts.empty()) return {};
+  return laserseq::detail::most_frequent_first(std::move(counts), 3) + " (of " + std::to_string(found.size()) +
+         " configurations valid but for the checks)";
 }
 
 /// Samples the configurations of every contour (see the file comment): `options.samples_per_point` per

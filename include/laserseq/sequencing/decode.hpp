@@ -23,6 +23,7 @@
 #include "laserseq/kinematics/joint_info.hpp"
 #include "laserseq/sequencing/check.hpp"
 #include "laserseq/sequencing/contour_connectivity.hpp"
+#include "laserseq/sequencing/move_path.hpp"
 #include "laserseq/sequencing/result.hpp"
 #include "laserseq/sequencing/transform.hpp"
 
@@ -58,10 +59,6 @@ template <class Config, class Metric>
   }
   return "none";
 }
-
-/// Largest step of any robot joint between the samples of an intertask move's path in a plan (rad for a
-/// revolute joint, m for a prismatic one): the step the planner checks moves for collision at.
-inline constexpr double kMovePathStep = 0.01;
 
 /// The plan of a feasible tour (rotated to start at the free node, see `from_free_node`) of the E-GTSP of
 /// `g` over `input` (world frame): tasks in tour order with their trajectories from `connectivity`, the
@@ -105,15 +102,7 @@ io::PlanDescription decode_tour(const System& system, const ConfigGraph<typename
     const Config& qa = g.q[static_cast<std::size_t>(tour[2 + 2 * k])];
     const Config& qb = g.q[static_cast<std::size_t>(tour[3 + 2 * k])];
     mv.time = move_time(qa, qb);
-    // The path: joint-linear, every joint at the same fraction t / time of its way at time t, sampled so
-    // that no robot joint moves more than move_step between samples (both ends included).
-    const double span = (qb.template head<System::kRobotDof>() - qa.template head<System::kRobotDof>()).cwiseAbs().maxCoeff();
-    const auto n = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(span / move_step - 1e-12)));
-    mv.trajectory.reserve(n + 1);
-    for (std::size_t i = 0; i <= n; ++i) {
-      const double f = static_cast<double>(i) / static_cast<double>(n);
-      mv.trajectory.push_back({f * mv.time, i == n ? Eigen::VectorXd(qb) : Eigen::VectorXd((1 - f) * qa + f * qb)});
-    }
+    mv.trajectory = move_path(qa, qb, mv.time, System::kRobotDof, move_step);
     plan.intertask.push_back(std::move(mv));
   }
   return plan;
@@ -150,6 +139,7 @@ double refine_trajectories(io::PlanDescription& plan, std::span<const int> tour,
                            const System& system, double tolerance, std::size_t& inserted, int max_depth = 8) {
   using Config = typename System::Config;
   constexpr int kRobot = System::kRobotDof;
+  const Pose head_inv = system.scanner().mount().inverse(Eigen::Isometry);  // flange → head
   double worst = 0;
   for (std::size_t k = 0; k < plan.sequence.size(); ++k) {
     io::PlanTask& task = plan.sequence[k];
@@ -161,24 +151,24 @@ double refine_trajectories(io::PlanDescription& plan, std::span<const int> tour,
     // σ of each sample from its time (the spot moves at the process speed from σ = 0 at t = 0).
     const double speed = path.process().speed;
     auto sigma_of = [&](double t) { return std::clamp(t * speed / length, 0.0, 1.0); };
+    // A sample with the contour point its spot is meant to be at.
+    struct Sample {
+      double t;
+      Config q;
+      Vec3 p;
+    };
+    auto sample = [&](const io::TrajectoryPoint& tp) { return Sample{tp.t, Config(tp.q), path.point_at(sigma_of(tp.t))}; };
     std::vector<io::TrajectoryPoint> out;
     out.reserve(task.trajectory.size());
     // Appends the refined samples after a (excluded) up to b (included).
-    auto refine = [&](auto&& self, const io::TrajectoryPoint& a, const io::TrajectoryPoint& b, int depth) -> void {
-      const Config qa = a.q, qb = b.q;
-      const Vec3 pa = path.point_at(sigma_of(a.t)), pb = path.point_at(sigma_of(b.t));
-      const double dev = interpolation_deviation(system, qa, qb, pa, pb);
+    auto refine = [&](auto&& self, const Sample& a, const Sample& b, int depth) -> void {
+      const double dev = interpolation_deviation(system, a.q, b.q, a.p, b.p);
       if (dev > tolerance && tolerance > 0 && depth < max_depth) {
-        io::TrajectoryPoint m;
-        m.t = 0.5 * (a.t + b.t);
-        Config qm = 0.5 * (qa + qb);
-        const Pose flange = system.flange(qm);
-        const Vec3 target = path.point_at(sigma_of(m.t));
-        const auto sol = system.scanner().solve(system.scanner().mount().inverse(Eigen::Isometry) *
-                                                (flange.inverse(Eigen::Isometry) * target));
+        const double tm = 0.5 * (a.t + b.t);
+        Sample m{tm, Config(0.5 * (a.q + b.q)), path.point_at(sigma_of(tm))};
+        const auto sol = system.scanner().solve(head_inv * (system.flange(m.q).inverse(Eigen::Isometry) * m.p));
         if (sol.ok()) {
-          qm.template tail<System::kDof - kRobot>() = sol.u;
-          m.q = qm;
+          m.q.template tail<System::kDof - kRobot>() = sol.u;
           ++inserted;
           self(self, a, m, depth + 1);
           self(self, m, b, depth + 1);
@@ -186,10 +176,15 @@ double refine_trajectories(io::PlanDescription& plan, std::span<const int> tour,
         }
       }
       worst = std::max(worst, dev);
-      out.push_back(b);
+      out.push_back({b.t, b.q});
     };
     out.push_back(task.trajectory.front());
-    for (std::size_t i = 1; i < task.trajectory.size(); ++i) refine(refine, task.trajectory[i - 1], task.trajectory[i], 0);
+    Sample prev = sample(task.trajectory.front());
+    for (std::size_t i = 1; i < task.trajectory.size(); ++i) {
+      Sample next = sample(task.trajectory[i]);
+      refine(refine, prev, next, 0);
+      prev = std::move(next);
+    }
     task.trajectory = std::move(out);
   }
   return worst;

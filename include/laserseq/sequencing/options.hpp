@@ -65,9 +65,10 @@ struct PlanProgress {
 using PlanProgressFn = std::function<void(const PlanProgress&)>;
 
 /// How a planning run is controlled from outside: progress reports, a cancellation token and a deadline
-/// (both in `stop`). Cancelling stops every step and worker thread at its next check (milliseconds); the
-/// result then carries the best checked plan found so far, when there is one. A deadline stops the search
-/// steps early enough to leave `finish_share` of the time for decoding and verifying what they found.
+/// (both in `stop`). Cancelling stops every step and worker thread at its next check (tens of
+/// milliseconds); the result then carries the best checked plan found so far, when there is one. A deadline
+/// stops the search steps early enough to leave `finish_share` of the time for decoding and verifying what
+/// they found.
 struct PlanControl {
   PlanProgressFn progress;  ///< may be empty
   StopCondition stop;       ///< cancellation token and deadline (default: never)

@@ -222,6 +222,7 @@ class Planner {
  private:
   using Clock = std::chrono::steady_clock;
   using Graph = ConfigGraph<Config, GraphMetric>;
+  static constexpr const char* kNothingPlannable = "no contour can be processed (all were skipped as unreachable)";
   static double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
   // The stop condition of the search steps: the control's, with its deadline moved forward by the share
@@ -407,7 +408,7 @@ class Planner {
                     " step, before any contour could be planned";
       } else {
         p.status = PlanStatus::kUnreachable;
-        p.message = "no contour can be processed (all were skipped as unreachable)";
+        p.message = kNothingPlannable;
       }
       return p;
     }
@@ -497,99 +498,116 @@ class Planner {
       // A contour whose trajectory a filter rejected is rebuilt with every filter (once): every pair that
       // passes through the failing stretch goes at once, not one pair per round.
       std::vector<char> redo(p.input.size(), 0);
-      bool any = false;
-      for (const int c : failures.filtered_contours) {
-        const auto sc = static_cast<std::size_t>(c);
-        if (r.contours[sc].checked_while_processing) continue;
-        redo[sc] = 1;
-        any = true;
-      }
-      if (any) {
-        t0 = Clock::now();
-        bool ok = guarded(r, Step::kConnectivity, [&] {
-          if (!own) {
-            own = std::make_shared<ConnectivitySet<System>>(p.connectivity);
-            conn = own.get();
-          }
-          rebuild_checked(p.input, p.processed, p.configurations, *own, redo, control.stop, r.contours);
-        });
-        r.times.at(Step::kConnectivity) += seconds_since(t0);
-        if (!ok) return r;
-        std::vector<int> gone;
-        std::string unreachable;
-        for (std::size_t c = 0; c < redo.size(); ++c) {
-          if (!redo[c]) continue;
-          ContourSummary& s = r.contours[c];
-          if (!own->finished[c]) {
-            // Stopped while rebuilding: the contour is not planned (the run reports the interruption).
-            interrupted(r, control.stop.check(), Step::kConnectivity);
-            s.unfinished = s.skipped = true;
-            s.reason = "not planned: the run was stopped while its connectivity was rebuilt with every check";
-            gone.push_back(static_cast<int>(c));
-            continue;
-          }
-          if (own->reasons[c].empty()) continue;
-          s.reason = own->reasons[c];
-          if (!guarded(r, Step::kConnectivity, [&] { s.reason += where_cut(c, *own, p.processed); })) return r;
-          gone.push_back(static_cast<int>(c));
-          unreachable_contour(s, options_.skip_unreachable, unreachable);
+      for (const int c : failures.filtered_contours)
+        if (!r.contours[static_cast<std::size_t>(c)].checked_while_processing) redo[static_cast<std::size_t>(c)] = 1;
+      if (std::find(redo.begin(), redo.end(), 1) != redo.end()) {
+        if (!own) {
+          own = std::make_shared<ConnectivitySet<System>>(p.connectivity);
+          conn = own.get();
         }
-        if (!unreachable.empty()) {
-          r.status = PlanStatus::kUnreachable;
-          r.message = unreachable;
-          r.plan = base_result(p).plan;
-          add_skipped(r.contours, r.plan);
-          return r;
-        }
-        if (!gone.empty()) {
-          // The E-GTSP again without them (its node numbers change: the failures found refer to the old one).
-          std::erase_if(planned, [&](int c) { return std::find(gone.begin(), gone.end(), c) != gone.end(); });
-          if (planned.empty()) {
-            r.status = PlanStatus::kUnreachable;
-            r.message = "no contour can be processed (all were skipped as unreachable)";
-            add_skipped(r.contours, r.plan);
-            return r;
-          }
-          std::shared_ptr<const Graph> g2;
-          if (!guarded(r, Step::kSolve, [&] {
-                g2 = build_config_graph(metric_, p.input, planned, p.configurations, *own, options_.threads,
-                                        control.stop);
-              }))
-            return r;
-          if (!g2) {
-            interrupted(r, control.stop.check(), Step::kSolve);
-            r.status = status_of(r.interrupted);
-            r.message = std::string("stopped while the E-GTSP was built again (") + to_string(r.interrupted) + ")";
-            return r;
-          }
-          graph = std::move(g2);
-          r.graph.nodes = graph->q.size();
-          r.graph.clusters = graph->clusters.size();
-          r.graph.penalty = graph->penalty;
-          r.graph.max_metric = graph->max_metric;
+        const Rebuilt what = rebuild_failing(p, control, redo, *own, planned, graph, failures, r);
+        if (what == Rebuilt::kStop) return r;
+        if (what == Rebuilt::kResolve) {  // a new E-GTSP: a new start
           auto progress_fn = std::move(so.progress);
           so = config_solver_options(options_, *graph, control.stop);
           so.progress = std::move(progress_fn);
           so.warm_start = ordered_warm_start(*graph, planned, p.entry_points.order, p.input.size());
           continue;
         }
-        // Every rebuilt contour keeps some pairs: their bits in a copy of the E-GTSP, the other failures
-        // removed as usual.
-        auto copy = std::make_shared<Graph>(*graph);
-        for (std::size_t c = 0; c < redo.size(); ++c) {
-          if (!redo[c]) continue;
-          copy->from_a[c] = reach_bits(own->forward[c]->matrix());
-          if (copy->open[c]) copy->from_b[c] = reach_bits(own->backward[c]->matrix());
-        }
-        std::erase_if(failures.pairs, [&](const auto& f) {
-          return redo[static_cast<std::size_t>(copy->contour[static_cast<std::size_t>(f.first.first)])] != 0;
-        });
-        graph = copy;
       }
       graph = without_failures(*graph, failures, r.verification.pairs_removed);
       so.warm_start = sol.tour;
       so.stop = control.stop;  // later rounds: the hard deadline only
     }
+  }
+
+  // What became of the E-GTSP after contours were rebuilt with every filter.
+  enum class Rebuilt {
+    kPatched,  // every rebuilt contour kept some pairs: `graph` is a copy with their new bits
+    kResolve,  // some lost every pair (or were cut short): `graph` is a new E-GTSP without them
+    kStop,     // the run ends: `r` says why (unreachable without skip_unreachable, an error, a stop)
+  };
+
+  // Rebuilds the contours marked in `redo` with every filter, in `own`, and brings the E-GTSP (`graph`,
+  // over `planned`) and `failures` up to date with them (see Rebuilt).
+  Rebuilt rebuild_failing(const PreparedType& p, const PlanControl& control, const std::vector<char>& redo,
+                          ConnectivitySet<System>& own, std::vector<int>& planned, std::shared_ptr<const Graph>& graph,
+                          Failures& failures, PlanResult& r) const {
+    const auto t0 = Clock::now();
+    const bool ok = guarded(r, Step::kConnectivity, [&] {
+      rebuild_checked(p.input, p.processed, p.configurations, own, redo, control.stop, r.contours);
+    });
+    r.times.at(Step::kConnectivity) += seconds_since(t0);
+    if (!ok) return Rebuilt::kStop;
+    std::vector<int> gone;
+    std::string unreachable;
+    for (std::size_t c = 0; c < redo.size(); ++c) {
+      if (!redo[c]) continue;
+      ContourSummary& s = r.contours[c];
+      if (!own.finished[c]) {
+        // Stopped while rebuilding: the contour is not planned (the run reports the interruption).
+        interrupted(r, control.stop.check(), Step::kConnectivity);
+        s.unfinished = s.skipped = true;
+        s.reason = "not planned: the run was stopped while its connectivity was rebuilt with every check";
+        gone.push_back(static_cast<int>(c));
+        continue;
+      }
+      if (own.reasons[c].empty()) continue;
+      s.reason = own.reasons[c];
+      if (!guarded(r, Step::kConnectivity, [&] { s.reason += where_cut(c, own, p.processed); })) return Rebuilt::kStop;
+      gone.push_back(static_cast<int>(c));
+      unreachable_contour(s, options_.skip_unreachable, unreachable);
+    }
+    if (!unreachable.empty()) {
+      r.status = PlanStatus::kUnreachable;
+      r.message = unreachable;
+      add_skipped(r.contours, r.plan);
+      return Rebuilt::kStop;
+    }
+    if (gone.empty()) {
+      // Their new bits in a copy of the E-GTSP; their old failing pairs are superseded.
+      auto copy = std::make_shared<Graph>(*graph);
+      for (std::size_t c = 0; c < redo.size(); ++c) {
+        if (!redo[c]) continue;
+        copy->from_a[c] = reach_bits(own.forward[c]->matrix());
+        if (copy->open[c]) copy->from_b[c] = reach_bits(own.backward[c]->matrix());
+      }
+      std::erase_if(failures.pairs, [&](const auto& f) {
+        return redo[static_cast<std::size_t>(copy->contour[static_cast<std::size_t>(f.first.first)])] != 0;
+      });
+      graph = std::move(copy);
+      return Rebuilt::kPatched;
+    }
+    // The E-GTSP again without them (its node numbers change: the failures found refer to the old one).
+    std::erase_if(planned, [&](int c) { return std::find(gone.begin(), gone.end(), c) != gone.end(); });
+    if (planned.empty()) {
+      r.status = PlanStatus::kUnreachable;
+      r.message = kNothingPlannable;
+      add_skipped(r.contours, r.plan);
+      return Rebuilt::kStop;
+    }
+    std::shared_ptr<const Graph> fresh;
+    if (!guarded(r, Step::kSolve, [&] {
+          fresh = build_config_graph(metric_, p.input, planned, p.configurations, own, options_.threads, control.stop);
+        }))
+      return Rebuilt::kStop;
+    if (!fresh) {
+      interrupted(r, control.stop.check(), Step::kSolve);
+      r.status = status_of(r.interrupted);
+      r.message = std::string("stopped while the E-GTSP was built again (") + to_string(r.interrupted) + ")";
+      return Rebuilt::kStop;
+    }
+    graph = std::move(fresh);
+    record_graph(*graph, r.graph);
+    return Rebuilt::kResolve;
+  }
+
+  // The figures of an E-GTSP in a result (its metric's name aside).
+  static void record_graph(const Graph& g, GraphSummary& out) {
+    out.nodes = g.q.size();
+    out.clusters = g.clusters.size();
+    out.penalty = g.penalty;
+    out.max_metric = g.max_metric;
   }
 
   // A contour that cannot be planned: skipped, or named in `unreachable` (the run's message).
@@ -710,7 +728,7 @@ class Planner {
     fill_metrics(plan, *system_, options_.move_samples, metric_.name(), r.tour_cost);
     plan.metrics.extra["max_interpolation_deviation"] = deviation;
     plan.metrics.extra["samples_inserted"] = static_cast<double>(inserted);
-    plan.metrics.extra["interpolation_tolerance"] = options_.interpolation_tolerance;
+    plan.metrics.extra[kInterpolationToleranceKey] = options_.interpolation_tolerance;
     add_skipped(r.contours, plan);
     plan.solver = r.plan.solver;
     r.plan = std::move(plan);
@@ -737,12 +755,7 @@ class Planner {
     r.entry_points = p.entry_points;
     r.interrupted = p.interrupted;
     r.interrupted_in = p.interrupted_in;
-    if (p.graph) {
-      r.graph.nodes = p.graph->q.size();
-      r.graph.clusters = p.graph->clusters.size();
-      r.graph.penalty = p.graph->penalty;
-      r.graph.max_metric = p.graph->max_metric;
-    }
+    if (p.graph) record_graph(*p.graph, r.graph);
     r.graph.metric = metric_.name();
     r.plan.joints = kinematics::joint_info(*system_);
     r.plan.solver.name = "memetic";

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "laserseq/connectivity/detail/path.hpp"
+#include "laserseq/core/detail/counts.hpp"
 #include "laserseq/core/types.hpp"
 #include "laserseq/kinematics/concepts.hpp"
 #include "laserseq/kinematics/detail/fast_math.hpp"
@@ -125,29 +126,24 @@ struct FailureCounts {
   /// The reasons, most frequent first, e.g. "joint a1 speed ×412, mirror 1 out of range ×30".
   template <class Names>
   [[nodiscard]] std::string describe(std::size_t robot_dof, std::size_t dof, const Names& filter_names) const {
-    std::vector<std::pair<std::uint64_t, std::string>> items;
+    laserseq::detail::NamedCounts items;
     for (std::size_t j = 0; j < std::min(dof, kMaxJoints); ++j) {
-      if (joint_speed[j] != 0) items.emplace_back(joint_speed[j], "joint " + joint_name(j, robot_dof) + " speed");
-      if (limits[j] != 0) items.emplace_back(limits[j], "joint " + joint_name(j, robot_dof) + " outside its limits");
+      if (joint_speed[j] != 0) items.emplace_back("joint " + joint_name(j, robot_dof) + " speed", joint_speed[j]);
+      if (limits[j] != 0) items.emplace_back("joint " + joint_name(j, robot_dof) + " outside its limits", limits[j]);
     }
     for (std::size_t s = 0; s < scanner.size(); ++s)
       if (scanner[s] != 0)
-        items.emplace_back(scanner[s], std::string(kinematics::to_string(static_cast<kinematics::ScanStatus>(s))));
-    if (incidence != 0) items.emplace_back(incidence, "incidence outside the limits");
-    if (rotation != 0) items.emplace_back(rotation, "Z_R outside its range");
-    if (no_solution != 0) items.emplace_back(no_solution, "no IK solution within one step");
-    if (focus != 0) items.emplace_back(focus, "focus not on the contour");
+        items.emplace_back(std::string(kinematics::to_string(static_cast<kinematics::ScanStatus>(s))), scanner[s]);
+    if (incidence != 0) items.emplace_back("incidence outside the limits", incidence);
+    if (rotation != 0) items.emplace_back("Z_R outside its range", rotation);
+    if (no_solution != 0) items.emplace_back("no IK solution within one step", no_solution);
+    if (focus != 0) items.emplace_back("focus not on the contour", focus);
     std::size_t fi = 0;
     for (const auto& n : filter_names) {
-      if (fi < kMaxFilters && filter[fi] != 0) items.emplace_back(filter[fi], "rejected by '" + std::string(n) + "'");
+      if (fi < kMaxFilters && filter[fi] != 0) items.emplace_back("rejected by '" + std::string(n) + "'", filter[fi]);
       ++fi;
     }
-    std::stable_sort(items.begin(), items.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
-    std::string s;
-    for (const auto& [n, what] : items) {
-      if (!s.empty()) s += ", ";
-      s += what + " ×" + std::to_string(n);
-    }
+    const std::string s = laserseq::detail::most_frequent_first(std::move(items));
     return s.empty() ? std::string("nothing tested") : s;
   }
 };
