@@ -379,7 +379,8 @@ struct Checker {
 
   // Joint accelerations at every sample of a task, which starts and ends at rest (the moves either side
   // are rest to rest): at sample k the change of the mean velocity of the steps either side over half their
-  // length, a rest step as long as the first (last) one before (after) the ends.
+  // length; at the ends the change from rest over half the first (last) step, as a constant acceleration
+  // from rest at the end sample covers the step.
   void accelerations(const std::vector<io::TrajectoryPoint>& traj, Tally& tally) {
     const std::size_t n = traj.size();
     for (std::size_t k = 0; k < n; ++k) {
@@ -393,8 +394,8 @@ struct Checker {
       double worst = 0, value = 0;
       Eigen::Index at = 0;
       for (Eigen::Index j = 0; j < sys.lower.size(); ++j) {
-        const auto [vin, hin] = k == 0 ? std::pair{0.0, step(0, j).second} : step(k - 1, j);
-        const auto [vout, hout] = k + 1 == n ? std::pair{0.0, step(n - 2, j).second} : step(k, j);
+        const auto [vin, hin] = k == 0 ? std::pair{0.0, 0.0} : step(k - 1, j);
+        const auto [vout, hout] = k + 1 == n ? std::pair{0.0, 0.0} : step(k, j);
         const double span = 0.5 * (hin + hout);
         if (!(span > 0)) continue;
         const double a = (vout - vin) / span;

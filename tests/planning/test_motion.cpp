@@ -6,11 +6,18 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <laserseq/geometry.hpp>
 #include <laserseq/io.hpp>
 #include <laserseq/planning.hpp>
+#include <laserseq/sampling/filters.hpp>
+#include <laserseq/sampling/samplers.hpp>
+#include <laserseq/sequencing/configurations.hpp>
+#include <laserseq/sequencing/entry_points.hpp>
 #include <laserseq/sequencing/motion.hpp>
+#include <laserseq/sequencing/program.hpp>
+#include <laserseq/sequencing/program_check.hpp>
 #include <string>
 #include <vector>
 
@@ -64,6 +71,18 @@ TEST(MotionPlan, MovesAreSynchronisedTrapezoidsAndTasksKeepTheAccelerationLimits
       EXPECT_LE(std::abs(acc(j, acc.cols() - 1)), sys.limits().max_acceleration[j] * (1 + 1e-6)) << t.contour;
     }
   }
+  // Its program on a 4 ms and a 12 ms cycle keeps the acceleration limits at every cycle, where the laser
+  // switches too (the robot joints' splines clamped at rest at the tasks' ends, as the moves are).
+  for (const double cycle : {0.004, 0.012}) {
+    sq::ProgramOptions po;
+    po.cycle = cycle;
+    const auto program = sq::make_program(r.plan, s.cell, s.w.contours, po);
+    const auto pr = sq::check_program(program.program, s.w.contours, s.cell);
+    EXPECT_TRUE(pr.ok()) << "cycle " << cycle << ": " << pr.summary();
+    EXPECT_TRUE(pr.accelerations_checked);
+    EXPECT_LE(pr.max_acceleration_ratio, 1.0) << "cycle " << cycle;
+    EXPECT_GT(pr.max_acceleration_ratio, 0.05) << "cycle " << cycle;
+  }
   // What the speed-only figure hid: the same part without accelerations has far shorter moves.
   auto speed_only = s.cell;
   speed_only.robot.limits->max_acceleration.clear();
@@ -86,19 +105,76 @@ TEST(MotionPlan, ThePerJointObjectiveIsAnOptionAndTheTimesStayPhysical) {
   EXPECT_TRUE(sq::check_plan(r.plan, s.w.contours, s.cell).ok());
 }
 
+TEST(MotionPlan, EntryAndExitSetsShareRobotPosesWithAccelerations) {
+  // Step 2 on its own: with acceleration limits the last half of each end's set is the other end's first
+  // half with the robot joints kept (the scanner solved for this end); the first halves are the sampled
+  // ones, as without sharing.
+  const Sheet s;
+  const auto sys = laserseq::io::make_system(s.cell);
+  const auto world = laserseq::io::contours_in_world(s.cell, s.w.contours);
+  laserseq::gtsp::SolverOptions so;
+  so.stall_limit = 5;
+  const auto entries = sq::choose_entry_points(world, 12, 0.5, so);
+  const auto processed = sq::process_contours(world, entries, 0.001);
+  auto options = small();
+  options.samples_per_point = 10;
+  const laserseq::sampling::FilterChain<> none;
+  const auto shared = sq::sample_configurations<laserseq::sampling::HaltonSampler>(
+      sys, none, world, processed, options, sq::middle_posture(sys));
+  options.shared_poses = sq::SharedPoses::kNever;
+  const auto apart = sq::sample_configurations<laserseq::sampling::HaltonSampler>(
+      sys, none, world, processed, options, sq::middle_posture(sys));
+  std::size_t twins = 0, slots = 0;
+  for (std::size_t c = 0; c < world.size(); ++c) {
+    const auto& a = shared.a[c];
+    const auto& b = shared.b[c];
+    ASSERT_EQ(a.size(), apart.a[c].size());
+    ASSERT_EQ(b.size(), apart.b[c].size());
+    const std::size_t h = std::min(a.size(), b.size()) / 2;
+    const bool closed = world[c].closed();
+    const laserseq::Vec3 pa = processed.forward[c].point(0);
+    const laserseq::Vec3 pb = closed ? pa : processed.forward[c].point(processed.forward[c].size() - 1);
+    for (std::size_t i = 0; i < a.size() - h; ++i) EXPECT_EQ(a[i], apart.a[c][i]);
+    for (std::size_t i = 0; i < b.size() - h; ++i) EXPECT_EQ(b[i], apart.b[c][i]);
+    for (std::size_t i = 0; i < h; ++i) {
+      slots += 2;
+      const auto& ta = a[a.size() - h + i];  // b[i]'s twin at end A, or the sample left there
+      const auto& tb = b[b.size() - h + i];  // a[i]'s twin at end B
+      if (ta != apart.a[c][a.size() - h + i]) {
+        ++twins;
+        EXPECT_EQ(ta.head<6>(), b[i].head<6>());
+        EXPECT_LT((sys.forward(ta).translation() - pa).norm(), 1e-9);
+      }
+      if (tb != apart.b[c][b.size() - h + i]) {
+        ++twins;
+        EXPECT_EQ(tb.head<6>(), a[i].head<6>());
+        EXPECT_LT((sys.forward(tb).translation() - pb).norm(), 1e-9);
+      }
+      if (closed) {  // one point: every twin is valid, and is the configuration itself (the scanner solved again)
+        EXPECT_LT((ta - b[i]).norm(), 1e-12);
+        EXPECT_LT((tb - a[i]).norm(), 1e-12);
+      }
+    }
+  }
+  EXPECT_GT(slots, 0u);
+  EXPECT_GT(twins, slots / 2);
+}
+
 TEST(MotionPlan, AContourTooFastForTheAccelerationsIsNamedAndTheRestPlanned) {
   Sheet s;
   s.w.contours.erase(s.w.contours.begin() + 3, s.w.contours.end());  // three of the sheet's contours, and the dash
-  // A 30 mm cut at 0.3 m/s: 0.1 s, in which the robot's speeds let it go from many a configuration at one
-  // end to many at the other, but its accelerations (2.3 rad/s² for a2) would let it move 0.2° at most.
+  // A 0.5 m cut at 2 m/s: 0.25 s. Longer than the scanner's field, so that the robot must move (a short one
+  // is processed with the robot held still: its entry and exit sets share robot poses); its speeds let it go
+  // from many a configuration at one end to many at the other, but its accelerations (2.3 rad/s² for a2)
+  // would let it move about a degree at most in that time.
   auto& c = s.w.contours.front();
   const laserseq::Vec3 a = c.point_at(0.0);
   const laserseq::Vec3 n = c.frame_at(0.0).linear().col(2);
   const laserseq::Vec3 along = c.frame_at(0.0).linear().col(0);
   laserseq::geometry::ProcessData fast = c.process();
-  fast.speed = 0.3;
+  fast.speed = 2.0;
   const laserseq::Vec3 start = a + 0.002 * along.cross(n);
-  s.w.contours.push_back(laserseq::geometry::Contour("dash", {start, start + 0.03 * along}, {n},
+  s.w.contours.push_back(laserseq::geometry::Contour("dash", {start, start + 0.5 * along}, {n},
                                                      laserseq::geometry::Closure::kOpen, fast));
   auto options = small();
   options.skip_unreachable = true;
@@ -114,6 +190,19 @@ TEST(MotionPlan, AContourTooFastForTheAccelerationsIsNamedAndTheRestPlanned) {
   const sq::PlanResult no = CellPlanning(s.cell, s.w.contours, options).plan();
   EXPECT_EQ(no.status, sq::PlanStatus::kUnreachable);
   EXPECT_NE(no.message.find("\"dash\": cannot be processed at its speed"), std::string::npos) << no.message;
+  // A 30 mm cut at 0.3 m/s (0.1 s) is planned: the scanner processes it with the robot held still, from an
+  // entry to its twin exit.
+  laserseq::geometry::ProcessData slower = fast;  // (c may have moved with the push_back)
+  slower.speed = 0.3;
+  s.w.contours.back() = laserseq::geometry::Contour("dash", {start, start + 0.03 * along}, {n},
+                                                    laserseq::geometry::Closure::kOpen, slower);
+  const sq::PlanResult held = CellPlanning(s.cell, s.w.contours, options).plan();
+  ASSERT_TRUE(held.ok()) << held.message;
+  const auto dash = std::find_if(held.plan.sequence.begin(), held.plan.sequence.end(),
+                                 [](const auto& t) { return t.contour == "dash"; });
+  ASSERT_NE(dash, held.plan.sequence.end());
+  EXPECT_LT((dash->entry - dash->exit).head<6>().cwiseAbs().maxCoeff(), 1e-3);
+  EXPECT_TRUE(sq::check_plan(held.plan, s.w.contours, s.cell).ok());
 }
 
 }  // namespace

@@ -202,13 +202,15 @@ TEST(MoveTime, IsThePerJointTimeWithoutAccelerationsAndTheProfileWithThem) {
 }
 
 TEST(SampleAccelerations, AreExactOnAQuadraticAndCountTheRestAtTheEnds) {
-  // q(t) = 0.5 · 3 · t² sampled at uneven times: the interior accelerations are 3 exactly.
+  // q(t) = 0.5 · 3 · t² sampled at uneven times, from rest at t = 0: the accelerations are 3 exactly, at the
+  // first sample too (from rest there, the first step's mean velocity 1.5 · 0.01 reached over half of it).
   std::vector<laserseq::io::TrajectoryPoint> traj;
   for (const double t : {0.0, 0.01, 0.025, 0.03, 0.05, 0.08}) traj.push_back({t, vec({1.5 * t * t})});
   const Eigen::MatrixXd acc = ls::sample_accelerations(traj);
-  for (Eigen::Index i = 1; i + 1 < acc.cols(); ++i) EXPECT_NEAR(acc(0, i), 3.0, 1e-9);
-  // At the start the step's mean velocity 1.5·0.01 m/s is reached from rest within the first step.
-  EXPECT_NEAR(acc(0, 0), (1.5 * 0.01 * 0.01 / 0.01) / 0.01, 1e-12);
+  for (Eigen::Index i = 0; i + 1 < acc.cols(); ++i) EXPECT_NEAR(acc(0, i), 3.0, 1e-9) << i;
+  // At the end it stops from the last step's mean velocity within half that step.
+  const double v_last = 1.5 * (0.08 * 0.08 - 0.05 * 0.05) / 0.03;
+  EXPECT_NEAR(acc(0, acc.cols() - 1), -v_last / 0.015, 1e-9);
 }
 
 }  // namespace

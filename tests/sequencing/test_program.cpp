@@ -223,6 +223,51 @@ TEST_P(ProgramOfPlan, PassesTheIndependentCheckAlsoAfterACsvRoundTrip) {
 // 4 ms (KUKA RSI, IPO_FAST), 12 ms (IPO), and a cycle whose times do not print exactly (1/300 s).
 INSTANTIATE_TEST_SUITE_P(Cycles, ProgramOfPlan, ::testing::Values(0.004, 0.012, 1.0 / 300));
 
+TEST(TaskSpline, ClampedAtRestReproducesACubicFromRestToRestAndNaturalEndsDoNot) {
+  // q(t) = 3 (t/T)² − 2 (t/T)³ goes from rest to rest: a clamped cubic spline through any knots of it is it
+  // exactly (position, velocity, acceleration); the natural spline has no acceleration at the ends instead.
+  const double T = 0.1;
+  auto q = [&](double t) { return 3 * std::pow(t / T, 2) - 2 * std::pow(t / T, 3); };
+  auto qd = [&](double t) { return (6 * t / T - 6 * std::pow(t / T, 2)) / T; };
+  auto qdd = [&](double t) { return (6 - 12 * t / T) / (T * T); };
+  std::vector<laserseq::io::TrajectoryPoint> samples;
+  for (const double t : {0.0, 0.013, 0.02, 0.041, 0.05, 0.067, 0.08, 0.1}) {
+    Eigen::VectorXd x(2);
+    x << q(t), q(t);
+    samples.push_back({t, x});
+  }
+  const Eigen::VectorXd fast = Eigen::VectorXd::Constant(2, 100.0);
+  const laserseq::sequencing::detail::TaskSpline spline(samples, 0.0, false, fast, {true, false});
+  EXPECT_EQ(spline.linear_intervals(), 0u);
+  EXPECT_TRUE(spline.clamped());
+  Eigen::VectorXd x, v, a;
+  std::size_t at = 0;
+  for (int k = 0; k < 100; ++k) {  // joint 0 clamped (eval_at_rest): the cubic itself
+    const double t = k * 0.001;
+    spline.eval_at_rest(t, x, v, a, at);
+    EXPECT_NEAR(x[0], q(t), 1e-12) << t;
+    EXPECT_NEAR(v[0], qd(t), 1e-9) << t;
+    EXPECT_NEAR(a[0], qdd(t), 1e-7) << t;
+  }
+  at = 0;
+  spline.eval_at_rest(0.0, x, v, a, at);
+  EXPECT_NEAR(v[0], 0.0, 1e-12);
+  EXPECT_EQ(a[1], 0.0);            // joint 1 natural: no acceleration at the end, where q'' = 600
+  EXPECT_GT(std::abs(v[1]), 0.1);  // and it starts at speed
+  spline.eval_at_rest(0.1 - 1e-12, x, v, a, at);
+  EXPECT_NEAR(v[0], 0.0, 1e-6);
+  // eval is the natural spline for every joint: joint 0 as joint 1.
+  at = 0;
+  for (int k = 0; k < 100; k += 7) {
+    spline.eval(k * 0.001, x, v, a, at);
+    EXPECT_NEAR(x[0], x[1], 1e-15);
+    EXPECT_NEAR(v[0], v[1], 1e-12);
+  }
+  // Without joints at rest there is one spline.
+  const laserseq::sequencing::detail::TaskSpline natural(samples, 0.0, false, fast);
+  EXPECT_FALSE(natural.clamped());
+}
+
 TEST(ProgramOptions, CycleAndSizeAreValidated) {
   const Planned& s = planned();
   for (const double bad : {0.0, -0.004, std::nan(""), std::numeric_limits<double>::infinity(), 1.5}) {

@@ -387,11 +387,11 @@ class ContourConnectivity {
   }
 
   /// Smooths the robot joints of `traj` (a trajectory of this connectivity, with its check points) so that
-  /// every robot joint's acceleration (sequencing's measure: mean velocities of the steps either side, at
-  /// rest before and after) stays within `margin` × `max_acceleration` (one per robot joint), and places
-  /// the scanner joints again for every sample's check point. Per joint, x minimises
-  /// Σ w_i (x_i − y_i)² + λ Σ a_i(x)² with the ends kept (y the ladder's joint values, a_i the
-  /// accelerations), λ the smallest (by bisection on its logarithm) that meets the limit; where a smoothed
+  /// every robot joint's acceleration (sequencing's measure: the change of the mean velocities of the steps
+  /// either side over half their length, at rest at the first and the last sample) stays within `margin` ×
+  /// `max_acceleration` (one per robot joint), and places the scanner joints again for every sample's check
+  /// point. Per joint, x minimises Σ w_i (x_i − y_i)² + λ Σ a_i(x)² with the ends kept (y the ladder's
+  /// joint values, a_i the accelerations), λ the smallest (by bisection on its logarithm) that meets the limit; where a smoothed
   /// configuration is not valid (the scanner out of range, the beam outside the incidence limits, a filter),
   /// the weights w within kSmoothingReach samples are raised tenfold and the path smoothed again, at most
   /// kSmoothingRounds times. Returns empty when done (traj replaced), else why not (traj unchanged): a
@@ -409,11 +409,12 @@ class ContourConnectivity {
       h[i] = traj.t[i + 1] - traj.t[i];
       if (!(h[i] > 0)) return "two samples of the trajectory are at the same time";
     }
-    // The acceleration operator D (n × n): a = D x, rest before the first and after the last sample.
+    // The acceleration operator D (n × n): a = D x, at rest at the first and the last sample (the change of
+    // velocity over half a step there: a constant acceleration from rest covers x₁ − x₀ in h₀ at 2 (x₁ − x₀) / h₀²).
     using Triplet = Eigen::Triplet<double>;
     std::vector<Triplet> td;
     for (std::size_t i = 0; i < n; ++i) {
-      const double hin = i == 0 ? h[0] : h[i - 1], hout = i + 1 == n ? h[n - 2] : h[i];
+      const double hin = i == 0 ? 0.0 : h[i - 1], hout = i + 1 == n ? 0.0 : h[i];
       const double span = 0.5 * (hin + hout);
       const auto r = static_cast<int>(i);
       if (i + 1 < n) {  // + v_out = (x_{i+1} − x_i) / hout

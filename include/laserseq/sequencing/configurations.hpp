@@ -97,7 +97,58 @@ inline std::string no_configuration(const sampling::SamplingStats& st, const cha
 // Draws at most this many samples between two looks at the stop condition.
 inline constexpr std::uint64_t kDrawsPerCheck = 4096;
 
+// The configuration with the robot joints of `q` and the focus on `kerf`'s origin (world frame), the scanner
+// solved; true when it is valid there: joint limits, the incidence limits at `kerf` (and at `also`, when
+// given: an open contour's end serves both directions) and the filters.
+template <class System, class Filters>
+bool hold_robot_at(const System& system, const Filters& filters, const typename System::Config& q, const Pose& kerf,
+                   const Pose* also, const sampling::RedundancyLimits& limits, typename System::Config& out) {
+  constexpr int kRobot = System::kRobotDof;
+  out = q;
+  const Pose head = system.flange(q) * system.scanner().mount();
+  const auto sol = system.scanner().solve(head.inverse(Eigen::Isometry) * kerf.translation());
+  if (!sol.ok()) return false;
+  out.template tail<System::kDof - kRobot>() = sol.u;
+  const auto& jl = system.limits();
+  for (int j = 0; j < System::kDof; ++j)
+    if (!(out[j] >= jl.lower[j] && out[j] <= jl.upper[j])) return false;
+  if ((system.forward(out).translation() - kerf.translation()).norm() > 1e-9) return false;
+  if (!admits_at(system, out, kerf, limits) || (also && !admits_at(system, out, *also, limits))) return false;
+  return filters(out);
+}
+
 }  // namespace detail
+
+/// Makes the two ends of a contour share robot poses (PlanOptions::shared_poses): with h = ⌊min(|a|, |b|) / 2⌋,
+/// the last h configurations of each end are replaced by the other end's first h with the robot joints kept
+/// and the scanner solved for this end (kept only where that is valid: joint limits, incidence, the filters;
+/// else the sampled configuration stays). So every pair of one end's first h and its twin needs no robot
+/// motion between entry and exit. A closed contour's ends are one point (the same kerf frame): its twins are
+/// the configurations themselves. `a_kerf` / `b_kerf`: the kerf frames at end A and end B (world frame) as
+/// the sets were sampled, and for an open contour the other direction's frames there (`a_other`,
+/// `b_other`), which its end configurations must admit too. Returns how many twins replaced a sample.
+template <PlanningSystem System, class Filters>
+std::size_t share_robot_poses(const System& system, const Filters& filters, const sampling::RedundancyLimits& limits,
+                              const Pose& a_kerf, const Pose* a_other, const Pose& b_kerf, const Pose* b_other,
+                              std::vector<typename System::Config>& a, std::vector<typename System::Config>& b) {
+  using Config = typename System::Config;
+  const std::size_t h = std::min(a.size(), b.size()) / 2;
+  if (h == 0) return 0;
+  const std::vector<Config> a0 = a, b0 = b;
+  std::size_t replaced = 0;
+  Config q;
+  for (std::size_t i = 0; i < h; ++i) {
+    if (detail::hold_robot_at(system, filters, b0[i], a_kerf, a_other, limits, q)) {
+      a[a0.size() - h + i] = q;
+      ++replaced;
+    }
+    if (detail::hold_robot_at(system, filters, a0[i], b_kerf, b_other, limits, q)) {
+      b[b0.size() - h + i] = q;
+      ++replaced;
+    }
+  }
+  return replaced;
+}
 
 /// Why the filters reject what could otherwise be processed at `kerf` (world frame): draws with `Policy`
 /// (seeded with `seed`) up to `draws` configurations that are valid but for the filters (IK, joint limits,
@@ -253,6 +304,20 @@ ConfigurationSets<typename System::Config> sample_configurations(
       continue;
     }
     const bool closed = input[c].closed();
+    const bool share = options.shared_poses == SharedPoses::kAlways ||
+                       (options.shared_poses == SharedPoses::kWithAccelerations && system.limits().has_acceleration());
+    if (share && !out.a[c].empty() && !out.b[c].empty()) {
+      const geometry::Contour& f = processed.forward[c];
+      const sampling::RedundancyLimits limits = sampling::RedundancyLimits::from(f.process(), system.scanner().limits());
+      if (closed) {
+        (void)share_robot_poses(system, filters, limits, f.frame(0), nullptr, f.frame(0), nullptr, out.a[c], out.b[c]);
+      } else {
+        const geometry::Contour& r = processed.backward[c];
+        const Pose a_other = r.frame(r.size() - 1), b_other = r.frame(0);
+        (void)share_robot_poses(system, filters, limits, f.frame(0), &a_other, f.frame(f.size() - 1), &b_other,
+                                out.a[c], out.b[c]);
+      }
+    }
     for (std::size_t j = 2 * c; j < 2 * c + 2; ++j) {
       if (!(j == 2 * c ? out.a[c] : out.b[c]).empty()) continue;
       const char* where = closed ? (j == 2 * c ? "its entry point (entry set)" : "its entry point (exit set)")

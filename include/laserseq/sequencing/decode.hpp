@@ -25,6 +25,7 @@
 #include "laserseq/kinematics/joint_info.hpp"
 #include "laserseq/sequencing/check.hpp"
 #include "laserseq/sequencing/contour_connectivity.hpp"
+#include "laserseq/sequencing/motion.hpp"
 #include "laserseq/sequencing/move_path.hpp"
 #include "laserseq/sequencing/result.hpp"
 #include "laserseq/sequencing/transform.hpp"
@@ -165,7 +166,9 @@ double interpolation_deviation(const System& system, const typename System::Conf
 /// Refines the processing trajectories of `plan` (decoded from `tour` of `g`) so that joint-linear
 /// interpolation between consecutive samples keeps the spot within `tolerance` (m) of the contour: where it
 /// does not, a sample is inserted half way — the robot joints half way (they move linearly along the
-/// contour in the connectivity model), the scanner joints solved for the contour point half way — and both
+/// contour in the connectivity model; with acceleration limits, where the trajectory was smoothed, on the
+/// parabola of the sample accelerations either side instead of the chord: the chord's midpoint would add
+/// a third to the accelerations there), the scanner joints solved for the contour point half way — and both
 /// halves are refined again, at most `max_depth` times. `processed` are the contours as the connectivity
 /// processed them (sequencing::process_contours). The time of an inserted sample is half way too (the
 /// spot moves at the process speed). Returns the largest deviation left and adds the samples inserted to
@@ -177,6 +180,7 @@ double refine_trajectories(io::PlanDescription& plan, std::span<const int> tour,
   using Config = typename System::Config;
   constexpr int kRobot = System::kRobotDof;
   const Pose head_inv = system.scanner().mount().inverse(Eigen::Isometry);  // flange → head
+  const bool accelerated = system.limits().has_acceleration();
   double worst = 0;
   for (std::size_t k = 0; k < plan.sequence.size(); ++k) {
     io::PlanTask& task = plan.sequence[k];
@@ -197,12 +201,23 @@ double refine_trajectories(io::PlanDescription& plan, std::span<const int> tour,
     auto sample = [&](const io::TrajectoryPoint& tp) { return Sample{tp.t, Config(tp.q), path.point_at(sigma_of(tp.t))}; };
     std::vector<io::TrajectoryPoint> out;
     out.reserve(task.trajectory.size());
+    // With acceleration limits: the robot joints' accelerations at the samples (the checker's measure), and
+    // those of the original interval being refined (between samples lo and lo + 1).
+    const Eigen::MatrixXd acc = accelerated ? sample_accelerations(task.trajectory) : Eigen::MatrixXd();
+    std::size_t lo = 0;
     // Appends the refined samples after a (excluded) up to b (included).
     auto refine = [&](auto&& self, const Sample& a, const Sample& b, int depth) -> void {
       const double dev = interpolation_deviation(system, a.q, b.q, a.p, b.p);
       if (dev > tolerance && tolerance > 0 && depth < max_depth) {
         const double tm = 0.5 * (a.t + b.t);
         Sample m{tm, Config(0.5 * (a.q + b.q)), path.point_at(sigma_of(tm))};
+        if (accelerated) {  // q(t_m) = chord − (t_m − t_a)(t_b − t_m) q''(t_m) / 2, q'' linear between the samples
+          const double t0 = task.trajectory[lo].t, t1 = task.trajectory[lo + 1].t;
+          const double f = t1 > t0 ? (tm - t0) / (t1 - t0) : 0.5;
+          const Eigen::VectorXd qdd = (1 - f) * acc.col(static_cast<Eigen::Index>(lo)) +
+                                      f * acc.col(static_cast<Eigen::Index>(lo + 1));
+          m.q.template head<kRobot>() -= (0.5 * (tm - a.t) * (b.t - tm)) * qdd.template head<kRobot>();
+        }
         const auto sol = system.scanner().solve(head_inv * (system.flange(m.q).inverse(Eigen::Isometry) * m.p));
         if (sol.ok()) {
           m.q.template tail<System::kDof - kRobot>() = sol.u;
@@ -219,6 +234,7 @@ double refine_trajectories(io::PlanDescription& plan, std::span<const int> tour,
     Sample prev = sample(task.trajectory.front());
     for (std::size_t i = 1; i < task.trajectory.size(); ++i) {
       Sample next = sample(task.trajectory[i]);
+      lo = i - 1;
       refine(refine, prev, next, 0);
       prev = std::move(next);
     }

@@ -156,9 +156,10 @@ class MoveProfile {
 
 /// The acceleration of every joint at every sample of a time-stamped trajectory, as the plan checker measures
 /// it: at sample i, (v_{i+½} − v_{i−½}) / ((t_{i+1} − t_{i−1}) / 2) with v_{i±½} the mean velocities of the
-/// steps either side; at the ends the trajectory starts and stops at rest (the moves before and after a task
-/// are rest to rest), so the missing step is a rest of the same length as the first (last) one. Samples
-/// with equal times are skipped (a zero step is a repeated sample). One column per sample.
+/// steps either side; at the ends the trajectory is at rest at its first and last sample (the moves before
+/// and after a task are rest to rest), so there the change from rest over half the first (last) step —
+/// 2 (q₁ − q₀) / h₀², the constant acceleration from rest at t₀ that covers the first step. Samples with
+/// equal times are skipped (a zero step is a repeated sample). One column per sample.
 [[nodiscard]] inline Eigen::MatrixXd sample_accelerations(std::span<const io::TrajectoryPoint> traj) {
   const std::size_t n = traj.size();
   if (n == 0) return {};
@@ -176,7 +177,7 @@ class MoveProfile {
     const bool first = i == 0, last = i + 1 == n;
     const Eigen::VectorXd vin = first ? Eigen::VectorXd::Zero(dof) : v[i - 1];
     const Eigen::VectorXd vout = last ? Eigen::VectorXd::Zero(dof) : v[i];
-    const double hin = first ? h[0] : h[i - 1], hout = last ? h[n - 2] : h[i];
+    const double hin = first ? 0.0 : h[i - 1], hout = last ? 0.0 : h[i];
     const double span = 0.5 * (hin + hout);
     if (span > 0) acc.col(static_cast<Eigen::Index>(i)) = (vout - vin) / span;
   }

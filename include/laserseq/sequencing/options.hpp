@@ -87,6 +87,17 @@ enum class Postures {
   kAll,  ///< every valid solution of every draw (K configurations may come from a few draws)
 };
 
+/// Whether a contour's entry and exit configurations share robot poses (sequencing::share_robot_poses):
+/// half of each end's set is the other end's first half with the robot joints kept and the scanner solved
+/// for this end, so that every pair (e, its twin) lets the robot hold still while the scanner processes the
+/// contour — the only pairs a short contour has when the robot must start and stop at rest within its
+/// acceleration limits in a fraction of a second.
+enum class SharedPoses {
+  kWithAccelerations,  ///< when the system's limits give accelerations (the default)
+  kAlways,             ///< always
+  kNever,              ///< never: both ends' sets drawn independently
+};
+
 /// Options of the pipeline. Plain data; check with `validate`. Every budget that decides the plan is
 /// counted in work (draws, generations, rounds), never in seconds, so that the same input and seed give the
 /// same plan on any machine and under any load; wall-clock limits are safety nets (`time_limit`, and the
@@ -105,6 +116,7 @@ struct PlanOptions {
   /// The reference posture of Postures::kNearest (one value per joint of the system; the scanner's are
   /// ignored); empty: the middle of the robot's joint ranges.
   std::optional<Eigen::VectorXd> reference;
+  SharedPoses shared_poses = SharedPoses::kWithAccelerations;  ///< entry and exit sets sharing robot poses
 
   // 3. Connectivity.
   connectivity::LadderOptions ladder;  ///< layers, resolution (the trajectory step, m), samples per layer

@@ -9,12 +9,18 @@
 ///   sequencing::MoveProfile (time-optimal trapezoid under the acceleration limits when the system has
 ///   them, per-joint speed otherwise). An intertask move takes the longer of the plan's time and the
 ///   profile's (a plan timed without accelerations may be faster than the robot; the report counts those).
-/// - Tasks follow a natural cubic spline per joint through the plan's samples (C²: no acceleration spikes at
-///   the samples, which joint-linear interpolation resampled at a few ms would have; exact at every sample).
+/// - Tasks follow a cubic spline per joint through the plan's samples (C²: no acceleration spikes at the
+///   samples, which joint-linear interpolation resampled at a few ms would have; exact at every sample). With
+///   acceleration limits the robot joints follow a second spline, clamped at rest at the task's ends as the
+///   moves either side are (no velocity jump where the laser switches), and the scanner is solved at every
+///   cycle for the spot of the natural one (below), so the spot keeps its path and timing; otherwise every
+///   joint follows the natural spline.
 ///   An interval between two samples is joint-linear instead, as the plan defines, where the spline would
 ///   exceed a joint's speed limit (the plan keeps joints at their limits) or where at a cycle it puts the spot
 ///   farther than the interpolation tolerance from the polyline through the samples' spots (the contour to the
 ///   plan's position tolerance, since the samples include every contour vertex). The report counts both.
+///   With acceleration limits only the spot takes the joint-linear path there (the scanner solved for it):
+///   the robot joints stay on their spline, which a joint-linear interval would kink.
 /// - A controller interpolates between cycles: at a sharp corner the cycles straddle the vertex and cut it. A
 ///   task whose program would pass a sample farther than the interpolation tolerance is retimed so that those
 ///   samples fall on cycles (each stretch between them rounded up to whole cycles: the task only slows), unless
@@ -118,49 +124,36 @@ struct ProgramResult {
 
 namespace detail {
 
-// A natural cubic spline per joint through (t_k, q_k): second derivatives M from the tridiagonal system.
+// A cubic spline per joint through (t_k, q_k): second derivatives M from the tridiagonal system, with natural
+// ends (M = 0). With joints marked in `at_rest`, a second set of second derivatives clamps those joints at
+// rest, their velocity zero at the first and the last sample (the moves either side are rest to rest: a
+// robot joint that left the task at speed would jump in velocity at the laser switch); eval_at_rest gives
+// it. make_program takes the robot joints from that one and solves the scanner for the natural spline's
+// spot, so that the spot keeps the natural spline's path and timing while the robot starts from rest.
 class TaskSpline {
  public:
   // `linear`: joint-linear throughout. Otherwise the spline, and joint-linear on every interval where the
-  // spline's speed exceeds `max_velocity` for some joint (its extremes over an interval are at the ends or
-  // where the acceleration, linear in t, is zero), where the plan's samples keep a joint at its limit.
+  // spline's speed (either spline's) exceeds `max_velocity` for some joint (its extremes over an interval are
+  // at the ends or where the acceleration, linear in t, is zero), where the plan's samples keep a joint at
+  // its limit.
   TaskSpline(const std::vector<io::TrajectoryPoint>& samples, double t_first, bool linear,
-             const Eigen::VectorXd& max_velocity)
+             const Eigen::VectorXd& max_velocity, const std::vector<bool>& at_rest = {})
       : samples_(&samples), t0_(t_first) {
     const auto& s_ = *samples_;
     const std::size_t n = s_.size();
     const Eigen::Index dof = s_.front().q.size();
     m_.assign(n, Eigen::VectorXd::Zero(dof));
     linear_.assign(n - 1, linear || n < 3);
+    fast_ = linear_;
     if (linear || n < 3) return;
-    // Thomas algorithm on h_{i-1} M_{i-1} + 2 (h_{i-1} + h_i) M_i + h_i M_{i+1} = 6 (Δ_i / h_i − Δ_{i-1} / h_{i-1}).
-    std::vector<double> c(n, 0.0);
-    std::vector<Eigen::VectorXd> d(n, Eigen::VectorXd::Zero(dof));
-    for (std::size_t i = 1; i + 1 < n; ++i) {
-      const double h0 = s_[i].t - s_[i - 1].t, h1 = s_[i + 1].t - s_[i].t;
-      const Eigen::VectorXd rhs = 6.0 * ((s_[i + 1].q - s_[i].q) / h1 - (s_[i].q - s_[i - 1].q) / h0);
-      const double b = 2.0 * (h0 + h1) - h0 * c[i - 1];
-      c[i] = h1 / b;
-      d[i] = (rhs - h0 * d[i - 1]) / b;
-    }
-    for (std::size_t i = n - 2; i >= 1; --i) {
-      m_[i] = d[i] - c[i] * m_[i + 1];
-      if (i == 1) break;
-    }
-    for (std::size_t i = 0; i + 1 < n; ++i) {
-      const double h = s_[i + 1].t - s_[i].t;
-      for (Eigen::Index j = 0; j < dof && !linear_[i]; ++j) {
-        const double ma = m_[i][j], mb = m_[i + 1][j], slope = (s_[i + 1].q[j] - s_[i].q[j]) / h;
-        // q'(u) = slope − ma (h/3 − u + u²/(2h)) − mb (h/6 − u²/(2h)), u ∈ [0, h] from the interval's start.
-        auto speed = [&](double u) { return slope - ma * (h / 3 - u + u * u / (2 * h)) - mb * (h / 6 - u * u / (2 * h)); };
-        double top = std::max(std::abs(speed(0)), std::abs(speed(h)));
-        if (ma != mb) {
-          const double u = ma * h / (ma - mb);
-          if (u > 0 && u < h) top = std::max(top, std::abs(speed(u)));
-        }
-        linear_[i] = top > max_velocity[j];
-      }
-    }
+    Eigen::ArrayXd clamp = Eigen::ArrayXd::Zero(dof);
+    for (Eigen::Index j = 0; j < dof; ++j)
+      clamp[j] = static_cast<std::size_t>(j) < at_rest.size() && at_rest[static_cast<std::size_t>(j)] ? 1.0 : 0.0;
+    solve(Eigen::ArrayXd::Zero(dof), m_);
+    if (clamp.any()) solve(clamp, m_rest_);
+    for (std::size_t i = 0; i + 1 < n; ++i)
+      linear_[i] = too_fast(i, m_, max_velocity) || (!m_rest_.empty() && too_fast(i, m_rest_, max_velocity));
+    fast_ = linear_;
   }
   // Interval i (samples i → i + 1) joint-linear from now on.
   void make_linear(std::size_t i) { linear_.at(i) = true; }
@@ -170,8 +163,66 @@ class TaskSpline {
     return static_cast<std::size_t>(std::count(linear_.begin(), linear_.end(), true));
   }
   [[nodiscard]] double duration() const noexcept { return samples_->back().t - t0_; }
-  // Position, velocity, acceleration at τ (from the task's start); τ beyond the end holds the exit at rest.
+  // Whether some joints are clamped at rest (eval_at_rest differs from eval).
+  [[nodiscard]] bool clamped() const noexcept { return !m_rest_.empty(); }
+  // Position, velocity, acceleration at τ (from the task's start) on the natural spline; τ beyond the end
+  // holds the exit at rest.
   void eval(double tau, Eigen::VectorXd& q, Eigen::VectorXd& qd, Eigen::VectorXd& qdd, std::size_t& at) const {
+    eval_with(m_, linear_, tau, q, qd, qdd, at);
+  }
+  // The same on the spline whose `at_rest` joints are clamped (eval when none is), joint-linear only where a
+  // spline is too fast: make_linear (the natural spline off the path) does not apply to it — make_program
+  // solves the scanner for eval's spot, the robot keeps its smooth path.
+  void eval_at_rest(double tau, Eigen::VectorXd& q, Eigen::VectorXd& qd, Eigen::VectorXd& qdd, std::size_t& at) const {
+    eval_with(m_rest_.empty() ? m_ : m_rest_, fast_, tau, q, qd, qdd, at);
+  }
+
+ private:
+  // Row i: h_{i-1} M_{i-1} + 2 (h_{i-1} + h_i) M_i + h_i M_{i+1} = 6 (Δ_i / h_i − Δ_{i-1} / h_{i-1}); a
+  // clamped end (clamp = 1): 2 h₀ M₀ + h₀ M₁ = 6 Δ₀ / h₀, h M_{n−2} + 2 h M_{n−1} = −6 Δ / h (the last
+  // step's); a natural one (clamp = 0): M = 0. Thomas' algorithm, per joint (the end rows differ).
+  void solve(const Eigen::ArrayXd& clamp, std::vector<Eigen::VectorXd>& m) const {
+    const auto& s_ = *samples_;
+    const std::size_t n = s_.size();
+    const Eigen::Index dof = clamp.size();
+    auto step = [&](std::size_t i) { return s_[i + 1].t - s_[i].t; };
+    auto rate = [&](std::size_t i) -> Eigen::ArrayXd { return ((s_[i + 1].q - s_[i].q) / step(i)).array(); };
+    std::vector<Eigen::ArrayXd> c(n, Eigen::ArrayXd::Zero(dof)), d(n, Eigen::ArrayXd::Zero(dof));
+    c[0] = clamp * 0.5;  // row 0 divided by its diagonal: clamped b = 2 h₀, c = h₀; natural b = 1, c = 0
+    d[0] = clamp * (3.0 / step(0)) * rate(0);
+    for (std::size_t i = 1; i + 1 < n; ++i) {
+      const double h0 = step(i - 1), h1 = step(i);
+      const Eigen::ArrayXd rhs = 6.0 * (rate(i) - rate(i - 1));
+      const Eigen::ArrayXd b = 2.0 * (h0 + h1) - h0 * c[i - 1];
+      c[i] = h1 / b;
+      d[i] = (rhs - h0 * d[i - 1]) / b;
+    }
+    const double hl = step(n - 2);  // row n − 1: clamped a = h, b = 2 h; natural a = 0, b = 1
+    const Eigen::ArrayXd b = clamp * (2.0 * hl - hl * c[n - 2]) + (1.0 - clamp);
+    d[n - 1] = clamp * (-6.0 * rate(n - 2) - hl * d[n - 2]) / b;
+    m.assign(n, Eigen::VectorXd::Zero(dof));
+    m[n - 1] = d[n - 1].matrix();
+    for (std::size_t i = n - 1; i-- > 0;) m[i] = (d[i] - c[i] * m[i + 1].array()).matrix();
+  }
+  // Whether the spline of second derivatives m is faster than max_velocity on interval i for some joint.
+  bool too_fast(std::size_t i, const std::vector<Eigen::VectorXd>& m, const Eigen::VectorXd& max_velocity) const {
+    const auto& s_ = *samples_;
+    const double h = s_[i + 1].t - s_[i].t;
+    for (Eigen::Index j = 0; j < m[i].size(); ++j) {
+      const double ma = m[i][j], mb = m[i + 1][j], slope = (s_[i + 1].q[j] - s_[i].q[j]) / h;
+      // q'(u) = slope − ma (h/3 − u + u²/(2h)) − mb (h/6 − u²/(2h)), u ∈ [0, h] from the interval's start.
+      auto speed = [&](double u) { return slope - ma * (h / 3 - u + u * u / (2 * h)) - mb * (h / 6 - u * u / (2 * h)); };
+      double top = std::max(std::abs(speed(0)), std::abs(speed(h)));
+      if (ma != mb) {
+        const double u = ma * h / (ma - mb);
+        if (u > 0 && u < h) top = std::max(top, std::abs(speed(u)));
+      }
+      if (top > max_velocity[j]) return true;
+    }
+    return false;
+  }
+  void eval_with(const std::vector<Eigen::VectorXd>& m, const std::vector<bool>& linear, double tau,
+                 Eigen::VectorXd& q, Eigen::VectorXd& qd, Eigen::VectorXd& qdd, std::size_t& at) const {
     const auto& s_ = *samples_;
     const double t = t0_ + tau;
     if (t >= s_.back().t) {
@@ -184,25 +235,24 @@ class TaskSpline {
     const auto& a = s_[at];
     const auto& b = s_[at + 1];
     const double h = b.t - a.t, u = t - a.t, w = b.t - t;
-    if (linear_[at]) {
+    if (linear[at]) {
       q = a.q + (b.q - a.q) * (u / h);
       qd = (b.q - a.q) / h;
       qdd.setZero(q.size());
       return;
     }
-    const Eigen::VectorXd& ma = m_[at];
-    const Eigen::VectorXd& mb = m_[at + 1];
+    const Eigen::VectorXd& ma = m[at];
+    const Eigen::VectorXd& mb = m[at + 1];
     q = ma * (w * w * w / (6 * h)) + mb * (u * u * u / (6 * h)) + (a.q / h - ma * (h / 6)) * w +
         (b.q / h - mb * (h / 6)) * u;
     qd = -ma * (w * w / (2 * h)) + mb * (u * u / (2 * h)) - (a.q / h - ma * (h / 6)) + (b.q / h - mb * (h / 6));
     qdd = ma * (w / h) + mb * (u / h);
   }
-  // The sample interval holding τ (for the polyline measure).
- private:
+
   const std::vector<io::TrajectoryPoint>* samples_;
   double t0_;
-  std::vector<bool> linear_;  // per interval
-  std::vector<Eigen::VectorXd> m_;
+  std::vector<bool> linear_, fast_;  // per interval: joint-linear; of them, those where a spline is too fast
+  std::vector<Eigen::VectorXd> m_, m_rest_;
 };
 
 inline double segment_distance(const Vec3& p, const Vec3& a, const Vec3& b) {
@@ -249,6 +299,7 @@ struct TaskInterpolation {
   Spot spot;
   Eigen::VectorXd max_velocity;
   double cycle, tolerance, max_retime;
+  std::vector<bool> at_rest;  // per joint: the spline clamped at rest at the task's ends (TaskSpline)
 
   struct Stats {
     std::size_t intervals = 0, fast = 0, off_path = 0;
@@ -260,7 +311,7 @@ struct TaskInterpolation {
   // (the plan's own interpolation there).
   TaskSpline spline_on(const std::vector<io::TrajectoryPoint>& traj, const std::vector<Vec3>& knots, bool linear,
                        Stats& stats) const {
-    TaskSpline spline(traj, traj.front().t, linear, max_velocity);
+    TaskSpline spline(traj, traj.front().t, linear, max_velocity, at_rest);
     stats = Stats{};
     stats.intervals = spline.intervals();
     stats.fast = spline.linear_intervals();
@@ -449,8 +500,13 @@ ProgramResult make_program(const System& system, const io::PlanDescription& plan
                   std::to_string(kDof) + " joints");
   };
   auto spot = [&](const Eigen::VectorXd& q) -> Vec3 { return system.forward(Config(q)).translation(); };
+  // With acceleration limits the robot joints start and end every task at rest, as the moves either side do
+  // and as the planner smoothed them (ContourConnectivity::smooth); the scanner's joints keep the spot moving.
+  std::vector<bool> at_rest(static_cast<std::size_t>(kDof), false);
+  if (system.limits().has_acceleration())
+    for (int j = 0; j < System::kRobotDof; ++j) at_rest[static_cast<std::size_t>(j)] = true;
   const detail::TaskInterpolation<decltype(spot)> interpolation{spot, system.limits().max_velocity, cycle, tol,
-                                                                options.max_retime};
+                                                                options.max_retime, std::move(at_rest)};
   const auto& seq = plan.sequence;
   // Retimed tasks' samples (sized once: the splines point into them).
   std::vector<std::vector<io::TrajectoryPoint>> retimed(seq.size());
@@ -501,6 +557,56 @@ ProgramResult make_program(const System& system, const io::PlanDescription& plan
   report.rounding = static_cast<double>(total) * cycle - report.unrounded_duration;
 
   const auto& scanner = system.scanner();
+  // A task's configuration at τ when its robot joints are clamped at rest: the robot joints from the clamped
+  // spline, the scanner solved for the natural spline's spot (where it cannot be — outside its range — the
+  // natural spline's scanner joints); the scanner joints' velocity and acceleration by differences of that
+  // over ±0.1 ms (one-sided at the task's ends).
+  constexpr int kRobot = System::kRobotDof;
+  auto place = [&](const detail::TaskSpline& sp, double tau, std::size_t at0, Eigen::VectorXd& q,
+                   Eigen::VectorXd& qd, Eigen::VectorXd& qdd) {
+    Eigen::VectorXd natural, nd, ndd;
+    std::size_t a1 = at0, a2 = at0;
+    sp.eval(tau, natural, nd, ndd, a1);
+    sp.eval_at_rest(tau, q, qd, qdd, a2);
+    q.template tail<kDof - kRobot>() = natural.template tail<kDof - kRobot>();
+    qd.template tail<kDof - kRobot>() = nd.template tail<kDof - kRobot>();
+    qdd.template tail<kDof - kRobot>() = ndd.template tail<kDof - kRobot>();
+    const Vec3 target = system.forward(Config(natural)).translation();
+    const Pose head = system.flange(Config(q)) * scanner.mount();
+    const auto sol = scanner.solve(head.inverse(Eigen::Isometry) * target);
+    if (sol.ok()) q.template tail<kDof - kRobot>() = sol.u;
+  };
+  auto at_rest_sample = [&](const detail::TaskSpline& sp, double tau, io::ProgramSample& out, std::size_t& at0) {
+    constexpr double kStep = 1e-4;
+    const double d = sp.duration();
+    // The three times of the differences: central, or forward at the start, backward at the end.
+    double t0 = tau - kStep, t2 = tau + kStep;
+    int kind = 0;
+    if (t0 < 0) {
+      kind = 1;
+      t0 = tau;
+      t2 = tau + 2 * kStep;
+    } else if (t2 > d) {
+      kind = 2;
+      t0 = tau - 2 * kStep;
+      t2 = tau;
+    }
+    Eigen::VectorXd q0, q1, q2, x, xd, xdd;
+    place(sp, t0, at0, q0, xd, xdd);
+    place(sp, 0.5 * (t0 + t2), at0, q1, xd, xdd);
+    place(sp, t2, at0, q2, xd, xdd);
+    place(sp, tau, at0, out.q, out.qd, out.qdd);
+    sp.eval(tau, x, xd, xdd, at0);  // advances the caller's interval index as eval would
+    const auto tail = [&](const Eigen::VectorXd& v) { return v.template tail<kDof - kRobot>(); };
+    if (kind == 0) {
+      out.qd.template tail<kDof - kRobot>() = (tail(q2) - tail(q0)) / (2 * kStep);
+    } else if (kind == 1) {
+      out.qd.template tail<kDof - kRobot>() = (-3 * tail(q0) + 4 * tail(q1) - tail(q2)) / (2 * kStep);
+    } else {
+      out.qd.template tail<kDof - kRobot>() = (3 * tail(q2) - 4 * tail(q1) + tail(q0)) / (2 * kStep);
+    }
+    out.qdd.template tail<kDof - kRobot>() = (tail(q2) - 2 * tail(q1) + tail(q0)) / (kStep * kStep);
+  };
   // The cycles.
   program.samples.resize(total + 1);
   std::size_t piece = 0, at = 0, hint = static_cast<std::size_t>(-1);
@@ -521,7 +627,11 @@ ProgramResult make_program(const System& system, const io::PlanDescription& plan
       s.segment = piece;
       const double tau = static_cast<double>(k - p.first) * cycle;
       if (p.task != io::ProgramSample::npos) {
-        splines[p.task].eval(tau, s.q, s.qd, s.qdd, at);
+        const detail::TaskSpline& sp = splines[p.task];
+        if (sp.clamped())
+          at_rest_sample(sp, tau, s, at);
+        else
+          sp.eval(tau, s.q, s.qd, s.qdd, at);
         s.laser_on = tau < p.seg.duration - 1e-12;
       } else {
         const double u = tau * p.scale;
