@@ -96,10 +96,17 @@ TEST(CellPlanning, CancelAndAThrowingCallbackThroughTheFacade) {
 
 // The reference workpiece at the default sizes with a deadline of 1 s (4 s under the sanitizers): the run ends within 10 % of it,
 // says that the deadline passed and where, and holds a checked plan of the contours finished by then.
-TEST(CellPlanning, ADeadlineOfOneSecondIsKeptAndTheResultHoldsACheckedPlan) {
+// With the acceleration limits too: decoding then smooths every trajectory and verification takes more rounds
+// (PlanControl::finish_share is 0.35 by default there, and the finishing rounds repair the tour with the
+// smallest population).
+class Deadline : public ::testing::TestWithParam<bool> {};
+
+TEST_P(Deadline, OfOneSecondIsKeptAndTheResultHoldsACheckedPlan) {
   laserseq::geometry::Workpiece w = laserseq::geometry::make_plateaus_workpiece();
   w.name = "plateaus38";
-  const laserseq::io::CellDescription cell = laserseq::io::example_cell(w);
+  const laserseq::io::CellDescription cell = GetParam()
+                                                 ? laserseq::io::with_default_accelerations(laserseq::io::example_cell(w))
+                                                 : laserseq::io::example_cell(w);
   sq::PlanOptions options;
   options.threads = 2;
   const CellPlanning planning(cell, w.contours, options);
@@ -128,8 +135,12 @@ TEST(CellPlanning, ADeadlineOfOneSecondIsKeptAndTheResultHoldsACheckedPlan) {
   for (const auto& k : r.plan.skipped) EXPECT_NE(k.reason.find("deadline"), std::string::npos) << k.reason;
   const auto check = sq::check_plan(r.plan, w.contours, cell);
   EXPECT_TRUE(check.ok()) << check.summary();
-  std::printf("deadline %.1f s: %.3f s, %zu of %zu contours planned, stopped in the %s step\n", deadline, took,
-              r.plan.sequence.size(), w.contours.size(), sq::to_string(*r.interrupted_in));
+  std::printf("deadline %.1f s%s: %.3f s, %zu of %zu contours planned, stopped in the %s step\n", deadline,
+              GetParam() ? " (accelerations)" : "", took, r.plan.sequence.size(), w.contours.size(),
+              sq::to_string(*r.interrupted_in));
 }
+
+INSTANTIATE_TEST_SUITE_P(CellPlanning, Deadline, ::testing::Bool(),
+                         [](const ::testing::TestParamInfo<bool>& i) { return i.param ? "Accelerated" : "SpeedOnly"; });
 
 }  // namespace

@@ -111,8 +111,10 @@ inline CheckFixture make_check_fixture() {
   f.cell.workpiece.pose = Pose::Identity();
   f.cell.workpiece.pose.translation() = Vec3(1.5, 0.1, 0.3);
   f.cell.workpiece.pose.linear() = Eigen::AngleAxisd(0.3, Vec3::UnitZ()).toRotationMatrix();
-  // Speed limits only (the moves are timed by the per-joint time); make_accelerated_fixture gives it the
-  // default accelerations.
+  // Speed limits only (the moves are timed by the per-joint time, the tasks move at constant speed from
+  // their first sample): the reference cell's accelerations taken out; make_accelerated_fixture gives them back.
+  f.cell.robot.limits->max_acceleration.clear();
+  f.cell.scanner.limits.max_acceleration.clear();
   f.contours = check_fixture_contours();
   const auto sys = io::make_system(f.cell);
   const auto world = io::contours_in_world(f.cell, f.contours);

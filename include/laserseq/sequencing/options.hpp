@@ -64,6 +64,11 @@ struct PlanProgress {
 /// Progress callback of the pipeline (see PlanProgress).
 using PlanProgressFn = std::function<void(const PlanProgress&)>;
 
+/// PlanControl::finish_share when it is NaN, for a system without acceleration limits (plateaus38 at a 1 s
+/// deadline: 0.1 s of E-GTSP, decoding and verification) and with them (0.35 s: the smoothing and its rounds).
+inline constexpr double kFinishShare = 0.1;
+inline constexpr double kAcceleratedFinishShare = 0.35;  ///< see kFinishShare
+
 /// How a planning run is controlled from outside: progress reports, a cancellation token and a deadline
 /// (both in `stop`). Cancelling stops every step and worker thread at its next check (tens of
 /// milliseconds); the result then carries the best checked plan found so far, when there is one. A deadline
@@ -73,8 +78,10 @@ struct PlanControl {
   PlanProgressFn progress;  ///< may be empty
   StopCondition stop;       ///< cancellation token and deadline (default: never)
   /// Of the time from the start of a run to its deadline, the share reserved for building the E-GTSP from
-  /// what steps 1–3 finished, solving it briefly, decoding and verifying the plan; in [0, 0.5].
-  double finish_share = 0.1;
+  /// what steps 1–3 finished, solving it briefly, decoding and verifying the plan; in [0, 0.5], or NaN (the
+  /// default) for kFinishShare without acceleration limits and kAcceleratedFinishShare with them (decoding
+  /// then smooths every trajectory, and verification takes more rounds).
+  double finish_share = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// Which of a draw's IK solutions (elbow, shoulder and wrist branches, ±2π copies of the wide joints) become

@@ -229,11 +229,14 @@ class Planner {
   static double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
   // The stop condition of the search steps: the control's, with its deadline moved forward by the share
-  // kept for finishing.
-  static StopCondition search_stop(const PlanControl& control) {
+  // kept for finishing (PlanControl::finish_share; NaN: by whether the system has acceleration limits).
+  StopCondition search_stop(const PlanControl& control) const {
     const auto& deadline = control.stop.deadline();
     if (!deadline) return control.stop;
-    const double share = std::clamp(control.finish_share, 0.0, 0.5);
+    const double given = std::isnan(control.finish_share)
+                             ? (system_->limits().has_acceleration() ? kAcceleratedFinishShare : kFinishShare)
+                             : control.finish_share;
+    const double share = std::clamp(given, 0.0, 0.5);
     const auto left = *deadline - Clock::now();
     return control.stop.with_deadline(*deadline - std::chrono::duration_cast<Clock::duration>(left * share));
   }
@@ -524,7 +527,12 @@ class Planner {
       }
       graph = without_failures(*graph, failures, r.verification.pairs_removed);
       so.warm_start = sol.tour;
-      so.stop = control.stop;  // later rounds: the hard deadline only
+      // Later rounds: the hard deadline only — unless the search steps' deadline has passed already (then the
+      // run is finishing: each round repairs the last tour with the smallest population, not a search that
+      // would take the time kept for decoding and verifying).
+      const bool finishing = search.deadline() && Clock::now() >= *search.deadline();
+      so.stop = finishing ? search : control.stop;
+      if (finishing) so.population_size = 2;  // the smallest population: the warm start and one more
     }
   }
 

@@ -146,11 +146,11 @@ class TaskSpline {
     linear_.assign(n - 1, linear || n < 3);
     fast_ = linear_;
     if (linear || n < 3) return;
-    Eigen::ArrayXd clamp = Eigen::ArrayXd::Zero(dof);
+    clamp_ = Eigen::ArrayXd::Zero(dof);
     for (Eigen::Index j = 0; j < dof; ++j)
-      clamp[j] = static_cast<std::size_t>(j) < at_rest.size() && at_rest[static_cast<std::size_t>(j)] ? 1.0 : 0.0;
+      clamp_[j] = static_cast<std::size_t>(j) < at_rest.size() && at_rest[static_cast<std::size_t>(j)] ? 1.0 : 0.0;
     solve(Eigen::ArrayXd::Zero(dof), m_);
-    if (clamp.any()) solve(clamp, m_rest_);
+    if ((clamp_ > 0).any()) solve(clamp_, m_rest_);
     for (std::size_t i = 0; i + 1 < n; ++i)
       linear_[i] = too_fast(i, m_, max_velocity) || (!m_rest_.empty() && too_fast(i, m_rest_, max_velocity));
     fast_ = linear_;
@@ -165,6 +165,20 @@ class TaskSpline {
   [[nodiscard]] double duration() const noexcept { return samples_->back().t - t0_; }
   // Whether some joints are clamped at rest (eval_at_rest differs from eval).
   [[nodiscard]] bool clamped() const noexcept { return !m_rest_.empty(); }
+  // The largest |acceleration| / limit of the clamped joints on their spline (0 when none is clamped or
+  // `limit` is empty): at the samples, where a cubic's acceleration has its extremes, on spline intervals.
+  [[nodiscard]] double acceleration_ratio(const Eigen::VectorXd& limit) const {
+    if (m_rest_.empty() || limit.size() == 0) return 0.0;
+    double worst = 0;
+    for (std::size_t i = 0; i + 1 < m_rest_.size(); ++i) {
+      if (fast_[i]) continue;
+      for (Eigen::Index j = 0; j < limit.size() && j < m_rest_[i].size(); ++j) {
+        if (!(clamp_[j] > 0) || !(limit[j] > 0)) continue;
+        worst = std::max({worst, std::abs(m_rest_[i][j]) / limit[j], std::abs(m_rest_[i + 1][j]) / limit[j]});
+      }
+    }
+    return worst;
+  }
   // Position, velocity, acceleration at τ (from the task's start) on the natural spline; τ beyond the end
   // holds the exit at rest.
   void eval(double tau, Eigen::VectorXd& q, Eigen::VectorXd& qd, Eigen::VectorXd& qdd, std::size_t& at) const {
@@ -253,6 +267,7 @@ class TaskSpline {
   double t0_;
   std::vector<bool> linear_, fast_;  // per interval: joint-linear; of them, those where a spline is too fast
   std::vector<Eigen::VectorXd> m_, m_rest_;
+  Eigen::ArrayXd clamp_;  // per joint: 1 where clamped at rest
 };
 
 inline double segment_distance(const Vec3& p, const Vec3& a, const Vec3& b) {
@@ -300,6 +315,7 @@ struct TaskInterpolation {
   Eigen::VectorXd max_velocity;
   double cycle, tolerance, max_retime;
   std::vector<bool> at_rest;  // per joint: the spline clamped at rest at the task's ends (TaskSpline)
+  Eigen::VectorXd max_acceleration;  // per joint, or empty: the limits of the clamped joints' accelerations
 
   struct Stats {
     std::size_t intervals = 0, fast = 0, off_path = 0;
@@ -397,6 +413,7 @@ struct TaskInterpolation {
     for (const auto& x : traj) knots.push_back(spot(x.q));
     Stats stats;
     TaskSpline spline = spline_on(traj, knots, linear, stats);
+    const double steep = spline.acceleration_ratio(max_acceleration);
     double worst = 0, slowest = 1;
     std::vector<std::size_t> missed = misses(spline, traj, knots, worst), corners;
     for (int round = 0; round < 4 && !missed.empty(); ++round) {
@@ -408,7 +425,10 @@ struct TaskInterpolation {
       missed = misses(spline, storage, knots, worst);
     }
     const double span = traj.back().t - traj.front().t;
-    if (!corners.empty() && spline.duration() - span > max_retime * span) {
+    // Not retimed either where that would make a clamped robot joint accelerate beyond its limit (a stretch
+    // slowed changes the robot's speed at its ends) or beyond what the plan's times need.
+    if (!corners.empty() && (spline.duration() - span > max_retime * span ||
+                             spline.acceleration_ratio(max_acceleration) > std::max(1.0, steep) + 1e-9)) {
       storage.clear();
       spline = spline_on(traj, knots, linear, stats);
       missed = misses(spline, traj, knots, worst);
@@ -506,7 +526,8 @@ ProgramResult make_program(const System& system, const io::PlanDescription& plan
   if (system.limits().has_acceleration())
     for (int j = 0; j < System::kRobotDof; ++j) at_rest[static_cast<std::size_t>(j)] = true;
   const detail::TaskInterpolation<decltype(spot)> interpolation{spot, system.limits().max_velocity, cycle, tol,
-                                                                options.max_retime, std::move(at_rest)};
+                                                                options.max_retime, std::move(at_rest),
+                                                                system.limits().max_acceleration};
   const auto& seq = plan.sequence;
   // Retimed tasks' samples (sized once: the splines point into them).
   std::vector<std::vector<io::TrajectoryPoint>> retimed(seq.size());
