@@ -14,6 +14,7 @@
 #include <laserseq/sampling/filters.hpp>
 #include <laserseq/sampling/samplers.hpp>
 #include <laserseq/sequencing/configurations.hpp>
+#include <laserseq/sequencing/decode.hpp>
 #include <laserseq/sequencing/entry_points.hpp>
 #include <laserseq/sequencing/motion.hpp>
 #include <laserseq/sequencing/program.hpp>
@@ -203,6 +204,28 @@ TEST(MotionPlan, AContourTooFastForTheAccelerationsIsNamedAndTheRestPlanned) {
   ASSERT_NE(dash, held.plan.sequence.end());
   EXPECT_LT((dash->entry - dash->exit).head<6>().cwiseAbs().maxCoeff(), 1e-3);
   EXPECT_TRUE(sq::check_plan(held.plan, s.w.contours, s.cell).ok());
+}
+
+TEST(MotionPlan, AContourWhoseSmoothedPathsKeepFailingIsLeftOutAndTheRestPlanned) {
+  // The pipe with accelerations: on its curved contours the smoothed robot paths keep leaving the incidence
+  // limits or the scanner's range; each such contour is left out after kSmoothingStrikes failing rounds,
+  // named with the smoothing's reason, and the rest is planned and checked — not 32 rounds and no plan.
+  const auto w = laserseq::geometry::make_pipe_workpiece();
+  const auto cell = laserseq::io::with_default_accelerations(laserseq::io::example_cell(w));
+  auto options = small();
+  options.skip_unreachable = true;
+  const sq::PlanResult r = CellPlanning(cell, w.contours, options).plan();
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_LT(r.verification.rounds, options.verify_rounds);
+  ASSERT_FALSE(r.plan.sequence.empty());
+  std::size_t struck = 0;
+  for (const auto& k : r.plan.skipped)
+    if (k.reason.find("cannot be processed at its speed") != std::string::npos &&
+        k.reason.find("the smoothed paths of " + std::to_string(sq::kSmoothingStrikes)) != std::string::npos)
+      ++struck;
+  EXPECT_GE(struck, 1u);
+  EXPECT_EQ(r.plan.sequence.size() + r.plan.skipped.size(), w.contours.size());
+  EXPECT_TRUE(sq::check_plan(r.plan, w.contours, cell).ok());
 }
 
 }  // namespace

@@ -456,6 +456,7 @@ class Planner {
     std::shared_ptr<ConnectivitySet<System>> own;
     const ConnectivitySet<System>* conn = &p.connectivity;
     std::vector<int> planned = p.planned;
+    std::vector<int> strikes(p.input.size(), 0);  // per contour: rounds whose plan had it unsmoothable
     double solve_time = 0;
     for (std::size_t round = 0;; ++round) {
       // 4b. Solve.
@@ -479,8 +480,8 @@ class Planner {
       if (!guarded(r, Step::kDecode, [&] { progress(control, Step::kDecode, 0, 1); })) return r;
       PlanResult attempt = r;
       Failures failures;
+      UnsmoothedTasks unsmoothed;
       if (!guarded(attempt, Step::kDecode, [&] {
-            UnsmoothedTasks unsmoothed;
             decoded(p, *conn, graph, sol.tour, r.solver, attempt, unsmoothed);
             if (attempt.status == PlanStatus::kOk) {
               failures = verify_plan(attempt.plan, attempt.tour, *graph, filters_, verifier_, move_check_);
@@ -504,6 +505,30 @@ class Planner {
         attempt.plan.sequence.clear();
         attempt.plan.intertask.clear();
         return attempt;
+      }
+      // A contour whose smoothed trajectory fails in kSmoothingStrikes rounds cannot be processed at its
+      // speed with the paths its ladder gives: it is left out (skipped, or named without skip_unreachable)
+      // rather than losing one pair per round until the rounds run out for the whole part.
+      std::vector<int> struck;
+      for (const sequencing::Unsmoothed& u : unsmoothed) {
+        if (u.task >= attempt.plan.sequence.size()) continue;
+        const int c = graph->contour[static_cast<std::size_t>(attempt.tour[1 + 2 * u.task])];
+        if (++strikes[static_cast<std::size_t>(c)] < kSmoothingStrikes ||
+            std::find(struck.begin(), struck.end(), c) != struck.end())
+          continue;
+        struck.push_back(c);
+        r.contours[static_cast<std::size_t>(c)].reason =
+            "cannot be processed at its speed: " + u.reason + " (the smoothed paths of " +
+            std::to_string(kSmoothingStrikes) + " of its entry/exit pairs failed)";
+      }
+      if (!struck.empty()) {
+        const Rebuilt what = without_contours(p, control, struck, *conn, planned, graph, r);
+        if (what == Rebuilt::kStop) return r;
+        auto progress_fn = std::move(so.progress);
+        so = config_solver_options(options_, *graph, control.stop);
+        so.progress = std::move(progress_fn);
+        so.warm_start = ordered_warm_start(*graph, planned, p.entry_points.order, p.input.size());
+        continue;
       }
       // A contour whose trajectory a filter rejected is rebuilt with every filter (once): every pair that
       // passes through the failing stretch goes at once, not one pair per round.
@@ -555,7 +580,6 @@ class Planner {
     r.times.at(Step::kConnectivity) += seconds_since(t0);
     if (!ok) return Rebuilt::kStop;
     std::vector<int> gone;
-    std::string unreachable;
     for (std::size_t c = 0; c < redo.size(); ++c) {
       if (!redo[c]) continue;
       ContourSummary& s = r.contours[c];
@@ -571,13 +595,6 @@ class Planner {
       s.reason = own.reasons[c];
       if (!guarded(r, Step::kConnectivity, [&] { s.reason += where_cut(c, own, p.processed); })) return Rebuilt::kStop;
       gone.push_back(static_cast<int>(c));
-      unreachable_contour(s, options_.skip_unreachable, unreachable);
-    }
-    if (!unreachable.empty()) {
-      r.status = PlanStatus::kUnreachable;
-      r.message = unreachable;
-      add_skipped(r.contours, r.plan);
-      return Rebuilt::kStop;
     }
     if (gone.empty()) {
       // Their new bits in a copy of the E-GTSP; their old failing pairs are superseded.
@@ -593,6 +610,26 @@ class Planner {
       graph = std::move(copy);
       return Rebuilt::kPatched;
     }
+    return without_contours(p, control, gone, own, planned, graph, r);
+  }
+
+  // The contours `gone` (their summaries' reasons set; those still marked unfinished were stopped) left out:
+  // skipped, or named as unreachable (the run stops) without skip_unreachable; the E-GTSP built again over
+  // the rest of `planned` from `conn`.
+  Rebuilt without_contours(const PreparedType& p, const PlanControl& control, const std::vector<int>& gone,
+                           const ConnectivitySet<System>& conn, std::vector<int>& planned,
+                           std::shared_ptr<const Graph>& graph, PlanResult& r) const {
+    std::string unreachable;
+    for (const int c : gone) {
+      ContourSummary& s = r.contours[static_cast<std::size_t>(c)];
+      if (!s.unfinished) unreachable_contour(s, options_.skip_unreachable, unreachable);
+    }
+    if (!unreachable.empty()) {
+      r.status = PlanStatus::kUnreachable;
+      r.message = unreachable;
+      add_skipped(r.contours, r.plan);
+      return Rebuilt::kStop;
+    }
     // The E-GTSP again without them (its node numbers change: the failures found refer to the old one).
     std::erase_if(planned, [&](int c) { return std::find(gone.begin(), gone.end(), c) != gone.end(); });
     if (planned.empty()) {
@@ -603,7 +640,7 @@ class Planner {
     }
     std::shared_ptr<const Graph> fresh;
     if (!guarded(r, Step::kSolve, [&] {
-          fresh = build_config_graph(metric_, p.input, planned, p.configurations, own, options_.threads, control.stop);
+          fresh = build_config_graph(metric_, p.input, planned, p.configurations, conn, options_.threads, control.stop);
         }))
       return Rebuilt::kStop;
     if (!fresh) {
