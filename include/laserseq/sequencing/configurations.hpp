@@ -33,6 +33,7 @@
 #include "laserseq/sampling/configuration_sampler.hpp"
 #include "laserseq/sampling/redundancy.hpp"
 #include "laserseq/sequencing/concepts.hpp"
+#include "laserseq/sequencing/detail/focus.hpp"
 #include "laserseq/sequencing/entry_points.hpp"
 #include "laserseq/sequencing/options.hpp"
 
@@ -103,12 +104,8 @@ inline constexpr std::uint64_t kDrawsPerCheck = 4096;
 template <class System, class Filters>
 bool hold_robot_at(const System& system, const Filters& filters, const typename System::Config& q, const Pose& kerf,
                    const Pose* also, const sampling::RedundancyLimits& limits, typename System::Config& out) {
-  constexpr int kRobot = System::kRobotDof;
   out = q;
-  const Pose head = system.flange(q) * system.scanner().mount();
-  const auto sol = system.scanner().solve(head.inverse(Eigen::Isometry) * kerf.translation());
-  if (!sol.ok()) return false;
-  out.template tail<System::kDof - kRobot>() = sol.u;
+  if (!focus_on(system, out, kerf.translation())) return false;
   const auto& jl = system.limits();
   for (int j = 0; j < System::kDof; ++j)
     if (!(out[j] >= jl.lower[j] && out[j] <= jl.upper[j])) return false;
@@ -287,6 +284,8 @@ ConfigurationSets<typename System::Config> sample_configurations(
         if (progress) progress(++done, 2 * m);
       });
   out.interrupted = run.interrupted;
+  const bool share = options.shared_poses == SharedPoses::kAlways ||
+                     (options.shared_poses == SharedPoses::kWithAccelerations && system.limits().has_acceleration());
   bool first = true;
   for (std::size_t c = 0; c < m; ++c) {
     out.finished[c] = point_done[2 * c] && point_done[2 * c + 1];
@@ -304,8 +303,6 @@ ConfigurationSets<typename System::Config> sample_configurations(
       continue;
     }
     const bool closed = input[c].closed();
-    const bool share = options.shared_poses == SharedPoses::kAlways ||
-                       (options.shared_poses == SharedPoses::kWithAccelerations && system.limits().has_acceleration());
     if (share && !out.a[c].empty() && !out.b[c].empty()) {
       const geometry::Contour& f = processed.forward[c];
       const sampling::RedundancyLimits limits = sampling::RedundancyLimits::from(f.process(), system.scanner().limits());

@@ -25,6 +25,7 @@
 #include "laserseq/kinematics/joint_info.hpp"
 #include "laserseq/sequencing/check.hpp"
 #include "laserseq/sequencing/contour_connectivity.hpp"
+#include "laserseq/sequencing/detail/focus.hpp"
 #include "laserseq/sequencing/motion.hpp"
 #include "laserseq/sequencing/move_path.hpp"
 #include "laserseq/sequencing/result.hpp"
@@ -184,7 +185,6 @@ double refine_trajectories(io::PlanDescription& plan, std::span<const int> tour,
                            const System& system, double tolerance, std::size_t& inserted, int max_depth = 8) {
   using Config = typename System::Config;
   constexpr int kRobot = System::kRobotDof;
-  const Pose head_inv = system.scanner().mount().inverse(Eigen::Isometry);  // flange → head
   const bool accelerated = system.limits().has_acceleration();
   double worst = 0;
   for (std::size_t k = 0; k < plan.sequence.size(); ++k) {
@@ -223,9 +223,7 @@ double refine_trajectories(io::PlanDescription& plan, std::span<const int> tour,
                                       f * acc.col(static_cast<Eigen::Index>(lo + 1));
           m.q.template head<kRobot>() -= (0.5 * (tm - a.t) * (b.t - tm)) * qdd.template head<kRobot>();
         }
-        const auto sol = system.scanner().solve(head_inv * (system.flange(m.q).inverse(Eigen::Isometry) * m.p));
-        if (sol.ok()) {
-          m.q.template tail<System::kDof - kRobot>() = sol.u;
+        if (detail::focus_on(system, m.q, m.p)) {
           ++inserted;
           self(self, a, m, depth + 1);
           self(self, m, b, depth + 1);

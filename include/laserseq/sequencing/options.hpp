@@ -64,8 +64,9 @@ struct PlanProgress {
 /// Progress callback of the pipeline (see PlanProgress).
 using PlanProgressFn = std::function<void(const PlanProgress&)>;
 
-/// PlanControl::finish_share when it is NaN, for a system without acceleration limits (plateaus38 at a 1 s
-/// deadline: 0.1 s of E-GTSP, decoding and verification) and with them (0.35 s: the smoothing and its rounds).
+/// PlanControl::finish_share when it is NaN, for a system without acceleration limits and with them (where
+/// decoding smooths every trajectory and verification takes more rounds): with these, plateaus38 at a 1 s
+/// deadline ended after 0.93–0.95 s speed-only and 0.84–0.95 s with accelerations (3 runs each).
 inline constexpr double kFinishShare = 0.1;
 inline constexpr double kAcceleratedFinishShare = 0.35;  ///< see kFinishShare
 

@@ -458,6 +458,13 @@ class Planner {
     std::vector<int> planned = p.planned;
     std::vector<int> strikes(p.input.size(), 0);  // per contour: rounds whose plan had it unsmoothable
     double solve_time = 0;
+    // A new E-GTSP (contours left out): the solver starts again from the entry-point order.
+    auto restart = [&] {
+      auto progress_fn = std::move(so.progress);
+      so = config_solver_options(options_, *graph, control.stop);
+      so.progress = std::move(progress_fn);
+      so.warm_start = ordered_warm_start(*graph, planned, p.entry_points.order, p.input.size());
+    };
     for (std::size_t round = 0;; ++round) {
       // 4b. Solve.
       auto t0 = Clock::now();
@@ -522,12 +529,8 @@ class Planner {
             std::to_string(kSmoothingStrikes) + " of its entry/exit pairs failed)";
       }
       if (!struck.empty()) {
-        const Rebuilt what = without_contours(p, control, struck, *conn, planned, graph, r);
-        if (what == Rebuilt::kStop) return r;
-        auto progress_fn = std::move(so.progress);
-        so = config_solver_options(options_, *graph, control.stop);
-        so.progress = std::move(progress_fn);
-        so.warm_start = ordered_warm_start(*graph, planned, p.entry_points.order, p.input.size());
+        if (without_contours(p, control, struck, *conn, planned, graph, r) == Rebuilt::kStop) return r;
+        restart();
         continue;
       }
       // A contour whose trajectory a filter rejected is rebuilt with every filter (once): every pair that
@@ -543,10 +546,7 @@ class Planner {
         const Rebuilt what = rebuild_failing(p, control, redo, *own, planned, graph, failures, r);
         if (what == Rebuilt::kStop) return r;
         if (what == Rebuilt::kResolve) {  // a new E-GTSP: a new start
-          auto progress_fn = std::move(so.progress);
-          so = config_solver_options(options_, *graph, control.stop);
-          so.progress = std::move(progress_fn);
-          so.warm_start = ordered_warm_start(*graph, planned, p.entry_points.order, p.input.size());
+          restart();
           continue;
         }
       }

@@ -60,6 +60,7 @@
 #include "laserseq/io/program.hpp"
 #include "laserseq/kinematics/joint_info.hpp"
 #include "laserseq/sequencing/concepts.hpp"
+#include "laserseq/sequencing/detail/focus.hpp"
 #include "laserseq/sequencing/motion.hpp"
 
 namespace laserseq::sequencing {
@@ -154,6 +155,12 @@ class TaskSpline {
     for (std::size_t i = 0; i + 1 < n; ++i)
       linear_[i] = too_fast(i, m_, max_velocity) || (!m_rest_.empty() && too_fast(i, m_rest_, max_velocity));
     fast_ = linear_;
+  }
+  // Moves `at` to the interval holding τ, as eval would, without evaluating.
+  void seek(double tau, std::size_t& at) const {
+    const auto& s_ = *samples_;
+    const double t = t0_ + tau;
+    while (at + 2 < s_.size() && s_[at + 1].t <= t) ++at;
   }
   // Interval i (samples i → i + 1) joint-linear from now on.
   void make_linear(std::size_t i) { linear_.at(i) = true; }
@@ -582,51 +589,42 @@ ProgramResult make_program(const System& system, const io::PlanDescription& plan
   // spline, the scanner solved for the natural spline's spot (where it cannot be — outside its range — the
   // natural spline's scanner joints); the scanner joints' velocity and acceleration by differences of that
   // over ±0.1 ms (one-sided at the task's ends).
-  constexpr int kRobot = System::kRobotDof;
-  auto place = [&](const detail::TaskSpline& sp, double tau, std::size_t at0, Eigen::VectorXd& q,
+  constexpr int kScan = kDof - System::kRobotDof;
+  // (q, and the clamped spline's qd and qdd) at τ, the scanning starting from interval `at`.
+  auto place = [&](const detail::TaskSpline& sp, double tau, std::size_t at, Eigen::VectorXd& q,
                    Eigen::VectorXd& qd, Eigen::VectorXd& qdd) {
     Eigen::VectorXd natural, nd, ndd;
-    std::size_t a1 = at0, a2 = at0;
+    std::size_t a1 = at;
     sp.eval(tau, natural, nd, ndd, a1);
-    sp.eval_at_rest(tau, q, qd, qdd, a2);
-    q.template tail<kDof - kRobot>() = natural.template tail<kDof - kRobot>();
-    qd.template tail<kDof - kRobot>() = nd.template tail<kDof - kRobot>();
-    qdd.template tail<kDof - kRobot>() = ndd.template tail<kDof - kRobot>();
-    const Vec3 target = system.forward(Config(natural)).translation();
-    const Pose head = system.flange(Config(q)) * scanner.mount();
-    const auto sol = scanner.solve(head.inverse(Eigen::Isometry) * target);
-    if (sol.ok()) q.template tail<kDof - kRobot>() = sol.u;
+    sp.eval_at_rest(tau, q, qd, qdd, at);
+    Config c(q);
+    c.template tail<kScan>() = natural.template tail<kScan>();  // where the scanner cannot reach: the natural's
+    (void)detail::focus_on(system, c, system.forward(Config(natural)).translation());
+    q = c;
   };
-  auto at_rest_sample = [&](const detail::TaskSpline& sp, double tau, io::ProgramSample& out, std::size_t& at0) {
+  auto at_rest_sample = [&](const detail::TaskSpline& sp, double tau, io::ProgramSample& out, std::size_t& at) {
     constexpr double kStep = 1e-4;
-    const double d = sp.duration();
-    // The three times of the differences: central, or forward at the start, backward at the end.
-    double t0 = tau - kStep, t2 = tau + kStep;
-    int kind = 0;
-    if (t0 < 0) {
-      kind = 1;
-      t0 = tau;
-      t2 = tau + 2 * kStep;
-    } else if (t2 > d) {
-      kind = 2;
-      t0 = tau - 2 * kStep;
-      t2 = tau;
+    // The three times of the differences, τ among them: central, or forward at the start, backward at the end.
+    const double t0 = tau - kStep < 0 ? tau : (tau + kStep > sp.duration() ? tau - 2 * kStep : tau - kStep);
+    const int self = t0 == tau ? 0 : (t0 == tau - kStep ? 1 : 2);  // which of the three is τ
+    sp.seek(std::max(0.0, tau - 2 * kStep), at);  // no later cycle looks earlier than this
+    Eigen::VectorXd q[3], xd, xdd;
+    for (int i = 0; i < 3; ++i) {
+      if (i == self)
+        place(sp, tau, at, q[i], out.qd, out.qdd);
+      else
+        place(sp, t0 + i * kStep, at, q[i], xd, xdd);
     }
-    Eigen::VectorXd q0, q1, q2, x, xd, xdd;
-    place(sp, t0, at0, q0, xd, xdd);
-    place(sp, 0.5 * (t0 + t2), at0, q1, xd, xdd);
-    place(sp, t2, at0, q2, xd, xdd);
-    place(sp, tau, at0, out.q, out.qd, out.qdd);
-    sp.eval(tau, x, xd, xdd, at0);  // advances the caller's interval index as eval would
-    const auto tail = [&](const Eigen::VectorXd& v) { return v.template tail<kDof - kRobot>(); };
-    if (kind == 0) {
-      out.qd.template tail<kDof - kRobot>() = (tail(q2) - tail(q0)) / (2 * kStep);
-    } else if (kind == 1) {
-      out.qd.template tail<kDof - kRobot>() = (-3 * tail(q0) + 4 * tail(q1) - tail(q2)) / (2 * kStep);
-    } else {
-      out.qd.template tail<kDof - kRobot>() = (3 * tail(q2) - 4 * tail(q1) + tail(q0)) / (2 * kStep);
-    }
-    out.qdd.template tail<kDof - kRobot>() = (tail(q2) - 2 * tail(q1) + tail(q0)) / (kStep * kStep);
+    out.q = q[self];
+    const auto tail = [&](int i) { return q[i].template tail<kScan>(); };
+    const double h2 = 2 * kStep;
+    if (self == 1)
+      out.qd.template tail<kScan>() = (tail(2) - tail(0)) / h2;
+    else if (self == 0)
+      out.qd.template tail<kScan>() = (-3 * tail(0) + 4 * tail(1) - tail(2)) / h2;
+    else
+      out.qd.template tail<kScan>() = (3 * tail(2) - 4 * tail(1) + tail(0)) / h2;
+    out.qdd.template tail<kScan>() = (tail(2) - 2 * tail(1) + tail(0)) / (kStep * kStep);
   };
   // The cycles.
   program.samples.resize(total + 1);
