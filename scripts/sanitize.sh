@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # Builds laserseq with AddressSanitizer and UndefinedBehaviorSanitizer (the `sanitize` CMake preset:
-# RelWithDebInfo, build/sanitize, no benchmarks) and runs the whole test suite under them — the
-# malformed-input cases too (the cli_hostile_* tool tests and test_fuzz_regressions). Any sanitizer report
-# fails its test. Run it before every large change; it prints how long it took.
+# -Og -g1, build/sanitize, no benchmarks) and runs the whole test suite under them — the malformed-input
+# cases too (the cli_hostile_* tool tests and test_fuzz_regressions). Any sanitizer report fails its test.
+# A few tests plan smaller parts there (LASERSEQ_SANITIZED); the compile-failure tests and the install-tree
+# test, which nothing sanitizes, are left to the other builds. Run it before every large change; it prints
+# how long it took.
 #   scripts/sanitize.sh [ctest arguments, e.g. -R hostile]
 set -euo pipefail
 cd "$(dirname "$0")/.."

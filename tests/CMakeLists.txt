@@ -11,6 +11,11 @@ function(laserseq_add_test name)
   target_compile_definitions(${name} PRIVATE LASERSEQ_SHARED_DATA_DIR="${LASERSEQ_SHARED_DATA_DIR}"
                                              LASERSEQ_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   laserseq_set_warnings(${name})
+  if(LASERSEQ_SANITIZE)
+    # Under the sanitizers every step is 20–40× slower than in Release: the few tests that plan whole parts
+    # with collision checks plan smaller ones there (#ifdef LASERSEQ_SANITIZED), the same code paths.
+    target_compile_definitions(${name} PRIVATE LASERSEQ_SANITIZED=1)
+  endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600)
 endfunction()
 

@@ -203,6 +203,9 @@ int run_plan(PlanArgs& a) {
   if (a.contours.empty() != a.cell.empty())
     throw Error("plan: give both --contours and --cell, or neither (the built-in reference workpiece)");
   if (!(a.deadline > 0)) throw Error("plan: --deadline must be positive (seconds; inf for none)");
+  if (a.options.max_draws_per_point < a.options.samples_per_point)
+    throw Error("plan: --max-draws (" + std::to_string(a.options.max_draws_per_point) + ") must be at least --samples (" +
+                std::to_string(a.options.samples_per_point) + ")");
   if (!a.report.empty()) (void)embedded_report_scripts();  // before the work: no plan without the page asked for
   io::CellDescription cell;
   std::vector<geometry::Contour> contours;
@@ -381,6 +384,10 @@ Command add_plan_command(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--samples", a.options.samples_per_point, "Configurations per entry and exit point (1 … 10000)")
       ->check(CLI::Range(std::size_t{1}, std::size_t{10000}))
+      ->capture_default_str();
+  sub->add_option("--max-draws", a.options.max_draws_per_point,
+                  "Draws per entry and exit point before it is called unreachable (at least --samples; 1 … 10^7)")
+      ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{10'000'000}))
       ->capture_default_str();
   // Ranges that keep the connectivity step's loops (steps per contour, samples per layer) bounded.
   sub->add_option("--resolution", a.options.ladder.resolution,

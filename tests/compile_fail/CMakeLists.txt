@@ -5,6 +5,9 @@
 get_target_property(_eigen_includes Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
 set(_includes ${PROJECT_SOURCE_DIR}/include ${_eigen_includes})
 function(laserseq_add_compile_test name file concept)
+  if(LASERSEQ_SANITIZE)
+    return()  # the compiler's diagnostics, the same in every build: tested in the others
+  endif()
   add_test(NAME ${name}
     COMMAND ${CMAKE_COMMAND} -DCXX=${CMAKE_CXX_COMPILER} "-DINCLUDES=${_includes}"
             -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/${file} -DCONCEPT=${concept}

@@ -113,10 +113,11 @@ TEST_P(Deadline, OfOneSecondIsKeptAndTheResultHoldsACheckedPlan) {
   sq::PlanControl control;
   const auto t0 = std::chrono::steady_clock::now();
 #ifdef LASERSEQ_SANITIZED
-  // Under the sanitizers every step is several times slower: 1 s does not reach the end of any contour's
-  // connectivity; 4 s is to the sanitized build what 1 s is to the Release build.
+  // Under the sanitizers every step is 20–40× slower: 1 s does not reach the end of any contour's
+  // connectivity, and at 4 s the accelerated run (its search ends at 65 % of the deadline) planned 3 of the
+  // 38 contours alone and none beside another test; 8 s gives it room.
   // The sanitized suite runs beside other tests on both cores: within 25 % there, 10 % in Release.
-  const double deadline = 4.0, tolerance = 0.25;
+  const double deadline = 8.0, tolerance = 0.25;
 #else
   const double deadline = 1.0, tolerance = 0.10;
 #endif

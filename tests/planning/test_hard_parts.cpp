@@ -25,7 +25,7 @@ using laserseq::planning::CellPlanning;
 sq::PlanOptions options(bool skip) {
   sq::PlanOptions o;
   o.samples_per_point = 40;
-  o.max_draws_per_point = 40'000;
+  o.max_draws_per_point = 10'000;  // T9 under the clamp is called unreachable at 10,000 draws as at 200,000
   o.ladder.samples_per_layer = 30;
   o.threads = 2;
   o.skip_unreachable = skip;

@@ -140,9 +140,9 @@ TEST(Planner, SheetPlanPassesTheCheckerAndIsConsistent) {
 }
 
 // The intertask moves are checked for collision: a plate put where the head passes halfway through the move
-// of the plateaus38 plan whose head goes farthest from its ends makes that plan collide (shown with the move
-// check off), and with the check on the plan avoids it: no move collides, sampled 4× finer than the
-// planner's check.
+// whose head goes farthest from its ends, in a plan of every third plateaus38 contour, makes that plan
+// collide (shown with the move check off), and with the check on the plan avoids it: no move collides,
+// sampled 4× finer than the planner's check.
 TEST(Planner, IntertaskMovesAvoidAnObstacleOnTheirPath) {
   namespace col = laserseq::collision;
   using Q = Eigen::Matrix<double, 9, 1>;
@@ -153,6 +153,11 @@ TEST(Planner, IntertaskMovesAvoidAnObstacleOnTheirPath) {
   } s;
   s.w.name = "plateaus38";
   s.cell = laserseq::io::example_cell(s.w);
+  {  // every third contour: moves as long as the whole part's, a third of the work
+    std::vector<Contour> every;
+    for (std::size_t k = 0; k < s.w.contours.size(); k += 3) every.push_back(s.w.contours[k]);
+    s.w.contours = std::move(every);
+  }
   const PlanResult r0 = CellPlanning(s.cell, s.w.contours, small_options()).plan();
   ASSERT_TRUE(r0.ok()) << r0.message;
   // The move whose head passes farthest from both of its ends, halfway.
@@ -213,7 +218,8 @@ TEST(Planner, IntertaskMovesAvoidAnObstacleOnTheirPath) {
   ASSERT_TRUE(r.ok()) << r.message;
   EXPECT_EQ(colliding_moves(r), 0u);
   EXPECT_GE(r.verification.moves_forbidden, 1u);
-  EXPECT_TRUE(laserseq::sequencing::check_plan(r.plan, s.w.contours, cell).ok());
+  const auto report = laserseq::sequencing::check_plan(r.plan, s.w.contours, cell);
+  EXPECT_TRUE(report.ok()) << report.summary();
   laserseq::planning::CellPlanningOptions bad;
   bad.move_step = 0;
   EXPECT_THROW(CellPlanning(cell, s.w.contours, small_options(), bad), laserseq::Error);

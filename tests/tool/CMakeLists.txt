@@ -129,6 +129,11 @@ set_tests_properties(cli_plan_builtin_reference PROPERTIES TIMEOUT 300)
 # SIGTERM end it cleanly with exit code 130.
 laserseq_add_cli_test(cli_plan_deadline 2 "deadline of 0\\.5 s passed during the [a-z -]+ step"
   plan --deadline 0.5 --out ${plandir}/deadline.json)
+# The draw budget per point: fewer than --samples, or outside 1 … 10⁷, is refused before any work.
+laserseq_add_cli_test(cli_plan_max_draws_below_samples 1 "--max-draws \\(50\\) must be at least --samples \\(100\\)"
+  plan --samples 100 --max-draws 50)
+laserseq_add_cli_test(cli_plan_max_draws_out_of_range 1 "--max-draws.*not in range"
+  plan --max-draws 20000000)
 # SIGINT after 1 s (usually before any contour's connectivity is complete: no plan), SIGTERM after 2.5 s
 # (usually a partial plan); the script accepts either outcome and checks what each must say.
 foreach(sig_delay INT:1 TERM:2.5)
