@@ -208,7 +208,7 @@ TEST(MotionPlan, AContourTooFastForTheAccelerationsIsNamedAndTheRestPlanned) {
 
 TEST(MotionPlan, AContourWhoseSmoothedPathsKeepFailingIsLeftOutAndTheRestPlanned) {
   // The pipe with accelerations: on its curved contours the smoothed robot paths keep leaving the incidence
-  // limits or the scanner's range; each such contour is left out after kSmoothingStrikes failing rounds,
+  // limits or the scanner's range; each such contour is left out after kFailureStrikes failing rounds,
   // named with the smoothing's reason, and the rest is planned and checked — not 32 rounds and no plan.
   const auto w = laserseq::geometry::make_pipe_workpiece();
   const auto cell = laserseq::io::with_default_accelerations(laserseq::io::example_cell(w));
@@ -221,7 +221,7 @@ TEST(MotionPlan, AContourWhoseSmoothedPathsKeepFailingIsLeftOutAndTheRestPlanned
   std::size_t struck = 0;
   for (const auto& k : r.plan.skipped)
     if (k.reason.find("cannot be processed at its speed") != std::string::npos &&
-        k.reason.find("the smoothed paths of " + std::to_string(sq::kSmoothingStrikes)) != std::string::npos)
+        k.reason.find("the smoothed paths of " + std::to_string(sq::kFailureStrikes)) != std::string::npos)
       ++struck;
   EXPECT_GE(struck, 1u);
   EXPECT_EQ(r.plan.sequence.size() + r.plan.skipped.size(), w.contours.size());

@@ -3,7 +3,8 @@
 // progress callback, the cost metric, the sampling policy, a validity filter — with 1, 2 and 3 threads end
 // with a clean status naming what happened (never std::terminate); a custom metric's objective is the
 // tour's cost under it while the times stay physical; a custom sampling policy is the one the pipeline
-// draws with; the same seed gives the same plan with the machine idle and with both cores busy.
+// draws with; the same seed gives the same plan with the machine idle and with both cores busy; a contour
+// whose trajectories a verifier always rejects is left out after kFailureStrikes rounds, the rest planned.
 
 #include <gtest/gtest.h>
 
@@ -274,6 +275,42 @@ TEST(PlanControl, ADeadlineInThePastStopsAtOnceAndSaysSo) {
   // Every contour is listed as not planned, with the reason.
   ASSERT_EQ(r.plan.skipped.size(), s.world.size());
   for (const auto& k : r.plan.skipped) EXPECT_NE(k.reason.find("deadline"), std::string::npos) << k.reason;
+}
+
+// A verifier that rejects every trajectory of one contour: each round removes that task's pair and the next
+// pair fails too. After kFailureStrikes rounds the contour is left out, named with the verifier's reason,
+// and the rest is planned (not "still fails the checks" after the last round, with no plan at all).
+TEST(PlanControl, AContourWhoseTrajectoriesAlwaysFailIsLeftOutAndTheRestPlanned) {
+  const Sheet& s = sheet();
+  const std::string hard = s.world[1].id();
+  auto rejecting = [&](sq::PlanOptions o) {
+    auto planner = std::make_unique<sq::Planner<Sys, Time>>(s.sys, std::move(o), Time(s.sys.limits()));
+    planner->set_verifier([hard](const laserseq::io::PlanDescription& plan) {
+      std::vector<sq::RejectedTask> out;
+      for (std::size_t k = 0; k < plan.sequence.size(); ++k)
+        if (plan.sequence[k].contour == hard) out.push_back({k, "the test's verifier rejects it"});
+      return out;
+    });
+    return planner;
+  };
+  sq::PlanOptions o = small(2);
+  o.skip_unreachable = true;
+  const sq::PlanResult r = rejecting(o)->plan(s.world);
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_EQ(r.plan.sequence.size(), s.world.size() - 1);
+  for (const auto& t : r.plan.sequence) EXPECT_NE(t.contour, hard);
+  ASSERT_EQ(r.plan.skipped.size(), 1u);
+  EXPECT_EQ(r.plan.skipped.front().contour, hard);
+  const std::string& why = r.plan.skipped.front().reason;
+  EXPECT_NE(why.find("failed the checks in " + std::to_string(sq::kFailureStrikes) + " rounds"), std::string::npos) << why;
+  EXPECT_NE(why.find("the test's verifier rejects it"), std::string::npos) << why;
+  EXPECT_EQ(r.verification.rounds, static_cast<std::size_t>(sq::kFailureStrikes) + 1);
+  // Without skipping, the run stops there and names it.
+  o.skip_unreachable = false;
+  const sq::PlanResult strict = rejecting(o)->plan(s.world);
+  EXPECT_EQ(strict.status, sq::PlanStatus::kUnreachable) << strict.message;
+  EXPECT_NE(strict.message.find(hard), std::string::npos) << strict.message;
+  EXPECT_NE(strict.message.find("the test's verifier rejects it"), std::string::npos) << strict.message;
 }
 
 }  // namespace

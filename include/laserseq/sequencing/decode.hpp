@@ -50,10 +50,11 @@ struct Unsmoothed {
 /// to) rest.
 inline constexpr double kSmoothingEndShare = 0.05;
 
-/// Rounds of verification in which a contour's smoothed trajectory may fail before the contour is left out
-/// as "cannot be processed at its speed" (Planner): each failure removes one pair (or one entry's or exit's),
-/// and a contour whose paths keep failing would use up the rounds of the whole part.
-inline constexpr int kSmoothingStrikes = 10;
+/// Rounds of verification in which a contour's trajectory may fail before the contour is left out (Planner):
+/// as "cannot be processed at its speed" where its smoothed trajectory failed, else named with the last check
+/// that failed. Each failure removes one pair (or one entry's or exit's), and a contour whose paths keep
+/// failing would use up the rounds of the whole part.
+inline constexpr int kFailureStrikes = 10;
 
 /// `tour` (one node per cluster, in visiting order, from any cluster) rotated to start at the free node.
 template <class Config, class Metric>

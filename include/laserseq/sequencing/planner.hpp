@@ -456,7 +456,7 @@ class Planner {
     std::shared_ptr<ConnectivitySet<System>> own;
     const ConnectivitySet<System>* conn = &p.connectivity;
     std::vector<int> planned = p.planned;
-    std::vector<int> strikes(p.input.size(), 0);  // per contour: rounds whose plan had it unsmoothable
+    std::vector<int> strikes(p.input.size(), 0);  // per contour: rounds in which its trajectory failed
     double solve_time = 0;
     // A new E-GTSP (contours left out): the solver starts again from the entry-point order.
     auto restart = [&] {
@@ -513,21 +513,32 @@ class Planner {
         attempt.plan.intertask.clear();
         return attempt;
       }
-      // A contour whose smoothed trajectory fails in kSmoothingStrikes rounds cannot be processed at its
-      // speed with the paths its ladder gives: it is left out (skipped, or named without skip_unreachable)
-      // rather than losing one pair per round until the rounds run out for the whole part.
+      // A contour whose trajectory fails in kFailureStrikes rounds is left out (skipped, or named without
+      // skip_unreachable) rather than losing one pair per round until the rounds run out for the whole part:
+      // one whose smoothed trajectory failed cannot be processed at its speed with the paths its ladder
+      // gives; one whose trajectories kept failing a check is named with the last failure.
       std::vector<int> struck;
+      std::vector<char> counted(p.input.size(), 0);  // one strike per contour and round
+      auto strike = [&](int c, auto&& reason) {
+        const auto sc = static_cast<std::size_t>(c);
+        if (counted[sc]) return;
+        counted[sc] = 1;
+        if (++strikes[sc] < kFailureStrikes) return;
+        struck.push_back(c);
+        r.contours[sc].reason = reason();
+      };
       for (const sequencing::Unsmoothed& u : unsmoothed) {
         if (u.task >= attempt.plan.sequence.size()) continue;
-        const int c = graph->contour[static_cast<std::size_t>(attempt.tour[1 + 2 * u.task])];
-        if (++strikes[static_cast<std::size_t>(c)] < kSmoothingStrikes ||
-            std::find(struck.begin(), struck.end(), c) != struck.end())
-          continue;
-        struck.push_back(c);
-        r.contours[static_cast<std::size_t>(c)].reason =
-            "cannot be processed at its speed: " + u.reason + " (the smoothed paths of " +
-            std::to_string(kSmoothingStrikes) + " of its entry/exit pairs failed)";
+        strike(graph->contour[static_cast<std::size_t>(attempt.tour[1 + 2 * u.task])], [&] {
+          return "cannot be processed at its speed: " + u.reason + " (the smoothed paths of " +
+                 std::to_string(kFailureStrikes) + " of its entry/exit pairs failed)";
+        });
       }
+      for (const auto& [pair, why] : failures.pairs)
+        strike(graph->contour[static_cast<std::size_t>(pair.first)], [&] {
+          return "its trajectories failed the checks in " + std::to_string(kFailureStrikes) +
+                 " rounds of verification (each round without the pairs that failed), the last: " + why;
+        });
       if (!struck.empty()) {
         if (without_contours(p, control, struck, *conn, planned, graph, r) == Rebuilt::kStop) return r;
         restart();
