@@ -19,6 +19,7 @@
 #include <laserseq/sequencing/motion.hpp>
 #include <laserseq/sequencing/program.hpp>
 #include <laserseq/sequencing/program_check.hpp>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -159,6 +160,52 @@ TEST(MotionPlan, EntryAndExitSetsShareRobotPosesWithAccelerations) {
   }
   EXPECT_GT(slots, 0u);
   EXPECT_GT(twins, slots / 2);
+}
+
+// Step 2 at a corner: a closed contour entered at a vertex where its direction turns is processed from there
+// along its first segment and comes back along its last. Every entry and exit configuration holds the
+// incidence limits in the frames the checker uses just after and just before the vertex, not only in the
+// vertex's own (whose cutting direction is the bisector): else the trajectory samples on either side of it
+// leave the limits (at a 90° corner by up to 0.4°, seen on plateaus38), in every pair with that entry.
+TEST(MotionPlan, ClosedContoursEnteredAtACornerHoldTheIncidenceOnBothSegments) {
+  laserseq::geometry::Workpiece w = laserseq::geometry::make_plateaus_workpiece();
+  w.name = "plateaus38";
+  const auto cell = laserseq::io::example_cell(w);
+  const auto sys = laserseq::io::make_system(cell);
+  const auto world = laserseq::io::contours_in_world(cell, w.contours);
+  sq::EntryPoints entries;
+  for (std::size_t c = 0; c < world.size(); ++c) {
+    entries.sigma.push_back(world[c].closed() ? world[c].sigma(1) : 0.0);  // a vertex
+    entries.order.push_back(c);
+  }
+  const auto processed = sq::process_contours(world, entries, 0.001);
+  auto options = small();
+  options.samples_per_point = 10;
+  const laserseq::sampling::FilterChain<> none;
+  const auto sets = sq::sample_configurations<laserseq::sampling::UniformSampler>(sys, none, world, processed, options,
+                                                                                  sq::middle_posture(sys));
+  std::size_t corners = 0, checked = 0;
+  for (std::size_t c = 0; c < world.size(); ++c) {
+    if (!world[c].closed()) continue;
+    const laserseq::geometry::Contour& k = processed.forward[c];
+    const laserseq::Vec3 first = (k.point(1) - k.point(0)).normalized();
+    const laserseq::Vec3 last = (k.point(0) - k.point(k.size() - 1)).normalized();
+    if (first.dot(last) > std::cos(10.0 * std::numbers::pi / 180)) continue;  // no corner at the entry
+    ++corners;
+    const auto limits = laserseq::sampling::RedundancyLimits::from(k.process(), sys.scanner().limits());
+    const double just = 1e-5 / k.length();  // 10 µm along the contour
+    for (const auto* set : {&sets.a[c], &sets.b[c]})
+      for (const auto& q : *set)
+        for (const double sigma : {just, 1 - just}) {
+          const laserseq::kinematics::Incidence a = sys.incidence(q, k.frame_at(sigma));
+          EXPECT_TRUE(limits.admits_incidence(a.travel, a.work, 1e-9))
+              << k.id() << " at σ = " << sigma << ": travel " << a.travel * 180 / std::numbers::pi << "°, work "
+              << a.work * 180 / std::numbers::pi << "°";
+          ++checked;
+        }
+  }
+  EXPECT_GE(corners, 6u);  // the squares and rectangles of plateaus38
+  EXPECT_GT(checked, 20 * corners);
 }
 
 TEST(MotionPlan, AContourTooFastForTheAccelerationsIsNamedAndTheRestPlanned) {

@@ -86,6 +86,21 @@ bool admits_at(const System& system, const typename System::Config& q, const Pos
   return l.admits_incidence(a.travel, a.work, 1e-9) && l.admits_rotation(a.rotation, 1e-9);
 }
 
+// The kerf frame at a closed contour's start point as the samples on its first segment (`after`) or on its
+// last one see it: the point's normal, the segment's direction made perpendicular to it. At a corner the
+// point's own frame (x the bisector) is not that of the path just after the entry or just before the exit,
+// where the first and last samples between check points (e.g. the refinement's) are checked.
+inline Pose start_side_frame(const geometry::Contour& k, bool after) {
+  const std::size_t n = k.size();
+  const Vec3 d = (after ? k.point(1) - k.point(0) : k.point(0) - k.point(n - 1)).normalized();
+  const Vec3& z = k.normal(0);
+  const Vec3 x = (d - d.dot(z) * z).normalized();
+  Pose f = k.frame(0);
+  f.linear().col(0) = x;
+  f.linear().col(1) = z.cross(x);
+  return f;
+}
+
 inline std::string no_configuration(const sampling::SamplingStats& st, const char* where) {
   std::ostringstream o;
   o << "no valid configuration at " << where << " in " << st.draws << " draws (no IK: " << st.no_ik
@@ -217,13 +232,17 @@ ConfigurationSets<typename System::Config> sample_configurations(
         std::vector<Config>& found = end == 0 ? out.a[c] : out.b[c];
         found.reserve(options.samples_per_point);
         // The configurations at an open contour's end serve as entries of one direction and exits of the
-        // other: they must be valid for both kerf frames.
+        // other: they must be valid for both kerf frames. A closed contour's start point is its entry and its
+        // exit: its configurations must be valid for the frames just after and just before it too (at a
+        // corner they are not the point's own).
         const bool open = !input[c].closed();
         const geometry::Contour& other = end == 0 ? processed.backward[c] : processed.forward[c];
-        const Pose kerf_other = other.frame(other.size() - 1);
+        const Pose kerf_other = open ? other.frame(other.size() - 1) : detail::start_side_frame(k, true);
+        const Pose kerf_before = open ? kerf : detail::start_side_frame(k, false);
         std::uint64_t& refused = reverse_refused[job];  // valid here, but not in the other direction
         auto usable = [&](const Config& q) {
-          const bool ok = !open || detail::admits_at(system, q, kerf_other, limits);
+          const bool ok = detail::admits_at(system, q, kerf_other, limits) &&
+                          (open || detail::admits_at(system, q, kerf_before, limits));
           if (!ok) ++refused;
           return ok;
         };
@@ -307,7 +326,8 @@ ConfigurationSets<typename System::Config> sample_configurations(
       const geometry::Contour& f = processed.forward[c];
       const sampling::RedundancyLimits limits = sampling::RedundancyLimits::from(f.process(), system.scanner().limits());
       if (closed) {
-        (void)share_robot_poses(system, filters, limits, f.frame(0), nullptr, f.frame(0), nullptr, out.a[c], out.b[c]);
+        const Pose after = detail::start_side_frame(f, true), before = detail::start_side_frame(f, false);
+        (void)share_robot_poses(system, filters, limits, f.frame(0), &after, f.frame(0), &before, out.a[c], out.b[c]);
       } else {
         const geometry::Contour& r = processed.backward[c];
         const Pose a_other = r.frame(r.size() - 1), b_other = r.frame(0);
@@ -320,7 +340,7 @@ ConfigurationSets<typename System::Config> sample_configurations(
       const char* where = closed ? (j == 2 * c ? "its entry point (entry set)" : "its entry point (exit set)")
                                  : (j == 2 * c ? "its first end (A)" : "its last end (B)");
       out.reasons[c] = detail::no_configuration(out.stats[j], where);
-      if (reverse_refused[j] > 0 && reverse_refused[j] == out.stats[j].valid)
+      if (!closed && reverse_refused[j] > 0 && reverse_refused[j] == out.stats[j].valid)
         out.reasons[c] += ": all " + std::to_string(reverse_refused[j]) +
                           " valid configurations fail the limits of the other direction (an open contour's end "
                           "serves both; its rotation_deg or incidence range does not hold when reversed)";
