@@ -154,6 +154,12 @@ TEST(HardParts, IncidenceTooTightToHoldWhileMovingIsNamed) {
 
 TEST(HardParts, ReferenceTrajectoriesStayOnTheContourBetweenSamples) {
   auto w = laserseq::geometry::make_plateaus_workpiece();
+#ifdef LASERSEQ_SANITIZED
+  // Under the sanitizers (every step 20–40× slower): every third contour, the same checks on a third of the work.
+  std::vector<laserseq::geometry::Contour> every;
+  for (std::size_t k = 0; k < w.contours.size(); k += 3) every.push_back(w.contours[k]);
+  w.contours = std::move(every);
+#endif
   const auto cell = laserseq::io::example_cell(w);
   auto o = options(false);
   o.interpolation_tolerance = 0;  // unrefined: the wrist moves fast on some contours

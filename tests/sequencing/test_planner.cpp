@@ -153,9 +153,15 @@ TEST(Planner, IntertaskMovesAvoidAnObstacleOnTheirPath) {
   } s;
   s.w.name = "plateaus38";
   s.cell = laserseq::io::example_cell(s.w);
-  {  // every third contour: moves as long as the whole part's, a third of the work
+  {  // every third contour: moves as long as the whole part's, a third of the work (a sixth under the
+     // sanitizers, where every step is 20–40× slower)
+#ifdef LASERSEQ_SANITIZED
+    constexpr std::size_t kEvery = 6;
+#else
+    constexpr std::size_t kEvery = 3;
+#endif
     std::vector<Contour> every;
-    for (std::size_t k = 0; k < s.w.contours.size(); k += 3) every.push_back(s.w.contours[k]);
+    for (std::size_t k = 0; k < s.w.contours.size(); k += kEvery) every.push_back(s.w.contours[k]);
     s.w.contours = std::move(every);
   }
   const PlanResult r0 = CellPlanning(s.cell, s.w.contours, small_options()).plan();
