@@ -12,7 +12,7 @@ function(laserseq_add_test name)
                                              LASERSEQ_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   laserseq_set_warnings(${name})
   if(LASERSEQ_SANITIZE)
-    # Under the sanitizers every step is 20–40× slower than in Release: the few tests that plan whole parts
+    # Under the sanitizers every step is 25–45× slower than in Release: the few tests that plan whole parts
     # with collision checks plan smaller ones there (#ifdef LASERSEQ_SANITIZED), the same code paths.
     target_compile_definitions(${name} PRIVATE LASERSEQ_SANITIZED=1)
   endif()

@@ -138,6 +138,24 @@ TEST(Contour, FramesBetweenPointsAreRotationsWhereTheNormalsDiffer) {
   }
 }
 
+// At a corner a point's own frame has the bisector for its cutting direction; the path on either side sees
+// the segment's: side_frame is frame_at's limit approaching the point from that side.
+TEST(Contour, SideFramesAtACornerAreTheSegmentsFrames) {
+  const Contour c = rectangle(0.1, 0.03);
+  const double just = 1e-9;  // σ, a tenth of a nm along the path
+  EXPECT_TRUE(c.frame(0).linear().col(0).isApprox(Vec3(1, -1, 0).normalized(), 1e-12));  // the bisector
+  EXPECT_TRUE(c.side_frame(0, true).linear().col(0).isApprox(Vec3::UnitX(), 1e-12));     // towards point 1
+  EXPECT_TRUE(c.side_frame(0, false).linear().col(0).isApprox(-Vec3::UnitY(), 1e-12));   // from point 3
+  EXPECT_TRUE(c.side_frame(0, true).linear().isApprox(c.frame_at(just).linear(), 1e-12));
+  EXPECT_TRUE(c.side_frame(0, false).linear().isApprox(c.frame_at(1 - just).linear(), 1e-12));
+  EXPECT_TRUE(c.side_frame(2, false).linear().isApprox(c.frame_at(c.sigma(2) - just).linear(), 1e-12));
+  EXPECT_TRUE(c.side_frame(2, true).translation().isApprox(c.point(2)));
+  // An open contour's ends: the one segment there, whichever side is asked.
+  const Contour w = wavy(10);
+  EXPECT_TRUE(w.side_frame(0, false).isApprox(w.side_frame(0, true), 1e-12));
+  EXPECT_TRUE(w.side_frame(9, true).linear().isApprox(w.frame_at(1 - just).linear(), 1e-9));
+}
+
 TEST(Contour, LengthOfACircleApproachesTwoPiR) {
   for (int n : {8, 100, 2000}) {
     const double r = 0.07;

@@ -94,7 +94,7 @@ TEST(CellPlanning, CancelAndAThrowingCallbackThroughTheFacade) {
   }
 }
 
-// The reference workpiece at the default sizes with a deadline of 1 s (4 s under the sanitizers): the run ends within 10 % of it,
+// The reference workpiece at the default sizes with a deadline of 1 s (8 s under the sanitizers): the run ends within 10 % of it,
 // says that the deadline passed and where, and holds a checked plan of the contours finished by then.
 // With the acceleration limits too: decoding then smooths every trajectory and verification takes more rounds
 // (PlanControl::finish_share is 0.35 by default there, and the finishing rounds repair the tour with the
@@ -113,7 +113,7 @@ TEST_P(Deadline, OfOneSecondIsKeptAndTheResultHoldsACheckedPlan) {
   sq::PlanControl control;
   const auto t0 = std::chrono::steady_clock::now();
 #ifdef LASERSEQ_SANITIZED
-  // Under the sanitizers every step is 20–40× slower: 1 s does not reach the end of any contour's
+  // Under the sanitizers every step is 25–45× slower: 1 s does not reach the end of any contour's
   // connectivity, and at 4 s the accelerated run (its search ends at 65 % of the deadline) planned 3 of the
   // 38 contours alone and none beside another test; 8 s gives it room.
   // The sanitized suite runs beside other tests on both cores: within 25 % there, 10 % in Release.

@@ -155,7 +155,7 @@ TEST(HardParts, IncidenceTooTightToHoldWhileMovingIsNamed) {
 TEST(HardParts, ReferenceTrajectoriesStayOnTheContourBetweenSamples) {
   auto w = laserseq::geometry::make_plateaus_workpiece();
 #ifdef LASERSEQ_SANITIZED
-  // Under the sanitizers (every step 20–40× slower): every third contour, the same checks on a third of the work.
+  // Under the sanitizers (every step 25–45× slower): every third contour, the same checks on a third of the work.
   std::vector<laserseq::geometry::Contour> every;
   for (std::size_t k = 0; k < w.contours.size(); k += 3) every.push_back(w.contours[k]);
   w.contours = std::move(every);

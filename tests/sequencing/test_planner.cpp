@@ -154,7 +154,7 @@ TEST(Planner, IntertaskMovesAvoidAnObstacleOnTheirPath) {
   s.w.name = "plateaus38";
   s.cell = laserseq::io::example_cell(s.w);
   {  // every third contour: moves as long as the whole part's, a third of the work (a sixth under the
-     // sanitizers, where every step is 20–40× slower)
+     // sanitizers, where every step is 25–45× slower)
 #ifdef LASERSEQ_SANITIZED
     constexpr std::size_t kEvery = 6;
 #else

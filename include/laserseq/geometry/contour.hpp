@@ -146,10 +146,17 @@ class Contour {
     if (l.t <= 1e-12) return frame(l.segment);
     if (l.t >= 1 - 1e-12) return frame(j);
     const Vec3 n = ((1 - l.t) * normals_[l.segment] + l.t * normals_[j]).normalized();
-    // The segment's direction made perpendicular to the interpolated normal, so that the frame is a rotation
-    // where the normals of the two points differ.
-    const Vec3 d = segment_direction(l.segment);
-    return make_frame((1 - l.t) * points_[l.segment] + l.t * points_[j], (d - d.dot(n) * n).normalized(), n);
+    return segment_frame((1 - l.t) * points_[l.segment] + l.t * points_[j], l.segment, n);
+  }
+  /// The kerf frame at point i as the path on one side of it sees it — the limit of frame_at approaching i
+  /// along the segment leaving it (`ahead`) or along the one arriving at it: i's normal, that segment's
+  /// direction. At a corner frame(i) has the bisector instead. At an open contour's first (last) point the
+  /// segment leaving (arriving at) it is used either way.
+  [[nodiscard]] Pose side_frame(std::size_t i, bool ahead) const {
+    const std::size_t n = points_.size();
+    std::size_t seg = ahead ? i : (i == 0 ? n - 1 : i - 1);
+    if (!closed_) seg = ahead ? std::min(i, n - 2) : (i == 0 ? 0 : i - 1);
+    return segment_frame(points_.at(i), seg, normals_[i]);
   }
 
   /// The σ values of n evenly spaced samples: k/n on a closed contour, k/(n−1) on an open one (n >= 1).
@@ -352,6 +359,13 @@ class Contour {
   [[nodiscard]] Contour rebuilt(std::vector<Vec3> p, std::vector<Vec3> nn) const {
     return Contour(Trusted{}, id_, std::move(p), std::move(nn), closed_ ? Closure::kClosed : Closure::kOpen, process_,
                    tolerance_);
+  }
+
+  // A frame at `origin` with normal n and segment seg's direction made perpendicular to n, so that it is a
+  // rotation where the normals of the segment's points differ.
+  [[nodiscard]] Pose segment_frame(const Vec3& origin, std::size_t seg, const Vec3& n) const {
+    const Vec3 d = segment_direction(seg);
+    return make_frame(origin, (d - d.dot(n) * n).normalized(), n);
   }
 
   static Pose make_frame(const Vec3& origin, const Vec3& x, const Vec3& z) {

@@ -86,21 +86,6 @@ bool admits_at(const System& system, const typename System::Config& q, const Pos
   return l.admits_incidence(a.travel, a.work, 1e-9) && l.admits_rotation(a.rotation, 1e-9);
 }
 
-// The kerf frame at a closed contour's start point as the samples on its first segment (`after`) or on its
-// last one see it: the point's normal, the segment's direction made perpendicular to it. At a corner the
-// point's own frame (x the bisector) is not that of the path just after the entry or just before the exit,
-// where the first and last samples between check points (e.g. the refinement's) are checked.
-inline Pose start_side_frame(const geometry::Contour& k, bool after) {
-  const std::size_t n = k.size();
-  const Vec3 d = (after ? k.point(1) - k.point(0) : k.point(0) - k.point(n - 1)).normalized();
-  const Vec3& z = k.normal(0);
-  const Vec3 x = (d - d.dot(z) * z).normalized();
-  Pose f = k.frame(0);
-  f.linear().col(0) = x;
-  f.linear().col(1) = z.cross(x);
-  return f;
-}
-
 inline std::string no_configuration(const sampling::SamplingStats& st, const char* where) {
   std::ostringstream o;
   o << "no valid configuration at " << where << " in " << st.draws << " draws (no IK: " << st.no_ik
@@ -237,8 +222,8 @@ ConfigurationSets<typename System::Config> sample_configurations(
         // corner they are not the point's own).
         const bool open = !input[c].closed();
         const geometry::Contour& other = end == 0 ? processed.backward[c] : processed.forward[c];
-        const Pose kerf_other = open ? other.frame(other.size() - 1) : detail::start_side_frame(k, true);
-        const Pose kerf_before = open ? kerf : detail::start_side_frame(k, false);
+        const Pose kerf_other = open ? other.frame(other.size() - 1) : k.side_frame(0, true);
+        const Pose kerf_before = k.side_frame(0, false);  // closed: the path arriving at the entry point
         std::uint64_t& refused = reverse_refused[job];  // valid here, but not in the other direction
         auto usable = [&](const Config& q) {
           const bool ok = detail::admits_at(system, q, kerf_other, limits) &&
@@ -326,7 +311,7 @@ ConfigurationSets<typename System::Config> sample_configurations(
       const geometry::Contour& f = processed.forward[c];
       const sampling::RedundancyLimits limits = sampling::RedundancyLimits::from(f.process(), system.scanner().limits());
       if (closed) {
-        const Pose after = detail::start_side_frame(f, true), before = detail::start_side_frame(f, false);
+        const Pose after = f.side_frame(0, true), before = f.side_frame(0, false);
         (void)share_robot_poses(system, filters, limits, f.frame(0), &after, f.frame(0), &before, out.a[c], out.b[c]);
       } else {
         const geometry::Contour& r = processed.backward[c];

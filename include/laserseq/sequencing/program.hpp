@@ -605,8 +605,12 @@ ProgramResult make_program(const System& system, const io::PlanDescription& plan
   auto at_rest_sample = [&](const detail::TaskSpline& sp, double tau, io::ProgramSample& out, std::size_t& at) {
     constexpr double kStep = 1e-4;
     // The three times of the differences, τ among them: central, or forward at the start, backward at the end.
-    const double t0 = tau - kStep < 0 ? tau : (tau + kStep > sp.duration() ? tau - 2 * kStep : tau - kStep);
-    const int self = t0 == tau ? 0 : (t0 == tau - kStep ? 1 : 2);  // which of the three is τ
+    int self = 1;  // which of the three is τ
+    if (tau - kStep < 0)
+      self = 0;
+    else if (tau + kStep > sp.duration())
+      self = 2;
+    const double t0 = tau - self * kStep;
     sp.seek(std::max(0.0, tau - 2 * kStep), at);  // no later cycle looks earlier than this
     Eigen::VectorXd q[3], xd, xdd;
     for (int i = 0; i < 3; ++i) {
