@@ -21,6 +21,7 @@
 #include "laserseq/kinematics/numeric_ik.hpp"
 #include "laserseq/kinematics/opw.hpp"
 #include "laserseq/kinematics/opw_chain.hpp"
+#include "laserseq/kinematics/opw_fit.hpp"
 #include "laserseq/kinematics/robots.hpp"
 #include "laserseq/kinematics/scanner.hpp"
 #include "laserseq/kinematics/serial_chain.hpp"

@@ -5,6 +5,7 @@
 /// every distinct solution within tolerance (with its ±2π copies inside the limits).
 
 #include <Eigen/Dense>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <exception>
@@ -62,6 +63,7 @@ template <int N>
 class NumericIkRobot {
  public:
   static constexpr int kDof = N;  ///< joints
+  static constexpr int kLinks = N + 1;  ///< link frames, the base link included (the chain's)
   /// A joint vector.
   using Joints = Eigen::Matrix<double, N, 1>;
   /// The container `inverse` appends into.
@@ -118,6 +120,13 @@ class NumericIkRobot {
   [[nodiscard]] Pose forward(const Eigen::MatrixBase<Derived>& q) const noexcept {
     return chain_.forward(q);
   }
+  /// The chain's link frames (a LinkFrameModel: a collision world can be built for this robot).
+  template <class Derived>
+  [[nodiscard]] std::array<Pose, N + 1> link_frames(const Eigen::MatrixBase<Derived>& q) const noexcept {
+    return chain_.link_frames(q);
+  }
+  /// The flange in the last link's frame.
+  [[nodiscard]] const Pose& tip() const noexcept { return chain_.tip(); }
 
   /// Appends every distinct solution found (with ±2π copies in the limits); returns how many. Allocates a
   /// workspace; prefer the overload taking one in loops.
@@ -223,5 +232,6 @@ class NumericIkRobot {
 };
 
 static_assert(RobotModel<NumericIkRobot<6>>);
+static_assert(LinkFrameModel<NumericIkRobot<6>>);
 
 }  // namespace laserseq::kinematics
