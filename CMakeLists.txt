@@ -34,6 +34,7 @@ add_library(laserseq
   src/io/svg.cpp
   src/io/example_cell.cpp
   src/io/program.cpp
+  src/io/urdf.cpp
 )
 add_library(laserseq::laserseq ALIAS laserseq)
 target_compile_features(laserseq PUBLIC cxx_std_20)
@@ -41,7 +42,7 @@ target_include_directories(laserseq PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(laserseq PUBLIC Eigen3::Eigen NLopt::nlopt)
-target_link_libraries(laserseq PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(laserseq PRIVATE nlohmann_json::nlohmann_json urdfdom::urdfdom_model console_bridge::console_bridge)
 set_target_properties(laserseq PROPERTIES EXPORT_NAME laserseq POSITION_INDEPENDENT_CODE ON)
 laserseq_set_warnings(laserseq)
 

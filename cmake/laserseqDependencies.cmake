@@ -6,6 +6,7 @@ macro(laserseq_find_core_dependencies)
   find_package(Eigen3 3.4 REQUIRED NO_MODULE)      # libeigen3-dev
   find_package(NLopt 2.7 REQUIRED)                 # libnlopt-dev, libnlopt-cxx-dev
   find_package(nlohmann_json 3.11 REQUIRED)        # nlohmann-json3-dev (file I/O, linked privately)
+  find_package(urdfdom REQUIRED)                   # liburdfdom-dev (URDF robots, linked privately)
 endmacro()
 
 # The collision module (laserseq::collision) only; re-found by laserseqConfig.cmake for its users.

@@ -6,7 +6,7 @@ set -euo pipefail
 packages=(
   cmake g++ make pkg-config
   libeigen3-dev libnlopt-dev libnlopt-cxx-dev libfcl-dev libccd-dev
-  libgtest-dev libbenchmark-dev nlohmann-json3-dev libcli11-dev
+  libgtest-dev libbenchmark-dev nlohmann-json3-dev libcli11-dev liburdfdom-dev
   libjs-three
 )
 if [ "${1:-}" = "--tests" ]; then

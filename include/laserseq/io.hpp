@@ -12,3 +12,4 @@
 #include "laserseq/io/plan_file.hpp"
 #include "laserseq/io/program.hpp"
 #include "laserseq/io/svg.hpp"
+#include "laserseq/io/urdf.hpp"

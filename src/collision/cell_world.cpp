@@ -10,6 +10,7 @@
 
 #include "laserseq/core/error.hpp"
 #include "laserseq/io/cell_system.hpp"
+#include "laserseq/io/urdf.hpp"
 #include "laserseq/kinematics/opw.hpp"
 
 namespace laserseq::collision {
@@ -61,6 +62,59 @@ void check_link_mesh_size(const RobotGeometry& g, const kinematics::OpwParameter
   }
 }
 
+// A URDF robot's own collision geometry, read again from its file (resolve_urdf keeps only what the
+// kinematics needs), and its link frames: the URDF's chain with the OPW flange as its tip, so that the
+// head (placed by the mount on that flange) sits where the system puts it.
+struct UrdfWorldRobot {
+  io::UrdfRobot urdf;
+  RobotGeometry geometry;
+};
+
+bool urdf_geometry(const io::CellDescription& cell, const CellWorldOptions& options) {
+  const auto& d = cell.robot.collision;
+  return options.robot == RobotShapes::kFromCell && d && d->urdf;
+}
+
+UrdfWorldRobot urdf_world_robot(const io::CellDescription& cell, const CellWorldOptions& options) {
+  const auto& u = cell.robot.urdf;
+  if (cell.robot.kind != "urdf" || !u || u->resolved.empty())
+    throw Error("cell robot.collision.urdf: the robot is not a resolved URDF robot (read the cell with read_cell)");
+  io::UrdfReadOptions o;
+  o.base_link = u->base_link;
+  o.tip_link = u->tip_link;
+  o.collision = true;
+  UrdfWorldRobot r{io::read_urdf(u->resolved, o), {}};
+  std::map<std::pair<std::string, double>, std::shared_ptr<const TriangleMesh>> meshes;
+  for (const auto& link : r.urdf.links) {
+    std::vector<Shape> shapes;
+    for (const auto& us : link.shapes) {
+      const io::CollisionObject& obj = us.object;
+      if (obj.shape != io::CollisionObject::Shape::kMesh) {
+        shapes.push_back(to_shape(obj, Pose::Identity(), obj.name, {}, meshes, options.mesh_warnings));
+        continue;
+      }
+      Shape sh;  // a URDF mesh: its path resolved, its scale the URDF's (metres per file unit)
+      sh.name = obj.name;
+      sh.pose = obj.pose;
+      auto& m = meshes[{obj.path, us.mesh_scale}];
+      if (!m) m = std::make_shared<const TriangleMesh>(read_stl(obj.path, us.mesh_scale, options.mesh_warnings));
+      if (m->empty()) throw Error(obj.path + ": the mesh of " + sh.name + " has no triangle");
+      sh.geometry = Mesh{m};
+      shapes.push_back(std::move(sh));
+    }
+    r.geometry.links.push_back(std::move(shapes));
+  }
+  return r;
+}
+
+RobotLinks urdf_links(const io::CellDescription& cell, const io::UrdfRobot& urdf) {
+  const kinematics::JointLimits<6> limits = io::robot_limits(cell);
+  const Pose tip = urdf.tip * cell.robot.urdf->flange_T_tip.inverse();
+  std::vector<std::string> names;
+  for (const auto& l : urdf.links) names.push_back(l.name);
+  return RobotLinks(kinematics::SerialChain<6>(urdf.joints, tip, limits), names);
+}
+
 }  // namespace
 
 std::vector<Shape> environment_shapes(const io::CellDescription& cell, const std::filesystem::path& cell_folder,
@@ -82,6 +136,7 @@ RobotGeometry robot_geometry(const io::CellDescription& cell, const std::filesys
   const bool meshes = options.robot == RobotShapes::kMeshes ||
                       (options.robot == RobotShapes::kFromCell && described && !described->capsules());
   const kinematics::OpwModel robot = io::make_robot(cell);
+  if (urdf_geometry(cell, options)) return urdf_world_robot(cell, options).geometry;
   const auto link_names = kinematics::OpwModel::link_names();
   const std::vector<std::string> names(link_names.begin(), link_names.end());
   if (meshes) {
@@ -119,6 +174,11 @@ World make_world(const io::CellDescription& cell, const std::filesystem::path& c
     housing = *options.housing;
   } else if (cell.scanner.housing) {
     housing.size = *cell.scanner.housing;
+  }
+  if (urdf_geometry(cell, options)) {
+    UrdfWorldRobot r = urdf_world_robot(cell, options);
+    return World(urdf_links(cell, r.urdf), system.base(), ScannerFrames(system.scanner()), r.geometry,
+                 {housing.shape()}, environment_shapes(cell, cell_folder, options.mesh_warnings), options.world);
   }
   return make_world(system, robot_geometry(cell, cell_folder, options), {housing.shape()},
                     environment_shapes(cell, cell_folder, options.mesh_warnings), options.world);

@@ -1,6 +1,7 @@
 // Cell files. The reader validates every number where it stands, so that a message names its JSON path;
 // the writer validates the description by reading its own output back.
 #include "laserseq/io/cell_file.hpp"
+#include "laserseq/io/urdf.hpp"
 
 #include <cmath>
 #include <numbers>
@@ -148,9 +149,17 @@ std::vector<CollisionObject> read_objects(const Node& list) {
   return v;
 }
 
-RobotCollisionDescription read_robot_collision(const Node& n) {
-  n.expect_fields({"meshes", "unit", "capsules", "radii"});
+RobotCollisionDescription read_robot_collision(const Node& n, bool urdf_robot) {
+  n.expect_fields({"meshes", "unit", "capsules", "radii", "urdf"});
   RobotCollisionDescription c;
+  if (const auto u = n.find("urdf")) {
+    if (!urdf_robot) u->fail("only a robot of kind \"urdf\" has the URDF's collision geometry");
+    if (!u->boolean()) u->fail("must be true (or give \"meshes\" or \"capsules\")");
+    for (const char* other : {"meshes", "unit", "capsules", "radii"})
+      if (const auto f = n.find(other)) f->fail("not a field of \"urdf\": true (the URDF says where its meshes are)");
+    c.urdf = true;
+    return c;
+  }
   const auto meshes = n.find("meshes");
   const auto capsules = n.find("capsules");
   if (meshes && capsules) capsules->fail("give either \"meshes\" or \"capsules\", not both");
@@ -182,7 +191,11 @@ RobotCollisionDescription read_robot_collision(const Node& n) {
 
 OJson robot_collision_json(const RobotCollisionDescription& c, const WriteOptions& o) {
   OJson j = OJson::object();
-  if (!c.capsules()) {
+  if (c.urdf) {
+    if (!c.meshes.empty() || !c.capsule_radii.empty())
+      throw Error("format_cell: robot.collision: the URDF's geometry given with meshes or capsule radii");
+    j["urdf"] = true;
+  } else if (!c.capsules()) {
     j["meshes"] = c.meshes;
     j["unit"] = unit_name(c.mesh_unit);
     if (!c.capsule_radii.empty()) throw Error("format_cell: robot.collision: capsule radii given with meshes");
@@ -197,15 +210,28 @@ OJson robot_collision_json(const RobotCollisionDescription& c, const WriteOption
 }
 
 RobotDescription read_robot(const Node& n) {
-  n.expect_fields({"kind", "model", "parameters", "base", "joint_limits", "collision"});
   RobotDescription r;
   const Node kind = n.at("kind");
   r.kind = kind.string();
-  if (r.kind != "opw") kind.fail("expected \"opw\" (the only robot kind so far), got " + describe(kind.json()));
-  const auto model = n.find("model");
-  const auto params = n.find("parameters");
-  if (model && params) params->fail("give either \"model\" or \"parameters\", not both");
-  if (!model && !params) n.fail("missing required field: \"model\" (a parameter-set name) or \"parameters\"");
+  if (r.kind == "urdf") {
+    n.expect_fields({"kind", "urdf", "base_link", "tip_link", "base", "joint_limits", "collision"});
+    UrdfRobotDescription u;
+    u.file = n.at("urdf").string();
+    if (u.file.empty()) n.at("urdf").fail("must not be empty");
+    if (const auto b = n.find("base_link")) u.base_link = b->string();
+    if (const auto t = n.find("tip_link")) u.tip_link = t->string();
+    if (u.base_link.empty()) n.at("base_link").fail("must not be empty");
+    if (u.tip_link.empty()) n.at("tip_link").fail("must not be empty");
+    r.urdf = std::move(u);
+  } else if (r.kind != "opw") {
+    kind.fail("expected \"opw\" or \"urdf\", got " + describe(kind.json()));
+  }
+  if (r.kind == "opw") n.expect_fields({"kind", "model", "parameters", "base", "joint_limits", "collision"});
+  const auto model = r.kind == "opw" ? n.find("model") : std::nullopt;
+  const auto params = r.kind == "opw" ? n.find("parameters") : std::nullopt;
+  if (r.kind == "opw" && model && params) params->fail("give either \"model\" or \"parameters\", not both");
+  if (r.kind == "opw" && !model && !params)
+    n.fail("missing required field: \"model\" (a parameter-set name) or \"parameters\"");
   if (model) {
     r.model = model->string();
     if (r.model.empty()) model->fail("must not be empty");
@@ -241,7 +267,7 @@ RobotDescription read_robot(const Node& n) {
     r.limits =
         read_limits(*l, std::vector<bool>(6, true), "lower_deg", "upper_deg", "speed_deg_s", "acceleration_deg_s2");
   }
-  if (const auto c = n.find("collision")) r.collision = read_robot_collision(*c);
+  if (const auto c = n.find("collision")) r.collision = read_robot_collision(*c, r.kind == "urdf");
   return r;
 }
 
@@ -415,7 +441,12 @@ OJson cell_json(const CellDescription& c, const WriteOptions& o) {
   if (!c.name.empty()) j["name"] = c.name;
   OJson r = OJson::object();
   r["kind"] = c.robot.kind;
-  if (c.robot.opw) {
+  if (c.robot.kind == "urdf") {
+    if (!c.robot.urdf) throw Error("format_cell: robot of kind \"urdf\" without its urdf description");
+    r["urdf"] = c.robot.urdf->file;
+    r["base_link"] = c.robot.urdf->base_link;
+    r["tip_link"] = c.robot.urdf->tip_link;
+  } else if (c.robot.opw) {
     const OpwDescription& p = *c.robot.opw;
     OJson pj = OJson::object();
     pj["a1"] = out_length(p.a1, o);
@@ -491,16 +522,20 @@ void validate_cell(const CellDescription& c, const std::string& where) {
 
 }  // namespace detail
 
-CellDescription parse_cell(std::string_view text, std::string_view source, Warnings* warnings) {
-  return detail::guard_json(source, [&] {
+CellDescription parse_cell(std::string_view text, std::string_view source, Warnings* warnings,
+                           const std::filesystem::path& folder) {
+  CellDescription c = detail::guard_json(source, [&] {
     Context ctx{std::string(source), warnings, 1.0};
     const Json doc = detail::parse_document(text, ctx);
     return detail::read_cell_node(Node(doc, "", ctx));
   });
+  if (c.robot.urdf) resolve_urdf(c, folder.empty() ? std::filesystem::current_path() : folder, std::string(source));
+  return c;
 }
 
 CellDescription read_cell(const std::filesystem::path& file, Warnings* warnings, const ReadLimits& limits) {
-  return parse_cell(detail::read_text_file(file, limits.cell, "cell"), file.string(), warnings);
+  return parse_cell(detail::read_text_file(file, limits.cell, "cell"), file.string(), warnings,
+                    std::filesystem::absolute(file).parent_path());
 }
 
 std::string format_cell(const CellDescription& cell, const WriteOptions& options) {

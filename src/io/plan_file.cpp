@@ -2,6 +2,7 @@
 // unit (for the reference cell a1…a6, φ1, φ2 in degrees and δ in the unit), like every other angle and
 // length in laserseq's files; trajectories are rows [t, q…].
 #include "laserseq/io/plan_file.hpp"
+#include "laserseq/io/urdf.hpp"
 
 #include "laserseq/core/digest.hpp"
 
@@ -274,12 +275,24 @@ PlanDescription parse_plan_text(std::string_view text, std::string_view source, 
 
 }  // namespace
 
+namespace {
+// An embedded cell's URDF robot is read relative to the plan's folder (plans made by the library embed its
+// absolute path).
+PlanDescription parse_plan_in(std::string_view text, std::string_view source, Warnings* warnings,
+                              const std::filesystem::path& folder) {
+  PlanDescription p = detail::guard_json(source, [&] { return parse_plan_text(text, source, warnings); });
+  if (p.cell.cell && p.cell.cell->robot.urdf) resolve_urdf(*p.cell.cell, folder, std::string(source) + ": cell");
+  return p;
+}
+}  // namespace
+
 PlanDescription parse_plan(std::string_view text, std::string_view source, Warnings* warnings) {
-  return detail::guard_json(source, [&] { return parse_plan_text(text, source, warnings); });
+  return parse_plan_in(text, source, warnings, std::filesystem::current_path());
 }
 
 PlanDescription read_plan(const std::filesystem::path& file, Warnings* warnings, const ReadLimits& limits) {
-  return parse_plan(detail::read_text_file(file, limits.plan, "plan"), file.string(), warnings);
+  return parse_plan_in(detail::read_text_file(file, limits.plan, "plan"), file.string(), warnings,
+                       std::filesystem::absolute(file).parent_path());
 }
 
 std::vector<kinematics::JointInfo> plan_joints(const PlanDescription& plan) {

@@ -39,26 +39,49 @@ struct OpwDescription {
   std::array<double, 6> signs{1, 1, 1, 1, 1, 1};  ///< joint directions, ±1
 };
 
-/// The collision geometry of the robot's links (optional field `robot.collision`): the meshes of a folder
-/// or capsules derived from the kinematic chain (see collision/cell_world.hpp).
+/// The collision geometry of the robot's links (optional field `robot.collision`): the meshes of a folder,
+/// a URDF robot's own collision elements, or capsules derived from the kinematic chain (see
+/// collision/cell_world.hpp).
 struct RobotCollisionDescription {
   /// A folder holding base_link.stl, link_1.stl … link_6.stl, as written (relative to the cell file's
-  /// folder); empty for capsules.
+  /// folder); empty for capsules and for the URDF's geometry.
   std::string meshes;
   LengthUnit mesh_unit = LengthUnit::kMetre;  ///< unit of the meshes' coordinates
   /// Capsule radii of the 7 links (base link first), m; empty for the defaults. Only with capsules.
   std::vector<double> capsule_radii;
-  /// True for capsules (when `meshes` is empty).
-  [[nodiscard]] bool capsules() const noexcept { return meshes.empty(); }
+  /// True for the `<collision>` elements of a URDF robot's links (`"urdf": true`; kind "urdf" only).
+  bool urdf = false;
+  /// True for capsules (neither `meshes` nor `urdf`).
+  [[nodiscard]] bool capsules() const noexcept { return meshes.empty() && !urdf; }
+};
+
+/// A robot described by a URDF file (robot kind "urdf"; see io/urdf.hpp): the file and the chain's ends as
+/// written, and what resolve_urdf derived from the file. read_cell and parse_cell resolve it; a description
+/// made in memory is resolved by io::resolve_urdf (cell_system.hpp) before its robot can be built.
+struct UrdfRobotDescription {
+  std::string file;                     ///< the URDF, as written (relative to the cell file's folder)
+  std::string base_link = "base_link";  ///< the chain's base link
+  std::string tip_link = "tool0";       ///< its tip link: the flange the scanner head is mounted on
+
+  // Derived by resolve_urdf:
+  std::string resolved;  ///< the file read (absolute); empty until resolved
+  /// The chain's OPW parameters (kinematics::fit_opw): a cell plans ortho-parallel robots only.
+  std::optional<OpwDescription> opw;
+  /// The tip link's frame in the OPW flange frame (a rotation: identity for a tip with z out of the
+  /// flange, as ROS-Industrial's tool0).
+  Pose flange_T_tip = Pose::Identity();
+  /// The file's joint limits (lower, upper, velocity), when it gives all six.
+  std::optional<JointLimitsDescription> limits;
 };
 
 /// The robot of a cell.
 struct RobotDescription {
-  std::string kind = "opw";                      ///< robot model kind; "opw" is the only one so far
+  std::string kind = "opw";                      ///< robot model kind: "opw" or "urdf"
   std::string model;                             ///< a named parameter set, e.g. "KUKA KR 120 R2500 pro"
   std::optional<OpwDescription> opw;             ///< explicit parameters (instead of `model`)
+  std::optional<UrdfRobotDescription> urdf;      ///< kind "urdf": the URDF file and its chain
   Pose base = Pose::Identity();                  ///< world_T_base
-  std::optional<JointLimitsDescription> limits;  ///< 6 joints; when absent, the named model's own limits
+  std::optional<JointLimitsDescription> limits;  ///< 6 joints; when absent, the named model's (or URDF's) own
   std::optional<RobotCollisionDescription> collision;  ///< link geometry; when absent, the application's choice
 };
 
@@ -161,8 +184,10 @@ struct CellDescription {
 CellDescription read_cell(const std::filesystem::path& file, Warnings* warnings = nullptr,
                           const ReadLimits& limits = {});
 
-/// read_cell from text; `source` names it in messages.
-CellDescription parse_cell(std::string_view text, std::string_view source = "<cell>", Warnings* warnings = nullptr);
+/// read_cell from text; `source` names it in messages, and a URDF robot's file is relative to `folder`
+/// (the current directory when empty).
+CellDescription parse_cell(std::string_view text, std::string_view source = "<cell>", Warnings* warnings = nullptr,
+                           const std::filesystem::path& folder = {});
 
 /// The text of a cell file. Throws laserseq::Error for a description that read_cell would reject.
 std::string format_cell(const CellDescription& cell, const WriteOptions& options = {});

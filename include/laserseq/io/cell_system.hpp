@@ -68,18 +68,26 @@ kinematics::JointLimits<N> joint_limits(const JointLimitsDescription& d, const s
 /// for a kind other than "opw" or an unknown name (the message lists the known ones).
 inline kinematics::OpwParameters opw_parameters(const CellDescription& cell) {
   const RobotDescription& r = cell.robot;
-  if (r.kind != "opw") throw Error("cell robot.kind: \"" + r.kind + "\" cannot be built; only \"opw\" can");
-  if (r.opw) {
+  if (r.kind != "opw" && r.kind != "urdf")
+    throw Error("cell robot.kind: \"" + r.kind + "\" cannot be built; only \"opw\" and \"urdf\" can");
+  const OpwDescription* described = r.opw ? &*r.opw : nullptr;
+  if (r.kind == "urdf") {
+    if (!r.urdf || !r.urdf->opw)
+      throw Error("cell robot.urdf: the URDF robot is not resolved (read the cell with read_cell or parse_cell, or "
+                  "call io::resolve_urdf)");
+    described = &*r.urdf->opw;
+  }
+  if (described) {
     kinematics::OpwParameters p;
-    p.a1 = r.opw->a1;
-    p.a2 = r.opw->a2;
-    p.b = r.opw->b;
-    p.c1 = r.opw->c1;
-    p.c2 = r.opw->c2;
-    p.c3 = r.opw->c3;
-    p.c4 = r.opw->c4;
-    p.offsets = r.opw->offsets;
-    p.signs = r.opw->signs;
+    p.a1 = described->a1;
+    p.a2 = described->a2;
+    p.b = described->b;
+    p.c1 = described->c1;
+    p.c2 = described->c2;
+    p.c3 = described->c3;
+    p.c4 = described->c4;
+    p.offsets = described->offsets;
+    p.signs = described->signs;
     p.validate();
     return p;
   }
@@ -97,6 +105,11 @@ inline kinematics::OpwParameters opw_parameters(const CellDescription& cell) {
 /// The robot's joint limits: as described, or the named model's own (only the KR 120 R2500 pro has them).
 inline kinematics::JointLimits<6> robot_limits(const CellDescription& cell) {
   if (cell.robot.limits) return joint_limits<6>(*cell.robot.limits, "cell robot.joint_limits");
+  if (cell.robot.kind == "urdf" && cell.robot.urdf) {
+    if (cell.robot.urdf->limits) return joint_limits<6>(*cell.robot.urdf->limits, "cell robot.urdf's joint limits");
+    throw Error("cell robot.joint_limits: required: the URDF " + cell.robot.urdf->file +
+                " does not give finite limits and speeds for all six joints");
+  }
   if (!cell.robot.opw && cell.robot.model == kDefaultRobotModel) return kinematics::kr120r2500pro_limits();
   throw Error("cell robot.joint_limits: required for \"" +
               (cell.robot.opw ? std::string("explicit parameters") : cell.robot.model) +
@@ -108,13 +121,15 @@ inline kinematics::OpwModel make_robot(const CellDescription& cell) {
   return kinematics::OpwModel(opw_parameters(cell), robot_limits(cell));
 }
 
-/// The cell's scanner head. Throws laserseq::Error for a kind other than "two_mirror" or invalid parameters.
+/// The cell's scanner head (for a URDF robot its mount moved from the tip link's frame into the OPW
+/// flange's). Throws laserseq::Error for a kind other than "two_mirror" or invalid parameters.
 inline kinematics::TwoMirrorScanner make_scanner(const CellDescription& cell) {
   const ScannerDescription& s = cell.scanner;
   if (s.kind != "two_mirror")
     throw Error("cell scanner.kind: \"" + s.kind + "\" cannot be built; only \"two_mirror\" can");
   kinematics::TwoMirrorScannerParameters p;
-  p.mount = s.mount;
+  // A URDF robot's mount is given on its tip link, whose frame may turn against the OPW flange's.
+  p.mount = cell.robot.kind == "urdf" && cell.robot.urdf ? Pose(cell.robot.urdf->flange_T_tip * s.mount) : s.mount;
   p.mirror_spacing = s.mirror_spacing;
   p.working_distance = s.working_distance;
   p.limits = joint_limits<3>(s.limits, "cell scanner limits");

@@ -100,6 +100,8 @@ class BasicCellPlanning {
   }
   sequencing::PlanResult with_cell(sequencing::PlanResult r) const {
     r.plan.cell.cell = cell_;
+    // A URDF robot's file by its absolute path: the plan is read from another folder than the cell.
+    if (auto& u = r.plan.cell.cell->robot.urdf; u && !u->resolved.empty()) u->file = u->resolved;
     return r;
   }
 
