@@ -53,6 +53,12 @@ foreach(module collision sequencing planning report)
   endif()
 endforeach()
 
+# The C API, liblaserseq_c.so (include/laserseq/c_api.h; src/c_api/CMakeLists.txt).
+option(LASERSEQ_BUILD_C_API "Build the C API shared library laserseq::c_api" ON)
+if(LASERSEQ_BUILD_C_API AND TARGET laserseq_planning)
+  add_subdirectory(src/c_api)
+endif()
+
 if(LASERSEQ_BUILD_TOOL)
   laserseq_find_tool_dependencies()
   add_subdirectory(src/tool)

@@ -1,0 +1,20 @@
+# The C API from C (test_c_api.c, C11 with pthreads): one CTest test per case, named c_api.<case>. It runs
+# under the sanitizers too (smaller plans there: LASERSEQ_SANITIZED).
+if(NOT TARGET laserseq_c)
+  return()
+endif()
+enable_language(C)
+find_package(Threads REQUIRED)
+add_executable(test_c_api test_c_api.c)
+set_target_properties(test_c_api PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+target_link_libraries(test_c_api PRIVATE laserseq::c_api Threads::Threads m)
+target_compile_definitions(test_c_api PRIVATE LASERSEQ_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                              LASERSEQ_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+laserseq_set_warnings(test_c_api)
+if(LASERSEQ_SANITIZE)
+  target_compile_definitions(test_c_api PRIVATE LASERSEQ_SANITIZED=1)
+endif()
+foreach(case version statuses options planner_arguments plan_null plan_sheet unreachable cancel deadline)
+  add_test(NAME c_api.${case} COMMAND test_c_api ${case})
+  set_tests_properties(c_api.${case} PROPERTIES TIMEOUT 600)
+endforeach()
