@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs the Debian packages laserseq needs (the same list as cmake/laserseqDependencies.cmake),
 # only those that are missing. Installing needs root; with everything present it needs nothing.
-# --tests adds what only the tests need: Chromium, for the plan report's browser test.
+# --tests adds what only the tests need: Chromium, for the plan report's browser test; Mono's C# compiler
+# and runtime, for the C# client of the C API (tests/csharp).
 set -euo pipefail
 packages=(
   cmake g++ make pkg-config
@@ -11,6 +12,7 @@ packages=(
 )
 if [ "${1:-}" = "--tests" ]; then
   packages+=(chromium)
+  packages+=(mono-mcs mono-runtime)
 fi
 missing=()
 for p in "${packages[@]}"; do

@@ -27,6 +27,10 @@ foreach(module gtsp kinematics geometry io sampling collision cost connectivity 
   endif()
 endforeach()
 
+# The C API from C, and its C# client (tests/c_api, tests/csharp).
+add_subdirectory(c_api)
+add_subdirectory(csharp)
+
 # The install tree works for a consumer: install into a scratch prefix, then configure, build and run
 # a tiny project that does find_package(laserseq) and links laserseq::laserseq and laserseq::collision.
 if(NOT LASERSEQ_SANITIZE)
@@ -37,6 +41,7 @@ if(NOT LASERSEQ_SANITIZE)
       -DEMBED_SOURCE=${PROJECT_SOURCE_DIR}/examples/embed_plan
       -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_consumer_work
       -DBUILD_TYPE=$<CONFIG>
+      -DWITH_C_API=$<TARGET_EXISTS:laserseq_c>
       -P ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer/run.cmake)
   set_tests_properties(install_tree_consumer PROPERTIES TIMEOUT 600)
 endif()
