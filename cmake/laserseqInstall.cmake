@@ -22,6 +22,17 @@ foreach(_component collision planning report)
       DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/laserseq)
   endif()
 endforeach()
+# The C API (laserseq::c_api, liblaserseq_c.so; find_package(laserseq COMPONENTS c_api)): an export set of its
+# own, and the C# bindings' source for P/Invoke users.
+if(TARGET laserseq_c)
+  install(TARGETS laserseq_c EXPORT laserseqCApiTargets
+    ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  install(EXPORT laserseqCApiTargets NAMESPACE laserseq:: FILE laserseqCApiTargets.cmake
+    DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/laserseq)
+  install(FILES bindings/csharp/Laserseq.cs DESTINATION ${CMAKE_INSTALL_DATADIR}/laserseq/csharp)
+endif()
 install(DIRECTORY include/laserseq DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 configure_package_config_file(cmake/laserseqConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/laserseqConfig.cmake

@@ -20,11 +20,17 @@ foreach(f ${core_targets})
     message(FATAL_ERROR "${f} refers to FCL or libccd: the core must not need them")
   endif()
 endforeach()
+if(NOT DEFINED WITH_C_API)
+  set(WITH_C_API 0)
+endif()
 run(${CMAKE_COMMAND} -S ${CONSUMER_SOURCE} -B ${WORK_DIR}/build -DCMAKE_BUILD_TYPE=${BUILD_TYPE}
-    -DCMAKE_PREFIX_PATH=${prefix})
+    -DCMAKE_PREFIX_PATH=${prefix} -DWITH_C_API=${WITH_C_API})
 run(${CMAKE_COMMAND} --build ${WORK_DIR}/build --config ${BUILD_TYPE})
 run(${WORK_DIR}/build/consumer)
 run(${WORK_DIR}/build/consumer_collision)
+if(WITH_C_API)
+  run(${WORK_DIR}/build/consumer_c)
+endif()
 # The embedding example (examples/embed_plan), as CAM software would build it: against the install tree.
 if(DEFINED EMBED_SOURCE)
   run(${CMAKE_COMMAND} -S ${EMBED_SOURCE} -B ${WORK_DIR}/embed -DCMAKE_BUILD_TYPE=${BUILD_TYPE}
