@@ -24,3 +24,8 @@ foreach(module gtsp kinematics sampling cost collision connectivity sequencing)
     add_subdirectory(${module})
   endif()
 endforeach()
+
+# The C API against the C++ call (benchmarks/c_api).
+if(TARGET laserseq_c)
+  add_subdirectory(c_api)
+endif()
