@@ -72,6 +72,15 @@
 #define LS_API
 #endif
 
+/* In C++ the enums get int as their fixed underlying type, so that any int a C caller passes (an unknown
+ * status, metric or unit) is a valid value there and can be refused, not undefined behaviour; in C they are
+ * int-sized too (GCC: unsigned int), passed the same way. */
+#ifdef __cplusplus
+#define LS_ENUM_BASE : int
+#else
+#define LS_ENUM_BASE
+#endif
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -82,7 +91,7 @@ extern "C" {
 #define LASERSEQ_C_API_VERSION_PATCH 0
 
 /** What a call did. */
-typedef enum ls_status {
+typedef enum ls_status LS_ENUM_BASE {
   LS_OK = 0,                /**< success */
   LS_INVALID_ARGUMENT = 1,  /**< a NULL handle or pointer, NaN, out-of-range value or index, unknown name */
   LS_BAD_INPUT = 2,         /**< a cell or contour file or text that cannot be read or is invalid, or a
@@ -98,7 +107,7 @@ typedef enum ls_status {
 } ls_status;
 
 /** The steps of the pipeline, in order (progress reports). */
-typedef enum ls_step {
+typedef enum ls_step LS_ENUM_BASE {
   LS_STEP_ENTRY_POINTS = 0,    /**< one entry point per closed contour */
   LS_STEP_CONFIGURATIONS = 1,  /**< configurations at every entry and exit point */
   LS_STEP_CONNECTIVITY = 2,    /**< entry x exit reachability per contour */
@@ -107,14 +116,14 @@ typedef enum ls_step {
 } ls_step;
 
 /** What the E-GTSP minimises (the tool's --metric). */
-typedef enum ls_metric {
+typedef enum ls_metric LS_ENUM_BASE {
   LS_METRIC_AUTO = 0,            /**< synchronised move time with the cell's accelerations, else per-joint time */
   LS_METRIC_PER_JOINT_TIME = 1,  /**< per-joint (speed-only) time */
   LS_METRIC_SYNCHRONISED = 2     /**< the synchronised trapezoidal move time */
 } ls_metric;
 
 /** Length unit of a written plan file (configurations: revolute joints in degrees, prismatic in this). */
-typedef enum ls_unit {
+typedef enum ls_unit LS_ENUM_BASE {
   LS_UNIT_MILLIMETRE = 0, /**< mm (the tool's default) */
   LS_UNIT_METRE = 1       /**< m */
 } ls_unit;

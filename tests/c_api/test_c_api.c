@@ -24,9 +24,11 @@
 #ifdef LASERSEQ_SANITIZED
 #define SHEET_SAMPLES 6
 #define SLOW_FACTOR 40.0
+#define DEADLINE 3.0
 #else
 #define SHEET_SAMPLES 16
 #define SLOW_FACTOR 1.0
+#define DEADLINE 0.5
 #endif
 
 static int failures = 0;
@@ -770,7 +772,7 @@ static void test_cancel(void) {
 }
 
 static void test_deadline(void) {
-  const double deadline = 0.5 * SLOW_FACTOR;
+  const double deadline = DEADLINE;
   ls_options* options = NULL;
   EXPECT_OK(ls_options_create(&options, &error));
   EXPECT_OK(ls_options_set_threads(options, 2, &error));
