@@ -114,8 +114,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "bench_c_api: --reps and --samples must be at least 1, --threads at least 0\n");
     return 2;
   }
-  std::printf("plateaus38, seed 1, %ld samples per point, %ld threads, %d repetitions (liblaserseq_c %s)\n",
-              a.samples, a.threads, a.reps, ls_version_string());
+  std::printf("plateaus38, seed 1, %ld samples per point, %ld threads, %d repetitions (liblaserseq_c %s)\n", a.samples,
+              a.threads, a.reps, ls_version_string());
   std::printf("%4s  %-9s %10s %10s %12s\n", "rep", "interface", "build s", "plan s", "cycle time s");
   std::vector<double> c_build, c_plan, cpp_build, cpp_plan;
   bool same = true;

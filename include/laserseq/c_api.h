@@ -92,34 +92,34 @@ extern "C" {
 
 /** What a call did. */
 typedef enum ls_status LS_ENUM_BASE {
-  LS_OK = 0,                /**< success */
-  LS_INVALID_ARGUMENT = 1,  /**< a NULL handle or pointer, NaN, out-of-range value or index, unknown name */
-  LS_BAD_INPUT = 2,         /**< a cell or contour file or text that cannot be read or is invalid, or a
-                                 cell that cannot be built (e.g. a missing mesh) */
-  LS_IO_ERROR = 3,          /**< a file that cannot be written */
-  LS_BUSY = 4,              /**< the planner is running a plan */
-  LS_UNREACHABLE = 5,       /**< a contour cannot be processed (see ls_options_set_skip_unreachable) */
-  LS_INFEASIBLE = 6,        /**< no plan passed the verification */
-  LS_CANCELLED = 7,         /**< ls_planner_cancel stopped the run */
-  LS_DEADLINE = 8,          /**< the deadline passed */
-  LS_OUT_OF_MEMORY = 9,     /**< an allocation failed */
-  LS_INTERNAL_ERROR = 10    /**< a failure inside the library (the message says what) */
+  LS_OK = 0,               /**< success */
+  LS_INVALID_ARGUMENT = 1, /**< a NULL handle or pointer, NaN, out-of-range value or index, unknown name */
+  LS_BAD_INPUT = 2,        /**< a cell or contour file or text that cannot be read or is invalid, or a
+                                cell that cannot be built (e.g. a missing mesh) */
+  LS_IO_ERROR = 3,         /**< a file that cannot be written */
+  LS_BUSY = 4,             /**< the planner is running a plan */
+  LS_UNREACHABLE = 5,      /**< a contour cannot be processed (see ls_options_set_skip_unreachable) */
+  LS_INFEASIBLE = 6,       /**< no plan passed the verification */
+  LS_CANCELLED = 7,        /**< ls_planner_cancel stopped the run */
+  LS_DEADLINE = 8,         /**< the deadline passed */
+  LS_OUT_OF_MEMORY = 9,    /**< an allocation failed */
+  LS_INTERNAL_ERROR = 10   /**< a failure inside the library (the message says what) */
 } ls_status;
 
 /** The steps of the pipeline, in order (progress reports). */
 typedef enum ls_step LS_ENUM_BASE {
-  LS_STEP_ENTRY_POINTS = 0,    /**< one entry point per closed contour */
-  LS_STEP_CONFIGURATIONS = 1,  /**< configurations at every entry and exit point */
-  LS_STEP_CONNECTIVITY = 2,    /**< entry x exit reachability per contour */
-  LS_STEP_SOLVE = 3,           /**< the configuration E-GTSP (done = generations) */
-  LS_STEP_DECODE = 4           /**< the tour into a plan, verified */
+  LS_STEP_ENTRY_POINTS = 0,   /**< one entry point per closed contour */
+  LS_STEP_CONFIGURATIONS = 1, /**< configurations at every entry and exit point */
+  LS_STEP_CONNECTIVITY = 2,   /**< entry x exit reachability per contour */
+  LS_STEP_SOLVE = 3,          /**< the configuration E-GTSP (done = generations) */
+  LS_STEP_DECODE = 4          /**< the tour into a plan, verified */
 } ls_step;
 
 /** What the E-GTSP minimises (the tool's --metric). */
 typedef enum ls_metric LS_ENUM_BASE {
-  LS_METRIC_AUTO = 0,            /**< synchronised move time with the cell's accelerations, else per-joint time */
-  LS_METRIC_PER_JOINT_TIME = 1,  /**< per-joint (speed-only) time */
-  LS_METRIC_SYNCHRONISED = 2     /**< the synchronised trapezoidal move time */
+  LS_METRIC_AUTO = 0,           /**< synchronised move time with the cell's accelerations, else per-joint time */
+  LS_METRIC_PER_JOINT_TIME = 1, /**< per-joint (speed-only) time */
+  LS_METRIC_SYNCHRONISED = 2    /**< the synchronised trapezoidal move time */
 } ls_metric;
 
 /** Length unit of a written plan file (configurations: revolute joints in degrees, prismatic in this). */
@@ -224,9 +224,8 @@ LS_API ls_status ls_planner_create_from_files(const char* cell_path, const char*
  * are relative to (NULL: the working directory). Messages name the texts "<cell>" and "<contours>".
  * Thread-safe.
  */
-LS_API ls_status ls_planner_create_from_json(const char* cell_json, const char* contours_json,
-                                             const char* mesh_folder, const ls_options* options, ls_planner** out,
-                                             ls_error** error);
+LS_API ls_status ls_planner_create_from_json(const char* cell_json, const char* contours_json, const char* mesh_folder,
+                                             const ls_options* options, ls_planner** out, ls_error** error);
 /** Frees a planner; NULL is ignored. Not while a call on it runs (cancel the run and let it return first). */
 LS_API void ls_planner_free(ls_planner* planner);
 /** The number of contours. Thread-safe. */
@@ -239,7 +238,8 @@ LS_API ls_status ls_planner_warning_count(const ls_planner* planner, size_t* cou
 LS_API ls_status ls_planner_warning(const ls_planner* planner, size_t index, const char** text, ls_error** error);
 /**
  * Sets the progress callback of the next runs (`callback` NULL: none); `user_data` is passed to it.
- * LS_BUSY while a plan runs.
+ * LS_BUSY while a plan runs. It holds the planner as a run does while it sets the callback, so an
+ * ls_planner_plan on another thread at that moment returns LS_BUSY: set the callback before planning.
  */
 LS_API ls_status ls_planner_set_progress(ls_planner* planner, ls_progress_fn callback, void* user_data,
                                          ls_error** error);
@@ -278,14 +278,14 @@ typedef struct ls_task_info {
 
 /** One intertask move: from task `from_task`'s exit to task `from_task + 1`'s entry. */
 typedef struct ls_move_info {
-  size_t from_task;          /**< index of the task before */
-  size_t to_task;            /**< index of the task after (from_task + 1) */
-  const char* from_contour;  /**< its contour id (owned by the plan) */
-  const char* to_contour;    /**< its contour id (owned by the plan) */
-  double time;               /**< duration, s */
-  const double* start;       /**< the configuration it starts from (joint count values: the exit of from_task) */
-  const double* end;         /**< the configuration it ends at (the entry of to_task) */
-  size_t sample_count;       /**< samples of its joint-linear path (rows of ls_plan_move_path; may be 0) */
+  size_t from_task;         /**< index of the task before */
+  size_t to_task;           /**< index of the task after (from_task + 1) */
+  const char* from_contour; /**< its contour id (owned by the plan) */
+  const char* to_contour;   /**< its contour id (owned by the plan) */
+  double time;              /**< duration, s */
+  const double* start;      /**< the configuration it starts from (joint count values: the exit of from_task) */
+  const double* end;        /**< the configuration it ends at (the entry of to_task) */
+  size_t sample_count;      /**< samples of its joint-linear path (rows of ls_plan_move_path; may be 0) */
 } ls_move_info;
 
 /**
@@ -293,20 +293,21 @@ typedef struct ls_move_info {
  * ls_plan_metric gives the same under the names of the plan file.
  */
 typedef struct ls_metrics {
-  double process_time;             /**< s, laser on */
-  double intertask_time;           /**< s, idle moves between tasks */
-  double reconfiguration_time;     /**< s, all reconfiguration time */
-  double intertask_share;          /**< intertask_time / reconfiguration_time */
-  double flange_travel;            /**< m, Cartesian flange travel in all */
-  double intertask_flange_travel;  /**< m, of it between tasks */
-  double cycle_time;               /**< s, process + intertask */
-  double objective;                /**< the tour's cost under the metric it minimised */
-  const char* objective_metric;    /**< that metric's name (owned by the plan) */
+  double process_time;            /**< s, laser on */
+  double intertask_time;          /**< s, idle moves between tasks */
+  double reconfiguration_time;    /**< s, all reconfiguration time */
+  double intertask_share;         /**< intertask_time / reconfiguration_time */
+  double flange_travel;           /**< m, Cartesian flange travel in all */
+  double intertask_flange_travel; /**< m, of it between tasks */
+  double cycle_time;              /**< s, process + intertask */
+  double objective;               /**< the tour's cost under the metric it minimised */
+  const char* objective_metric;   /**< that metric's name (owned by the plan) */
 } ls_metrics;
 
 /** Frees a plan; NULL is ignored. A plan does not depend on its planner (either may be freed first). */
 LS_API void ls_plan_free(ls_plan* plan);
-/** 1 when the plan covers every contour it could (0 after a cancellation or deadline that left some out). Thread-safe. */
+/** 1 when the plan covers every contour it could (0 after a cancellation or deadline that left some out). Thread-safe.
+ */
 LS_API ls_status ls_plan_complete(const ls_plan* plan, int* complete, ls_error** error);
 /** The number of joints of every configuration (9 for the reference cell: a1…a6, phi1, phi2, delta). Thread-safe. */
 LS_API ls_status ls_plan_joint_count(const ls_plan* plan, size_t* count, ls_error** error);
@@ -320,8 +321,8 @@ LS_API ls_status ls_plan_task(const ls_plan* plan, size_t index, ls_task_info* i
  * The trajectory of task `index`: `rows` samples, their times (s from the task's start) and their
  * configurations as a row-major rows × joint-count array (rad, m). Arrays owned by the plan. Thread-safe.
  */
-LS_API ls_status ls_plan_task_trajectory(const ls_plan* plan, size_t index, const double** times,
-                                         const double** joints, size_t* rows, ls_error** error);
+LS_API ls_status ls_plan_task_trajectory(const ls_plan* plan, size_t index, const double** times, const double** joints,
+                                         size_t* rows, ls_error** error);
 /** The number of intertask moves (task count − 1, or 0). Thread-safe. */
 LS_API ls_status ls_plan_move_count(const ls_plan* plan, size_t* count, ls_error** error);
 /** Move `index`. Thread-safe. */
@@ -343,8 +344,7 @@ LS_API ls_status ls_plan_metrics(const ls_plan* plan, ls_metrics* metrics, ls_er
  */
 LS_API ls_status ls_plan_metric_count(const ls_plan* plan, size_t* count, ls_error** error);
 /** Named metric `index`: name (owned by the plan) and value (SI). Thread-safe. */
-LS_API ls_status ls_plan_metric(const ls_plan* plan, size_t index, const char** name, double* value,
-                                ls_error** error);
+LS_API ls_status ls_plan_metric(const ls_plan* plan, size_t index, const char** name, double* value, ls_error** error);
 /** The metric called `name`; LS_INVALID_ARGUMENT when the plan has none of that name. Thread-safe. */
 LS_API ls_status ls_plan_metric_by_name(const ls_plan* plan, const char* name, double* value, ls_error** error);
 /**
@@ -362,8 +362,7 @@ LS_API ls_status ls_plan_to_json(const ls_plan* plan, ls_unit unit, char** text,
  * *summary is the checker's multi-line verdict (free with ls_string_free). Runs on the calling thread.
  * Thread-safe.
  */
-LS_API ls_status ls_plan_check(const ls_plan* plan, int* passed, size_t* violations, char** summary,
-                               ls_error** error);
+LS_API ls_status ls_plan_check(const ls_plan* plan, int* passed, size_t* violations, char** summary, ls_error** error);
 
 #ifdef __cplusplus
 }

@@ -53,10 +53,10 @@ namespace {
 // What a planner and its plans share: the inputs as read, never changed after construction.
 struct Inputs {
   io::CellDescription cell;
-  std::vector<geometry::Contour> contours;  // the workpiece frame, as read
+  std::vector<geometry::Contour> contours;                // the workpiece frame, as read
   std::map<std::string, std::size_t, std::less<>> index;  // contour id → input index
-  std::filesystem::path contours_file;      // absolute; empty unless planned from files
-  double interpolation_tolerance = 0;       // for the plan checker, as the tool passes it
+  std::filesystem::path contours_file;                    // absolute; empty unless planned from files
+  double interpolation_tolerance = 0;                     // for the plan checker, as the tool passes it
 };
 
 }  // namespace
@@ -70,7 +70,7 @@ struct ls_planner {
   ls_progress_fn progress = nullptr;
   void* progress_user = nullptr;
   std::atomic<bool> running{false};
-  std::mutex mutex;                     // guards `current`
+  std::mutex mutex;                         // guards `current`
   std::optional<std::stop_source> current;  // the stop source of the run in progress
 };
 
@@ -84,8 +84,8 @@ struct ls_plan {
   };
   std::vector<Samples> tasks;
   std::vector<Samples> moves;
-  std::vector<std::size_t> task_contour;     // input index per task
-  std::vector<std::size_t> skipped_contour;  // input index per skipped contour (SIZE_MAX: not an input id)
+  std::vector<std::size_t> task_contour;                // input index per task
+  std::vector<std::size_t> skipped_contour;             // input index per skipped contour (SIZE_MAX: not an input id)
   std::vector<std::pair<std::string, double>> metrics;  // as the plan file names them
 };
 
@@ -174,7 +174,9 @@ std::string number(double v) {
 
 // A positive number of seconds or infinity (NaN, zero, negative and −∞ are refused).
 double require_seconds(double seconds, const char* what) {
-  if (!(seconds > 0)) fail(LS_INVALID_ARGUMENT, std::string(what) + " must be positive, s (INFINITY for none; value " + number(seconds) + ")");
+  if (!(seconds > 0))
+    fail(LS_INVALID_ARGUMENT,
+         std::string(what) + " must be positive, s (INFINITY for none; value " + number(seconds) + ")");
   return seconds;
 }
 
@@ -270,11 +272,14 @@ std::unique_ptr<ls_plan> make_plan(std::shared_ptr<const Inputs> inputs, io::Pla
   }
   for (const auto& s : p->plan.skipped) p->skipped_contour.push_back(input_index(s.contour));
   const auto& m = p->plan.metrics;
-  const std::pair<const char*, double> named[] = {
-      {"process_time", m.process_time},   {"intertask_time", m.intertask_time},
-      {"reconfiguration_time", m.reconfiguration_time}, {"intertask_share", m.intertask_share},
-      {"flange_travel", m.flange_travel}, {"intertask_flange_travel", m.intertask_flange_travel},
-      {"cycle_time", m.cycle_time},       {"objective", m.objective}};
+  const std::pair<const char*, double> named[] = {{"process_time", m.process_time},
+                                                  {"intertask_time", m.intertask_time},
+                                                  {"reconfiguration_time", m.reconfiguration_time},
+                                                  {"intertask_share", m.intertask_share},
+                                                  {"flange_travel", m.flange_travel},
+                                                  {"intertask_flange_travel", m.intertask_flange_travel},
+                                                  {"cycle_time", m.cycle_time},
+                                                  {"objective", m.objective}};
   for (const auto& [name, value] : named)
     if (!std::isnan(value)) p->metrics.emplace_back(name, value);
   for (const auto& [name, value] : m.extra) p->metrics.emplace_back(name, value);
@@ -301,8 +306,8 @@ ls_status status_of(sequencing::PlanStatus s) {
 
 io::WriteOptions write_options(ls_unit unit) {
   if (unit != LS_UNIT_MILLIMETRE && unit != LS_UNIT_METRE)
-    fail(LS_INVALID_ARGUMENT, "unit " + std::to_string(static_cast<int>(unit)) +
-                                  " is not LS_UNIT_MILLIMETRE (0) or LS_UNIT_METRE (1)");
+    fail(LS_INVALID_ARGUMENT,
+         "unit " + std::to_string(static_cast<int>(unit)) + " is not LS_UNIT_MILLIMETRE (0) or LS_UNIT_METRE (1)");
   io::WriteOptions wo;
   wo.unit = unit == LS_UNIT_METRE ? io::LengthUnit::kMetre : io::LengthUnit::kMillimetre;
   return wo;
@@ -514,7 +519,8 @@ ls_status ls_planner_create_from_files(const char* cell_path, const char* contou
     Inputs inputs;
     inputs.contours = io::read_contours(contours_file, &warnings);
     inputs.cell = io::read_cell(cell_file, &warnings);
-    const double resolution = options != nullptr ? options->plan.ladder.resolution : ls_options{}.plan.ladder.resolution;
+    const double resolution =
+        options != nullptr ? options->plan.ladder.resolution : ls_options{}.plan.ladder.resolution;
     check_point_spacing(inputs.contours, resolution, contours_file.string());
     inputs.contours_file = std::filesystem::absolute(contours_file);
     // Mesh paths in a cell are relative to the cell file's folder, not to the working directory.
@@ -534,7 +540,8 @@ ls_status ls_planner_create_from_json(const char* cell_json, const char* contour
     Inputs inputs;
     inputs.contours = io::parse_contours(contours_text, "<contours>", &warnings);
     inputs.cell = io::parse_cell(cell_text, "<cell>", &warnings);
-    const double resolution = options != nullptr ? options->plan.ladder.resolution : ls_options{}.plan.ladder.resolution;
+    const double resolution =
+        options != nullptr ? options->plan.ladder.resolution : ls_options{}.plan.ladder.resolution;
     check_point_spacing(inputs.contours, resolution, "<contours>");
     make_planner(std::move(inputs), std::move(warnings), mesh_folder != nullptr ? mesh_folder : ".", options, out);
     return LS_OK;

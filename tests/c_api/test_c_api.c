@@ -33,12 +33,12 @@
 
 static int failures = 0;
 
-#define CHECK(cond)                                                          \
-  do {                                                                       \
-    if (!(cond)) {                                                           \
+#define CHECK(cond)                                                            \
+  do {                                                                         \
+    if (!(cond)) {                                                             \
       fprintf(stderr, "%s:%d: check failed: %s\n", __FILE__, __LINE__, #cond); \
-      ++failures;                                                            \
-    }                                                                        \
+      ++failures;                                                              \
+    }                                                                          \
   } while (0)
 
 /* Checks that a call returned `expected`; on another status prints the error's message. Frees the error.
@@ -69,11 +69,11 @@ static int expect_status(const char* where, int line, ls_status got, ls_status e
 }
 
 /* EXPECT(call, status, fragment): `call` takes `&error` as its last argument. */
-#define EXPECT(call, status, fragment)                                    \
-  do {                                                                    \
-    ls_error* error = NULL;                                               \
-    const ls_status got_ = (call);                                        \
-    expect_status(#call, __LINE__, got_, (status), error, (fragment));    \
+#define EXPECT(call, status, fragment)                                 \
+  do {                                                                 \
+    ls_error* error = NULL;                                            \
+    const ls_status got_ = (call);                                     \
+    expect_status(#call, __LINE__, got_, (status), error, (fragment)); \
   } while (0)
 #define EXPECT_OK(call) EXPECT(call, LS_OK, NULL)
 #define EXPECT_INVALID(call) EXPECT(call, LS_INVALID_ARGUMENT, NULL)
@@ -129,9 +129,9 @@ static void test_version(void) {
 }
 
 static void test_statuses(void) {
-  const ls_status all[] = {LS_OK,        LS_INVALID_ARGUMENT, LS_BAD_INPUT, LS_IO_ERROR,      LS_BUSY,
-                           LS_UNREACHABLE, LS_INFEASIBLE,     LS_CANCELLED, LS_DEADLINE, LS_OUT_OF_MEMORY,
-                           LS_INTERNAL_ERROR};
+  const ls_status all[] = {LS_OK,       LS_INVALID_ARGUMENT, LS_BAD_INPUT,     LS_IO_ERROR,
+                           LS_BUSY,     LS_UNREACHABLE,      LS_INFEASIBLE,    LS_CANCELLED,
+                           LS_DEADLINE, LS_OUT_OF_MEMORY,    LS_INTERNAL_ERROR};
   const size_t n = sizeof all / sizeof all[0];
   for (size_t i = 0; i < n; ++i) {
     CHECK(strcmp(ls_status_name(all[i]), "unknown status") != 0);
@@ -207,8 +207,7 @@ static void test_options(void) {
   EXPECT(ls_options_set_resolution(o, 1.0, &error), LS_INVALID_ARGUMENT, "resolution");
   EXPECT(ls_options_set_interpolation_tolerance(o, NAN, &error), LS_INVALID_ARGUMENT, "interpolation tolerance");
   EXPECT(ls_options_set_interpolation_tolerance(o, -1e-5, &error), LS_INVALID_ARGUMENT, "interpolation tolerance");
-  EXPECT(ls_options_set_interpolation_tolerance(o, INFINITY, &error), LS_INVALID_ARGUMENT,
-         "interpolation tolerance");
+  EXPECT(ls_options_set_interpolation_tolerance(o, INFINITY, &error), LS_INVALID_ARGUMENT, "interpolation tolerance");
   EXPECT(ls_options_set_metric(o, (ls_metric)7, &error), LS_INVALID_ARGUMENT, "metric 7");
   EXPECT(ls_options_set_metric(o, (ls_metric)-1, &error), LS_INVALID_ARGUMENT, "metric");
   /* Values in range. */
@@ -255,21 +254,17 @@ static void test_planner_arguments(void) {
   EXPECT_INVALID(ls_planner_create_builtin(NULL, NULL, &planner, &error));
   EXPECT_INVALID(ls_planner_create_builtin("sheet", NULL, NULL, &error));
   EXPECT(ls_planner_create_builtin("no-such-part", NULL, &planner, &error), LS_INVALID_ARGUMENT, "no-such-part");
-  EXPECT(ls_planner_create_from_files(NULL, SHEET_CONTOURS, NULL, &planner, &error), LS_INVALID_ARGUMENT,
-         "cell_path");
-  EXPECT(ls_planner_create_from_files(SHEET_CELL, NULL, NULL, &planner, &error), LS_INVALID_ARGUMENT,
-         "contours_path");
+  EXPECT(ls_planner_create_from_files(NULL, SHEET_CONTOURS, NULL, &planner, &error), LS_INVALID_ARGUMENT, "cell_path");
+  EXPECT(ls_planner_create_from_files(SHEET_CELL, NULL, NULL, &planner, &error), LS_INVALID_ARGUMENT, "contours_path");
   EXPECT_INVALID(ls_planner_create_from_files(SHEET_CELL, SHEET_CONTOURS, NULL, NULL, &error));
-  EXPECT(ls_planner_create_from_files(SHEET_CELL, "/nonexistent/contours.json", NULL, &planner, &error),
-         LS_BAD_INPUT, "/nonexistent/contours.json");
-  EXPECT(ls_planner_create_from_files("/nonexistent/cell.json", SHEET_CONTOURS, NULL, &planner, &error),
-         LS_BAD_INPUT, "/nonexistent/cell.json");
+  EXPECT(ls_planner_create_from_files(SHEET_CELL, "/nonexistent/contours.json", NULL, &planner, &error), LS_BAD_INPUT,
+         "/nonexistent/contours.json");
+  EXPECT(ls_planner_create_from_files("/nonexistent/cell.json", SHEET_CONTOURS, NULL, &planner, &error), LS_BAD_INPUT,
+         "/nonexistent/cell.json");
   /* A directory is not a file. */
-  EXPECT(ls_planner_create_from_files(LASERSEQ_SOURCE_DIR, SHEET_CONTOURS, NULL, &planner, &error), LS_BAD_INPUT,
-         NULL);
+  EXPECT(ls_planner_create_from_files(LASERSEQ_SOURCE_DIR, SHEET_CONTOURS, NULL, &planner, &error), LS_BAD_INPUT, NULL);
   EXPECT(ls_planner_create_from_json(NULL, "{}", NULL, NULL, &planner, &error), LS_INVALID_ARGUMENT, "cell_json");
-  EXPECT(ls_planner_create_from_json("{}", NULL, NULL, NULL, &planner, &error), LS_INVALID_ARGUMENT,
-         "contours_json");
+  EXPECT(ls_planner_create_from_json("{}", NULL, NULL, NULL, &planner, &error), LS_INVALID_ARGUMENT, "contours_json");
   EXPECT_INVALID(ls_planner_create_from_json("{}", "{}", NULL, NULL, NULL, &error));
   EXPECT(ls_planner_create_from_json("{}", "{ not json", NULL, NULL, &planner, &error), LS_BAD_INPUT, "<contours>");
   char* contours = read_text(SHEET_CONTOURS);
@@ -482,8 +477,8 @@ static void check_plan_accessors(const ls_planner* planner, const ls_plan* plan)
   CHECK(named >= 8);
   const char* expected[] = {"process_time",  "intertask_time",          "reconfiguration_time", "intertask_share",
                             "flange_travel", "intertask_flange_travel", "cycle_time",           "objective"};
-  const double values[] = {metrics.process_time,  metrics.intertask_time,          metrics.reconfiguration_time,
-                           metrics.intertask_share, metrics.flange_travel, metrics.intertask_flange_travel,
+  const double values[] = {metrics.process_time,    metrics.intertask_time, metrics.reconfiguration_time,
+                           metrics.intertask_share, metrics.flange_travel,  metrics.intertask_flange_travel,
                            metrics.cycle_time,      metrics.objective};
   for (size_t i = 0; i < 8 && i < named; ++i) {
     double value = NAN;
@@ -691,10 +686,10 @@ struct cancel_state {
   ls_planner* planner;
   pthread_mutex_t mutex;
   pthread_cond_t started;
-  int running;          /* a progress report of a step past the entry points arrived */
-  ls_status busy;       /* a second ls_planner_plan while the first runs */
-  ls_status set_busy;   /* ls_planner_set_progress while it runs */
-  ls_status cancelled;  /* ls_planner_cancel */
+  int running;         /* a progress report of a step past the entry points arrived */
+  ls_status busy;      /* a second ls_planner_plan while the first runs */
+  ls_status set_busy;  /* ls_planner_set_progress while it runs */
+  ls_status cancelled; /* ls_planner_cancel */
   double cancel_time;
 };
 
@@ -813,10 +808,11 @@ struct test_case {
 };
 
 static const struct test_case tests[] = {
-    {"version", test_version},   {"statuses", test_statuses}, {"options", test_options},
-    {"planner_arguments", test_planner_arguments},            {"plan_null", test_plan_null},
-    {"plan_sheet", test_plan_sheet},                          {"unreachable", test_unreachable},
-    {"cancel", test_cancel},     {"deadline", test_deadline},
+    {"version", test_version},         {"statuses", test_statuses},
+    {"options", test_options},         {"planner_arguments", test_planner_arguments},
+    {"plan_null", test_plan_null},     {"plan_sheet", test_plan_sheet},
+    {"unreachable", test_unreachable}, {"cancel", test_cancel},
+    {"deadline", test_deadline},
 };
 
 int main(int argc, char** argv) {

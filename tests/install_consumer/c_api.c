@@ -15,7 +15,8 @@ int main(void) {
   ls_error* error = NULL;
   const ls_status status = ls_planner_create_builtin("no such workpiece", NULL, &planner, &error);
   const int ok = status == LS_INVALID_ARGUMENT && planner == NULL && strstr(ls_error_message(error), "no such") != NULL;
-  if (!ok) fprintf(stderr, "consumer_c: an unknown workpiece gave %s: %s\n", ls_status_name(status), ls_error_message(error));
+  if (!ok)
+    fprintf(stderr, "consumer_c: an unknown workpiece gave %s: %s\n", ls_status_name(status), ls_error_message(error));
   ls_error_free(error);
   if (ok) printf("consumer_c: laserseq %s through the C API\n", ls_version_string());
   return ok ? 0 : 1;
