@@ -49,6 +49,7 @@ public struct Progress {
 
 internal static class Native {
   const string Lib = "laserseq_c";
+  const CallingConvention Cdecl = CallingConvention.Cdecl;
 
   [StructLayout(LayoutKind.Sequential)]
   internal struct TaskInfo {
@@ -82,60 +83,111 @@ internal static class Native {
   [UnmanagedFunctionPointer(CallingConvention.Cdecl)]
   internal delegate void ProgressFn(IntPtr user, Step step, UIntPtr done, UIntPtr total, IntPtr detail);
 
-  [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern IntPtr ls_version_string();
-  [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern IntPtr ls_error_message(IntPtr e);
-  [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status ls_error_status(IntPtr e);
-  [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern void ls_error_free(IntPtr e);
-  [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern void ls_string_free(IntPtr s);
+  [DllImport(Lib, CallingConvention = Cdecl)]
+  internal static extern IntPtr ls_version_string();
+  [DllImport(Lib, CallingConvention = Cdecl)]
+  internal static extern IntPtr ls_error_message(IntPtr e);
+  [DllImport(Lib, CallingConvention = Cdecl)]
+  internal static extern Status ls_error_status(IntPtr e);
+  [DllImport(Lib, CallingConvention = Cdecl)]
+  internal static extern void ls_error_free(IntPtr e);
+  [DllImport(Lib, CallingConvention = Cdecl)]
+  internal static extern void ls_string_free(IntPtr s);
 
-  [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status ls_options_create(out IntPtr o, out IntPtr e);
-  [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern void ls_options_free(IntPtr o);
-  [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status ls_options_set_seed(IntPtr o, ulong v, out IntPtr e);
-  [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status ls_options_set_threads(IntPtr o, long v, out IntPtr e);
-  [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status ls_options_set_samples_per_point(IntPtr o, long v, out IntPtr e);
-  [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status ls_options_set_max_draws(IntPtr o, long v, out IntPtr e);
-  [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status ls_options_set_entry_candidates(IntPtr o, long v, out IntPtr e);
-  [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status ls_options_set_deadline(IntPtr o, double v, out IntPtr e);
-  [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status ls_options_set_time_limit(IntPtr o, double v, out IntPtr e);
-  [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status ls_options_set_stall(IntPtr o, long v, out IntPtr e);
-  [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status ls_options_set_iterations(IntPtr o, long v, out IntPtr e);
-  [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status ls_options_set_population(IntPtr o, long v, out IntPtr e);
-  [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status ls_options_set_verify_rounds(IntPtr o, long v, out IntPtr e);
-  [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status ls_options_set_resolution(IntPtr o, double v, out IntPtr e);
-  [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status ls_options_set_interpolation_tolerance(IntPtr o, double v, out IntPtr e);
-  [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status ls_options_set_skip_unreachable(IntPtr o, int v, out IntPtr e);
-  [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status ls_options_set_metric(IntPtr o, Metric v, out IntPtr e);
+  [DllImport(Lib, CallingConvention = Cdecl)]
+  internal static extern Status ls_options_create(out IntPtr o, out IntPtr e);
+  [DllImport(Lib, CallingConvention = Cdecl)]
+  internal static extern void ls_options_free(IntPtr o);
+  [DllImport(Lib, CallingConvention = Cdecl)]
+  internal static extern Status ls_options_set_seed(IntPtr o, ulong v, out IntPtr e);
+  [DllImport(Lib, CallingConvention = Cdecl)]
+  internal static extern Status ls_options_set_threads(IntPtr o, long v, out IntPtr e);
+  [DllImport(Lib, CallingConvention = Cdecl)]
+  internal static extern Status ls_options_set_samples_per_point(IntPtr o, long v, out IntPtr e);
+  [DllImport(Lib, CallingConvention = Cdecl)]
+  internal static extern Status ls_options_set_max_draws(IntPtr o, long v, out IntPtr e);
+  [DllImport(Lib, CallingConvention = Cdecl)]
+  internal static extern Status ls_options_set_entry_candidates(IntPtr o, long v, out IntPtr e);
+  [DllImport(Lib, CallingConvention = Cdecl)]
+  internal static extern Status ls_options_set_deadline(IntPtr o, double v, out IntPtr e);
+  [DllImport(Lib, CallingConvention = Cdecl)]
+  internal static extern Status ls_options_set_time_limit(IntPtr o, double v, out IntPtr e);
+  [DllImport(Lib, CallingConvention = Cdecl)]
+  internal static extern Status ls_options_set_stall(IntPtr o, long v, out IntPtr e);
+  [DllImport(Lib, CallingConvention = Cdecl)]
+  internal static extern Status ls_options_set_iterations(IntPtr o, long v, out IntPtr e);
+  [DllImport(Lib, CallingConvention = Cdecl)]
+  internal static extern Status ls_options_set_population(IntPtr o, long v, out IntPtr e);
+  [DllImport(Lib, CallingConvention = Cdecl)]
+  internal static extern Status ls_options_set_verify_rounds(IntPtr o, long v, out IntPtr e);
+  [DllImport(Lib, CallingConvention = Cdecl)]
+  internal static extern Status ls_options_set_resolution(IntPtr o, double v, out IntPtr e);
+  [DllImport(Lib, CallingConvention = Cdecl)]
+  internal static extern Status ls_options_set_interpolation_tolerance(IntPtr o, double v, out IntPtr e);
+  [DllImport(Lib, CallingConvention = Cdecl)]
+  internal static extern Status ls_options_set_skip_unreachable(IntPtr o, int v, out IntPtr e);
+  [DllImport(Lib, CallingConvention = Cdecl)]
+  internal static extern Status ls_options_set_metric(IntPtr o, Metric v, out IntPtr e);
 
-  [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status ls_planner_create_builtin(byte[] name, IntPtr o, out IntPtr p, out IntPtr e);
-  [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status ls_planner_create_from_files(byte[] cell, byte[] contours, IntPtr o, out IntPtr p, out IntPtr e);
-  [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status ls_planner_create_from_json(byte[] cell, byte[] contours, byte[] meshes, IntPtr o, out IntPtr p, out IntPtr e);
-  [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern void ls_planner_free(IntPtr p);
-  [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status ls_planner_contour_count(IntPtr p, out UIntPtr n, out IntPtr e);
-  [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status ls_planner_contour_id(IntPtr p, UIntPtr i, out IntPtr id, out IntPtr e);
-  [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status ls_planner_warning_count(IntPtr p, out UIntPtr n, out IntPtr e);
-  [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status ls_planner_warning(IntPtr p, UIntPtr i, out IntPtr text, out IntPtr e);
-  [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status ls_planner_set_progress(IntPtr p, ProgressFn fn, IntPtr user, out IntPtr e);
-  [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status ls_planner_plan(IntPtr p, out IntPtr plan, out IntPtr e);
-  [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status ls_planner_cancel(IntPtr p, out IntPtr e);
+  [DllImport(Lib, CallingConvention = Cdecl)]
+  internal static extern Status ls_planner_create_builtin(byte[] name, IntPtr o, out IntPtr p, out IntPtr e);
+  [DllImport(Lib, CallingConvention = Cdecl)]
+  internal static extern Status ls_planner_create_from_files(byte[] cell, byte[] contours, IntPtr o, out IntPtr p, out IntPtr e);
+  [DllImport(Lib, CallingConvention = Cdecl)]
+  internal static extern Status ls_planner_create_from_json(byte[] cell, byte[] contours, byte[] meshes, IntPtr o, out IntPtr p, out IntPtr e);
+  [DllImport(Lib, CallingConvention = Cdecl)]
+  internal static extern void ls_planner_free(IntPtr p);
+  [DllImport(Lib, CallingConvention = Cdecl)]
+  internal static extern Status ls_planner_contour_count(IntPtr p, out UIntPtr n, out IntPtr e);
+  [DllImport(Lib, CallingConvention = Cdecl)]
+  internal static extern Status ls_planner_contour_id(IntPtr p, UIntPtr i, out IntPtr id, out IntPtr e);
+  [DllImport(Lib, CallingConvention = Cdecl)]
+  internal static extern Status ls_planner_warning_count(IntPtr p, out UIntPtr n, out IntPtr e);
+  [DllImport(Lib, CallingConvention = Cdecl)]
+  internal static extern Status ls_planner_warning(IntPtr p, UIntPtr i, out IntPtr text, out IntPtr e);
+  [DllImport(Lib, CallingConvention = Cdecl)]
+  internal static extern Status ls_planner_set_progress(IntPtr p, ProgressFn fn, IntPtr user, out IntPtr e);
+  [DllImport(Lib, CallingConvention = Cdecl)]
+  internal static extern Status ls_planner_plan(IntPtr p, out IntPtr plan, out IntPtr e);
+  [DllImport(Lib, CallingConvention = Cdecl)]
+  internal static extern Status ls_planner_cancel(IntPtr p, out IntPtr e);
 
-  [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern void ls_plan_free(IntPtr plan);
-  [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status ls_plan_complete(IntPtr plan, out int c, out IntPtr e);
-  [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status ls_plan_joint_count(IntPtr plan, out UIntPtr n, out IntPtr e);
-  [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status ls_plan_joint_name(IntPtr plan, UIntPtr i, out IntPtr name, out IntPtr e);
-  [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status ls_plan_task_count(IntPtr plan, out UIntPtr n, out IntPtr e);
-  [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status ls_plan_task(IntPtr plan, UIntPtr i, out TaskInfo t, out IntPtr e);
-  [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status ls_plan_task_trajectory(IntPtr plan, UIntPtr i, out IntPtr times, out IntPtr q, out UIntPtr rows, out IntPtr e);
-  [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status ls_plan_move_count(IntPtr plan, out UIntPtr n, out IntPtr e);
-  [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status ls_plan_move(IntPtr plan, UIntPtr i, out MoveInfo m, out IntPtr e);
-  [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status ls_plan_move_path(IntPtr plan, UIntPtr i, out IntPtr times, out IntPtr q, out UIntPtr rows, out IntPtr e);
-  [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status ls_plan_skipped_count(IntPtr plan, out UIntPtr n, out IntPtr e);
-  [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status ls_plan_skipped(IntPtr plan, UIntPtr i, out IntPtr id, out UIntPtr index, out IntPtr reason, out IntPtr e);
-  [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status ls_plan_metrics(IntPtr plan, out Metrics m, out IntPtr e);
-  [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status ls_plan_metric_count(IntPtr plan, out UIntPtr n, out IntPtr e);
-  [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status ls_plan_metric(IntPtr plan, UIntPtr i, out IntPtr name, out double value, out IntPtr e);
-  [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status ls_plan_write(IntPtr plan, byte[] path, Unit unit, out IntPtr e);
-  [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status ls_plan_to_json(IntPtr plan, Unit unit, out IntPtr text, out IntPtr e);
-  [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status ls_plan_check(IntPtr plan, out int passed, out UIntPtr violations, out IntPtr summary, out IntPtr e);
+  [DllImport(Lib, CallingConvention = Cdecl)]
+  internal static extern void ls_plan_free(IntPtr plan);
+  [DllImport(Lib, CallingConvention = Cdecl)]
+  internal static extern Status ls_plan_complete(IntPtr plan, out int c, out IntPtr e);
+  [DllImport(Lib, CallingConvention = Cdecl)]
+  internal static extern Status ls_plan_joint_count(IntPtr plan, out UIntPtr n, out IntPtr e);
+  [DllImport(Lib, CallingConvention = Cdecl)]
+  internal static extern Status ls_plan_joint_name(IntPtr plan, UIntPtr i, out IntPtr name, out IntPtr e);
+  [DllImport(Lib, CallingConvention = Cdecl)]
+  internal static extern Status ls_plan_task_count(IntPtr plan, out UIntPtr n, out IntPtr e);
+  [DllImport(Lib, CallingConvention = Cdecl)]
+  internal static extern Status ls_plan_task(IntPtr plan, UIntPtr i, out TaskInfo t, out IntPtr e);
+  [DllImport(Lib, CallingConvention = Cdecl)]
+  internal static extern Status ls_plan_task_trajectory(IntPtr plan, UIntPtr i, out IntPtr times, out IntPtr q, out UIntPtr rows, out IntPtr e);
+  [DllImport(Lib, CallingConvention = Cdecl)]
+  internal static extern Status ls_plan_move_count(IntPtr plan, out UIntPtr n, out IntPtr e);
+  [DllImport(Lib, CallingConvention = Cdecl)]
+  internal static extern Status ls_plan_move(IntPtr plan, UIntPtr i, out MoveInfo m, out IntPtr e);
+  [DllImport(Lib, CallingConvention = Cdecl)]
+  internal static extern Status ls_plan_move_path(IntPtr plan, UIntPtr i, out IntPtr times, out IntPtr q, out UIntPtr rows, out IntPtr e);
+  [DllImport(Lib, CallingConvention = Cdecl)]
+  internal static extern Status ls_plan_skipped_count(IntPtr plan, out UIntPtr n, out IntPtr e);
+  [DllImport(Lib, CallingConvention = Cdecl)]
+  internal static extern Status ls_plan_skipped(IntPtr plan, UIntPtr i, out IntPtr id, out UIntPtr index, out IntPtr reason, out IntPtr e);
+  [DllImport(Lib, CallingConvention = Cdecl)]
+  internal static extern Status ls_plan_metrics(IntPtr plan, out Metrics m, out IntPtr e);
+  [DllImport(Lib, CallingConvention = Cdecl)]
+  internal static extern Status ls_plan_metric_count(IntPtr plan, out UIntPtr n, out IntPtr e);
+  [DllImport(Lib, CallingConvention = Cdecl)]
+  internal static extern Status ls_plan_metric(IntPtr plan, UIntPtr i, out IntPtr name, out double value, out IntPtr e);
+  [DllImport(Lib, CallingConvention = Cdecl)]
+  internal static extern Status ls_plan_write(IntPtr plan, byte[] path, Unit unit, out IntPtr e);
+  [DllImport(Lib, CallingConvention = Cdecl)]
+  internal static extern Status ls_plan_to_json(IntPtr plan, Unit unit, out IntPtr text, out IntPtr e);
+  [DllImport(Lib, CallingConvention = Cdecl)]
+  internal static extern Status ls_plan_check(IntPtr plan, out int passed, out UIntPtr violations, out IntPtr summary, out IntPtr e);
 
   // A NUL-terminated UTF-8 copy of a string (null stays null: the C API's NULL).
   internal static byte[] Utf8(string s) {

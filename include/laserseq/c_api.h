@@ -154,9 +154,9 @@ LS_API const char* ls_status_name(ls_status status);
 LS_API ls_status ls_error_status(const ls_error* error);
 /** The message of an error (owned by it); "" for NULL. Thread-safe. */
 LS_API const char* ls_error_message(const ls_error* error);
-/** Frees an error; NULL is ignored. */
+/** Frees an error; NULL is ignored. Once, and not while another thread reads it. */
 LS_API void ls_error_free(ls_error* error);
-/** Frees a string the library returned as `char**`; NULL is ignored. */
+/** Frees a string the library returned as `char**`; NULL is ignored. Once. */
 LS_API void ls_string_free(char* text);
 
 /* ---- Options ------------------------------------------------------------------------------------------ */
@@ -164,10 +164,11 @@ LS_API void ls_string_free(char* text);
 /**
  * New options with the defaults of `laserseq plan` (sequencing::PlanOptions: seed 1, 100 samples per
  * point, ...). Each setter checks its value (the tool's ranges) and leaves the options unchanged when it is
- * invalid; ls_planner_create_* checks them together. Thread safety: see the file comment.
+ * invalid; ls_planner_create_* checks them together. ls_options_create is thread-safe; the setters are not
+ * synchronised: one thread at a time sets options on a handle, and not while a ls_planner_create_* reads it.
  */
 LS_API ls_status ls_options_create(ls_options** out, ls_error** error);
-/** Frees options; NULL is ignored. Planners made from them keep their own copy. */
+/** Frees options; NULL is ignored. Planners made from them keep their own copy. Not while another call uses them. */
 LS_API void ls_options_free(ls_options* options);
 /** Seed of every randomised step (--seed). */
 LS_API ls_status ls_options_set_seed(ls_options* options, uint64_t seed, ls_error** error);
@@ -304,9 +305,12 @@ typedef struct ls_metrics {
   const char* objective_metric;   /**< that metric's name (owned by the plan) */
 } ls_metrics;
 
-/** Frees a plan; NULL is ignored. A plan does not depend on its planner (either may be freed first). */
+/** Frees a plan; NULL is ignored. A plan does not depend on its planner (either may be freed first). Not
+ * while another call uses it. */
 LS_API void ls_plan_free(ls_plan* plan);
-/** 1 when the plan covers every contour it could (0 after a cancellation or deadline that left some out). Thread-safe.
+/**
+ * 1 when the plan covers every contour it could (0 after a cancellation or deadline that left some out).
+ * Thread-safe.
  */
 LS_API ls_status ls_plan_complete(const ls_plan* plan, int* complete, ls_error** error);
 /** The number of joints of every configuration (9 for the reference cell: a1…a6, phi1, phi2, delta). Thread-safe. */

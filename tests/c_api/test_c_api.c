@@ -518,6 +518,7 @@ static void check_plan_accessors(const ls_planner* planner, const ls_plan* plan)
   char* json = NULL;
   EXPECT_OK(ls_plan_to_json(plan, LS_UNIT_METRE, &json, &error));
   CHECK(json != NULL && strstr(json, "\"laserseq/plan\"") != NULL && strstr(json, "\"cycle_time\"") != NULL);
+  CHECK(json != NULL && strstr(json, "\"contours_file\"") == NULL);
   ls_string_free(json);
   EXPECT(ls_plan_to_json(plan, (ls_unit)5, &json, &error), LS_INVALID_ARGUMENT, "unit 5");
   EXPECT_INVALID(ls_plan_to_json(plan, LS_UNIT_METRE, NULL, &error));
@@ -526,6 +527,9 @@ static void check_plan_accessors(const ls_planner* planner, const ls_plan* plan)
   EXPECT_OK(ls_plan_write(plan, file, LS_UNIT_MILLIMETRE, &error));
   char* written = read_text(file);
   CHECK(written != NULL && strstr(written, "\"laserseq/plan\"") != NULL);
+  /* A plan of a contour file names it relative to the plan, with its digest, so `laserseq check` finds it. */
+  CHECK(written != NULL && strstr(written, "\"contours_file\"") != NULL &&
+        strstr(written, "examples/sheet/contours.json") != NULL);
   free(written);
   EXPECT(ls_plan_write(plan, "/nonexistent/folder/plan.json", LS_UNIT_MILLIMETRE, &error), LS_IO_ERROR,
          "/nonexistent/folder/plan.json");
