@@ -11,6 +11,8 @@ option(LASERSEQ_BUILD_EXAMPLES "Build the example programs" ${LASERSEQ_TOP_LEVEL
 option(LASERSEQ_BUILD_TOOL "Build the laserseq command-line tool" ${LASERSEQ_TOP_LEVEL})
 option(LASERSEQ_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(LASERSEQ_BUILD_FUZZERS "Build the libFuzzer harnesses of the readers (clang; see scripts/fuzz.sh)" OFF)
+option(LASERSEQ_BUILD_PYTHON "Build the Python module (pybind11; when python3-dev and pybind11-dev are found)"
+       ${LASERSEQ_TOP_LEVEL})
 
 if(LASERSEQ_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -75,6 +77,12 @@ endif()
 
 if(LASERSEQ_BUILD_FUZZERS)
   add_subdirectory(fuzz)
+endif()
+
+# The Python module (python/CMakeLists.txt). Not under the sanitizers: a Python interpreter loads an
+# ASan-built module only with libasan preloaded (LD_PRELOAD).
+if(LASERSEQ_BUILD_PYTHON AND NOT LASERSEQ_SANITIZE AND NOT LASERSEQ_BUILD_FUZZERS)
+  add_subdirectory(python)
 endif()
 
 include(laserseqInstall)

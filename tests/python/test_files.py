@@ -1,0 +1,41 @@
+# The cell, contour and plan files through the bindings: write, read back, plan from paths, check from paths.
+import laserseq
+import numpy as np
+import pytest
+from conftest import QUICK
+
+
+def test_round_trips_and_a_plan_from_files(tmp_path, sheet):
+    contours, cell = sheet
+    laserseq.write_contours(tmp_path / "contours.json", contours)
+    laserseq.write_cell(tmp_path / "cell.json", cell)
+    back = laserseq.read_contours(tmp_path / "contours.json")
+    assert [c.id for c in back] == [c.id for c in contours]
+    for a, b in zip(back, contours):
+        assert a.closed == b.closed
+        np.testing.assert_allclose(a.points, b.points, atol=1e-12)
+    cell2 = laserseq.read_cell(str(tmp_path / "cell.json"))
+    assert cell2.name == cell.name
+    for name in ("lower", "upper", "max_velocity"):
+        np.testing.assert_allclose(getattr(laserseq.System(cell2), name), getattr(laserseq.System(cell), name),
+                                   rtol=1e-12)
+    np.testing.assert_allclose(laserseq.System(laserseq.parse_cell(cell.to_json(unit="m"))).base,
+                               laserseq.System(cell).base, atol=1e-12)
+
+    r = laserseq.plan(tmp_path / "contours.json", tmp_path / "cell.json", **QUICK)
+    assert r.ok, r.message
+    r.write(tmp_path / "plan.json", unit="m")
+    plan = laserseq.read_plan(tmp_path / "plan.json")
+    assert plan.joints == ["a1", "a2", "a3", "a4", "a5", "a6", "phi1", "phi2", "delta"]
+    assert [t.contour for t in plan.sequence] == r.order
+    assert len(plan.intertask) == len(r.order) - 1
+    report = laserseq.check(plan, tmp_path / "contours.json", tmp_path / "cell.json")
+    assert report.ok, report.summary()
+    assert report.tasks == len(r.order)
+    # A plan moved off its contours fails the check, with violations named.
+    other, _ = laserseq.example("box")
+    bad = laserseq.check(plan, other, cell)
+    assert not bad.ok and bad.violations
+    assert {"kind", "what", "task", "sample", "intertask"} <= set(bad.violations[0])
+    text = plan.to_json()
+    assert laserseq.parse_plan(text).metrics == pytest.approx(plan.metrics)
