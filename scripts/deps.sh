@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs the Debian packages laserseq needs (the same list as cmake/laserseqDependencies.cmake),
 # only those that are missing. Installing needs root; with everything present it needs nothing.
-# --tests adds what only the tests need: Chromium, for the plan report's browser test.
+# --tests adds what only the tests need: Chromium, for the plan report's browser test; pytest, for the
+# Python module's tests.
 set -euo pipefail
 packages=(
   cmake g++ make pkg-config
@@ -9,8 +10,11 @@ packages=(
   libgtest-dev libbenchmark-dev nlohmann-json3-dev libcli11-dev
   libjs-three
 )
+# The Python module (python/): pybind11, libpython's headers, numpy.
+packages+=(pybind11-dev python3-dev python3-numpy)
 if [ "${1:-}" = "--tests" ]; then
   packages+=(chromium)
+  packages+=(python3-pytest)
 fi
 missing=()
 for p in "${packages[@]}"; do
