@@ -2,7 +2,7 @@
 # Installs the Debian packages laserseq needs (the same list as cmake/laserseqDependencies.cmake),
 # only those that are missing. Installing needs root; with everything present it needs nothing.
 # --tests adds what only the tests need: Chromium, for the plan report's browser test; Mono's C# compiler
-# and runtime, for the C# client of the C API (tests/csharp).
+# and runtime, for the C# client of the C API (tests/csharp); pytest, for the Python module's tests.
 set -euo pipefail
 packages=(
   cmake g++ make pkg-config
@@ -10,9 +10,12 @@ packages=(
   libgtest-dev libbenchmark-dev nlohmann-json3-dev libcli11-dev liburdfdom-dev
   libjs-three
 )
+# The Python module (python/): pybind11, libpython's headers, numpy.
+packages+=(pybind11-dev python3-dev python3-numpy)
 if [ "${1:-}" = "--tests" ]; then
   packages+=(chromium)
   packages+=(mono-mcs mono-runtime)
+  packages+=(python3-pytest)
 fi
 missing=()
 for p in "${packages[@]}"; do
