@@ -49,7 +49,7 @@ if(LASERSEQ_BUILD_TESTS)
   if(TARGET laserseq_tool)
     list(APPEND _env "LASERSEQ_TOOL=$<TARGET_FILE:laserseq_tool>")
   endif()
-  foreach(_name plan_matches_tool callback_errors cancel_deadline extensions kinematics bad_input files)
+  foreach(_name plan_matches_tool callback_errors cancel_deadline extensions kinematics bad_input files urdf)
     add_test(NAME python_${_name}
       COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${_tests}/test_${_name}.py
       WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

@@ -215,14 +215,15 @@ LS_API ls_status ls_options_set_metric(ls_options* options, ls_metric metric, ls
 LS_API ls_status ls_planner_create_builtin(const char* workpiece, const ls_options* options, ls_planner** out,
                                            ls_error** error);
 /**
- * A planner for a cell file and a contour file (paths; mesh paths in the cell are relative to its folder).
+ * A planner for a cell file and a contour file (paths; mesh and URDF paths in the cell are relative to its
+ * folder).
  * LS_BAD_INPUT names the file and the JSON path of what is wrong. Thread-safe.
  */
 LS_API ls_status ls_planner_create_from_files(const char* cell_path, const char* contours_path,
                                               const ls_options* options, ls_planner** out, ls_error** error);
 /**
- * A planner for the texts of a cell file and a contour file; `mesh_folder` is what the cell's mesh paths
- * are relative to (NULL: the working directory). Messages name the texts "<cell>" and "<contours>".
+ * A planner for the texts of a cell file and a contour file; `mesh_folder` is what the cell's relative
+ * paths (meshes, a URDF robot's file) are relative to (NULL: the working directory). Messages name the texts "<cell>" and "<contours>".
  * Thread-safe.
  */
 LS_API ls_status ls_planner_create_from_json(const char* cell_json, const char* contours_json, const char* mesh_folder,

@@ -400,12 +400,13 @@ void bind(py::module_& m) {
     warn_all(w);
     return c;
   }, py::arg("file"), "Reads a cell file (laserseq/cell); raises laserseq.Error naming the file and field");
-  m.def("parse_cell", [](const std::string& text, const std::string& source) {
+  m.def("parse_cell", [](const std::string& text, const std::string& source, const py::object& folder) {
     io::Warnings w;
-    auto c = io::parse_cell(text, source, &w);
+    auto c = io::parse_cell(text, source, &w, folder.is_none() ? std::filesystem::path() : path_of(folder));
     warn_all(w);
     return c;
-  }, py::arg("text"), py::arg("source") = "<cell>");
+  }, py::arg("text"), py::arg("source") = "<cell>", py::arg("folder") = py::none(),
+     "Reads a cell file's text; a URDF robot's file is relative to `folder` (the working directory when None)");
   m.def("write_cell", [](const py::object& file, const io::CellDescription& c, const std::string& unit, int decimals) {
     io::write_cell(path_of(file), c, write_options(unit, decimals));
   }, py::arg("file"), py::arg("cell"), py::arg("unit") = "mm", py::arg("decimals") = -1);

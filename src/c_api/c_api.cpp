@@ -539,7 +539,8 @@ ls_status ls_planner_create_from_json(const char* cell_json, const char* contour
     io::Warnings warnings;
     Inputs inputs;
     inputs.contours = io::parse_contours(contours_text, "<contours>", &warnings);
-    inputs.cell = io::parse_cell(cell_text, "<cell>", &warnings);
+    // A URDF robot's file, like the meshes, is relative to mesh_folder.
+    inputs.cell = io::parse_cell(cell_text, "<cell>", &warnings, mesh_folder != nullptr ? mesh_folder : "");
     const double resolution =
         options != nullptr ? options->plan.ladder.resolution : ls_options{}.plan.ladder.resolution;
     check_point_spacing(inputs.contours, resolution, "<contours>");

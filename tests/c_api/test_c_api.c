@@ -630,6 +630,49 @@ static void test_plan_sheet(void) {
   ls_planner_free(from_files);
 }
 
+/* A URDF robot's cell (the IRB 2400 of tests/data/urdf): from its file, and from its text with the folder
+ * its URDF is relative to; both plan, the same plan, checked; a URDF that is not there is LS_BAD_INPUT naming
+ * the field. */
+static void test_urdf(void) {
+  const char* cell_file = LASERSEQ_SOURCE_DIR "/tests/data/urdf/irb2400_sheet_cell.json";
+  ls_options* options = small_options(SHEET_SAMPLES);
+  ls_planner* from_file = NULL;
+  ls_planner* from_text = NULL;
+  EXPECT_OK(ls_planner_create_from_files(cell_file, SHEET_CONTOURS, options, &from_file, &error));
+  char* cell = read_text(cell_file);
+  char* contours = read_text(SHEET_CONTOURS);
+  CHECK(cell != NULL && contours != NULL);
+  if (cell != NULL && contours != NULL) {
+    EXPECT_OK(ls_planner_create_from_json(cell, contours, LASERSEQ_SOURCE_DIR "/tests/data/urdf", options, &from_text,
+                                          &error));
+    /* Relative to another folder the URDF is not found. */
+    ls_planner* wrong = NULL;
+    EXPECT(ls_planner_create_from_json(cell, contours, LASERSEQ_SOURCE_DIR "/examples/sheet", options, &wrong, &error),
+           LS_BAD_INPUT, "robot.urdf");
+    CHECK(wrong == NULL);
+  }
+  free(cell);
+  free(contours);
+  ls_options_free(options);
+  ls_plan* a = NULL;
+  ls_plan* b = NULL;
+  if (from_file != NULL) EXPECT_OK(ls_planner_plan(from_file, &a, &error));
+  if (from_text != NULL) EXPECT_OK(ls_planner_plan(from_text, &b, &error));
+  if (a != NULL && b != NULL) {
+    ls_metrics ma, mb;
+    EXPECT_OK(ls_plan_metrics(a, &ma, &error));
+    EXPECT_OK(ls_plan_metrics(b, &mb, &error));
+    CHECK(ma.cycle_time == mb.cycle_time && ma.intertask_time == mb.intertask_time);
+    int passed = 0;
+    EXPECT_OK(ls_plan_check(a, &passed, NULL, NULL, &error));
+    CHECK(passed == 1);
+  }
+  ls_plan_free(a);
+  ls_plan_free(b);
+  ls_planner_free(from_file);
+  ls_planner_free(from_text);
+}
+
 /* A contour out of reach: refused (naming it), then skipped on request and listed. */
 static void test_unreachable(void) {
   char* cell = read_text(SHEET_CELL);
@@ -814,7 +857,7 @@ struct test_case {
 static const struct test_case tests[] = {
     {"version", test_version},         {"statuses", test_statuses},
     {"options", test_options},         {"planner_arguments", test_planner_arguments},
-    {"plan_null", test_plan_null},     {"plan_sheet", test_plan_sheet},
+    {"plan_null", test_plan_null},     {"plan_sheet", test_plan_sheet},     {"urdf", test_urdf},
     {"unreachable", test_unreachable}, {"cancel", test_cancel},
     {"deadline", test_deadline},
 };
