@@ -109,6 +109,11 @@ TEST_P(Deadline, OfOneSecondIsKeptAndTheResultHoldsACheckedPlan) {
                                                  : laserseq::io::example_cell(w);
   sq::PlanOptions options;
   options.threads = 2;
+  // With the default accelerations a few contours cannot be processed at their speed (issue 14: the smoothed
+  // paths of o03, c16 … leave the incidence limits); whether one of them is among those the deadline leaves
+  // time for depends on the machine, and without skip_unreachable it ends the run as kUnreachable. This test
+  // is about the deadline: those contours are skipped, named with their reason.
+  options.skip_unreachable = GetParam();
   const CellPlanning planning(cell, w.contours, options);
   sq::PlanControl control;
   const auto t0 = std::chrono::steady_clock::now();
@@ -133,7 +138,10 @@ TEST_P(Deadline, OfOneSecondIsKeptAndTheResultHoldsACheckedPlan) {
   EXPECT_FALSE(r.plan.complete);
   EXPECT_GE(r.plan.sequence.size(), 1u);
   EXPECT_EQ(r.plan.sequence.size() + r.plan.skipped.size(), w.contours.size());
-  for (const auto& k : r.plan.skipped) EXPECT_NE(k.reason.find("deadline"), std::string::npos) << k.reason;
+  for (const auto& k : r.plan.skipped)
+    EXPECT_TRUE(k.reason.find("deadline") != std::string::npos ||
+                (GetParam() && k.reason.find("cannot be processed at its speed") != std::string::npos))
+        << k.reason;
   const auto check = sq::check_plan(r.plan, w.contours, cell);
   EXPECT_TRUE(check.ok()) << check.summary();
   std::printf("deadline %.1f s%s: %.3f s, %zu of %zu contours planned, stopped in the %s step\n", deadline,
