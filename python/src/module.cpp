@@ -275,6 +275,9 @@ Result plan(const py::object& contours, const py::object& cell, std::uint64_t se
   options.iteration_limit = iterations;
   options.time_limit = time_limit;
   if (deadline && !(*deadline > 0)) throw py::value_error("plan: deadline must be positive (seconds; None for none)");
+  // As the tool and the C API: contours with points far closer than the trajectory step are refused.
+  io::check_point_spacing(in.contours, options.ladder.resolution, contours.is_none() ? "plateaus38" : "plan: contours",
+                          "resolution=");
 
   planning::CellPlanningOptions checks;
   checks.cell_folder = in.folder;

@@ -188,21 +188,6 @@ ls_status set_option(const char* function, ls_options* options, ls_error** error
   });
 }
 
-// Points far closer together than the trajectory step only cost memory and time: such a contour is refused
-// with the reason, as `laserseq plan` refuses it (src/tool/cmd_plan.cpp).
-void check_point_spacing(const std::vector<geometry::Contour>& contours, double resolution, const std::string& source) {
-  constexpr double kFactor = 100.0;
-  for (const auto& c : contours) {
-    if (c.segment_count() < 100) continue;
-    const double spacing = c.length() / static_cast<double>(c.segment_count());
-    if (spacing < resolution / kFactor)
-      throw Error(source + ": contour \"" + c.id() + "\": its " + std::to_string(c.size()) + " points are " +
-                  std::to_string(spacing * 1e6) + " µm apart on average, more than " +
-                  std::to_string(static_cast<int>(kFactor)) + "× closer than the trajectory resolution (" +
-                  std::to_string(resolution * 1e3) + " mm): resample it to fewer points");
-  }
-}
-
 // A planner from read inputs: options checked, CellPlanning built (the cell's system, its collision world).
 void make_planner(Inputs inputs, std::vector<std::string> warnings, const std::filesystem::path& cell_folder,
                   const ls_options* options, ls_planner** out) {
@@ -521,7 +506,7 @@ ls_status ls_planner_create_from_files(const char* cell_path, const char* contou
     inputs.cell = io::read_cell(cell_file, &warnings);
     const double resolution =
         options != nullptr ? options->plan.ladder.resolution : ls_options{}.plan.ladder.resolution;
-    check_point_spacing(inputs.contours, resolution, contours_file.string());
+    io::check_point_spacing(inputs.contours, resolution, contours_file.string(), "ls_options_set_resolution");
     inputs.contours_file = std::filesystem::absolute(contours_file);
     // Mesh paths in a cell are relative to the cell file's folder, not to the working directory.
     make_planner(std::move(inputs), std::move(warnings), std::filesystem::absolute(cell_file).parent_path(), options,
@@ -543,7 +528,7 @@ ls_status ls_planner_create_from_json(const char* cell_json, const char* contour
     inputs.cell = io::parse_cell(cell_text, "<cell>", &warnings, mesh_folder != nullptr ? mesh_folder : "");
     const double resolution =
         options != nullptr ? options->plan.ladder.resolution : ls_options{}.plan.ladder.resolution;
-    check_point_spacing(inputs.contours, resolution, "<contours>");
+    io::check_point_spacing(inputs.contours, resolution, "<contours>", "ls_options_set_resolution");
     make_planner(std::move(inputs), std::move(warnings), mesh_folder != nullptr ? mesh_folder : ".", options, out);
     return LS_OK;
   });

@@ -141,4 +141,19 @@ void write_contours(const std::filesystem::path& file, const std::vector<geometr
   detail::write_text_file(file, format_contours(contours, options));
 }
 
+void check_point_spacing(const std::vector<geometry::Contour>& contours, double resolution, const std::string& source,
+                         std::string_view option) {
+  constexpr double kFactor = 100.0;
+  for (const auto& c : contours) {
+    if (c.segment_count() < 100) continue;
+    const double spacing = c.length() / static_cast<double>(c.segment_count());
+    if (spacing < resolution / kFactor)
+      throw Error(source + ": contour \"" + c.id() + "\": its " + std::to_string(c.size()) + " points are " +
+                  std::to_string(spacing * 1e6) + " µm apart on average, more than " +
+                  std::to_string(static_cast<int>(kFactor)) + "× closer than the trajectory resolution (" +
+                  std::to_string(resolution * 1e3) + " mm" + (option.empty() ? "" : ", " + std::string(option)) +
+                  "): resample it to fewer points");
+  }
+}
+
 }  // namespace laserseq::io

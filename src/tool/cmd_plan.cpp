@@ -142,21 +142,6 @@ class SignalStop {
   std::thread watcher_;
 };
 
-// Points far closer together than the trajectory step only cost memory and time (a 10⁶-point circle takes
-// half a gigabyte before it is found unreachable): such a contour is refused with the reason.
-void check_point_spacing(const std::vector<geometry::Contour>& contours, double resolution, const std::string& file) {
-  constexpr double kFactor = 100.0;
-  for (const auto& c : contours) {
-    if (c.segment_count() < 100) continue;
-    const double spacing = c.length() / static_cast<double>(c.segment_count());
-    if (spacing < resolution / kFactor)
-      throw Error(file + ": contour \"" + c.id() + "\": its " + std::to_string(c.size()) + " points are " +
-                  std::to_string(spacing * 1e6) + " µm apart on average, more than " +
-                  std::to_string(static_cast<int>(kFactor)) + "× closer than the trajectory resolution (" +
-                  std::to_string(resolution * 1e3) + " mm, --resolution): resample it to fewer points");
-  }
-}
-
 void print_summary(const sequencing::PlanResult& r, double wall) {
   std::printf("\nsteps (wall time, s)\n");
   for (const sequencing::Step s : sequencing::kSteps)
@@ -223,7 +208,7 @@ int run_plan(PlanArgs& a) {
     cell = io::read_cell(a.cell, &warnings);
     for (const auto& w : warnings) std::fprintf(stderr, "laserseq: warning: %s\n", w.c_str());
     source = a.contours;
-    check_point_spacing(contours, a.options.ladder.resolution, a.contours);
+    io::check_point_spacing(contours, a.options.ladder.resolution, a.contours, "--resolution");
     // Mesh paths in a cell are relative to the cell file's folder, not to the working directory.
     checks.cell_folder = std::filesystem::absolute(a.cell).parent_path();
   }

@@ -59,3 +59,13 @@ def test_nan_configuration_is_not_a_crash():
     assert np.isnan(spot).any()
     with pytest.raises(laserseq.Error, match="finite"):
         system.inverse(spot, np.zeros(3))
+
+
+def test_points_far_closer_than_the_trajectory_step_are_refused():
+    # A circle of 200 mm with 100,000 points: 6.3 µm apart, more than 100× closer than the 1 mm step.
+    t = np.linspace(0, 2 * np.pi, 100001)[:-1]
+    points = np.stack([0.1 * np.cos(t), 0.1 * np.sin(t), np.zeros_like(t)], axis=1)
+    dense = laserseq.Contour("dense", points, np.tile([0.0, 0.0, 1.0], (len(t), 1)), closed=True)
+    _, cell = laserseq.example("sheet")
+    with pytest.raises(laserseq.Error, match=r"contour \"dense\": .* µm apart on average.*resolution="):
+        laserseq.plan([dense], cell)

@@ -33,4 +33,13 @@ std::string format_contours(const std::vector<geometry::Contour>& contours, cons
 void write_contours(const std::filesystem::path& file, const std::vector<geometry::Contour>& contours,
                     const WriteOptions& options = {});
 
+/// Refuses contours whose points lie far closer together than the trajectory step (`resolution`, m): more
+/// than 100× closer on average, for a contour of 100 segments or more. Such points only cost memory and time
+/// (a 10⁶-point circle takes half a gigabyte before it is found unreachable). Throws laserseq::Error naming
+/// `source`, the contour, its spacing and the resolution (and `option`, the setting that gives the resolution,
+/// when not empty: "--resolution" for the tool), "resample it to fewer points". The tool, the C API and the
+/// Python module call it on the contours they plan.
+void check_point_spacing(const std::vector<geometry::Contour>& contours, double resolution, const std::string& source,
+                         std::string_view option = {});
+
 }  // namespace laserseq::io
