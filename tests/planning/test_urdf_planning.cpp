@@ -177,7 +177,7 @@ TEST(urdf_planning, AChainThatIsNotOrthoParallelPlansWithTheNumericInverse) {
   // A cell file cannot plan it, and says how it can be planned.
   laserseq::geometry::Workpiece w = laserseq::geometry::make_sheet_workpiece();
 #ifdef LASERSEQ_SANITIZED
-  w.contours.resize(2);  // the same code paths, a shorter test
+  w.contours.erase(w.contours.begin() + 2, w.contours.end());  // the same code paths, a shorter test
 #endif
   const io::CellDescription cell = io::example_cell(w);
   {
