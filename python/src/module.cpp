@@ -166,6 +166,7 @@ struct Result {
   io::CellDescription cell;
   std::vector<geometry::Contour> contours;  // workpiece frame
   double interpolation_tolerance = 0;
+  std::filesystem::path contours_file;  // the contour file planned, when plan() was given one (absolute)
 };
 
 // The plan file's metric names and values (those that are set, as the file holds them).
@@ -210,13 +211,14 @@ struct Inputs {
   io::CellDescription cell;
   std::vector<geometry::Contour> contours;
   std::filesystem::path folder = ".";
+  std::filesystem::path contours_file;  // absolute, when read from a file
 };
 
 // The built-in reference workpiece, as `laserseq plan` makes it.
 Inputs plateaus38() {
   geometry::Workpiece w = geometry::make_plateaus_workpiece();
   w.name = "plateaus38";
-  return {io::example_cell(w), w.contours, "."};
+  return {io::example_cell(w), w.contours, ".", {}};
 }
 
 Inputs inputs_of(const py::object& contours, const py::object& cell) {
@@ -232,8 +234,10 @@ Inputs inputs_of(const py::object& contours, const py::object& cell) {
     in.cell = io::read_cell(file, &warnings);
     in.folder = std::filesystem::absolute(file).parent_path();  // meshes are relative to the cell file
   }
-  if (py::isinstance<py::str>(contours) || py::hasattr(contours, "__fspath__"))
-    in.contours = io::read_contours(path_of(contours), &warnings);
+  if (py::isinstance<py::str>(contours) || py::hasattr(contours, "__fspath__")) {
+    in.contours_file = std::filesystem::absolute(path_of(contours));
+    in.contours = io::read_contours(in.contours_file, &warnings);
+  }
   else
     in.contours = contours.cast<std::vector<geometry::Contour>>();
   warn_all(warnings);
@@ -355,6 +359,7 @@ Result plan(const py::object& contours, const py::object& cell, std::uint64_t se
   errors->raise_if_any();
   out.cell = std::move(in.cell);
   out.contours = std::move(in.contours);
+  out.contours_file = std::move(in.contours_file);
   return out;
 }
 
@@ -696,8 +701,17 @@ void bind(py::module_& m) {
         return check(r.result.plan, r.contours, r.cell, r.interpolation_tolerance);
       }, "The independent plan checker on the plan, its contours and cell")
       .def("write", [](const Result& r, const py::object& file, const std::string& unit, int decimals) {
-        io::write_plan(path_of(file), r.result.plan, write_options(unit, decimals));
-      }, py::arg("file"), py::arg("unit") = "mm", py::arg("decimals") = -1, "Writes the plan file")
+        const std::filesystem::path out = path_of(file);
+        io::PlanDescription plan = r.result.plan;
+        if (!r.contours_file.empty()) {
+          // As `laserseq plan` records it: relative to the plan's folder, with its digest (`laserseq check PLAN`).
+          const auto folder = std::filesystem::absolute(out).parent_path();
+          plan.contours_path = r.contours_file.lexically_relative(folder).generic_string();
+          plan.contours_digest = io::file_digest(r.contours_file);
+        }
+        io::write_plan(out, plan, write_options(unit, decimals));
+      }, py::arg("file"), py::arg("unit") = "mm", py::arg("decimals") = -1,
+         "Writes the plan file (recording the contour file when plan() read one, as the tool does)")
       .def("__repr__", [](const Result& r) {
         return std::string("<laserseq.PlanResult ") + status_name(r.result.status) + ", " +
                std::to_string(r.result.plan.sequence.size()) + " tasks>";

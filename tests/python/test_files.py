@@ -26,6 +26,12 @@ def test_round_trips_and_a_plan_from_files(tmp_path, sheet):
     assert r.ok, r.message
     r.write(tmp_path / "plan.json", unit="m")
     plan = laserseq.read_plan(tmp_path / "plan.json")
+    # The plan records its contour file, as the tool's does: `laserseq check PLAN` finds it.
+    import os, subprocess
+    if os.environ.get("LASERSEQ_TOOL"):
+        out = subprocess.run([os.environ["LASERSEQ_TOOL"], "check", str(tmp_path / "plan.json")], capture_output=True,
+                             text=True)
+        assert out.returncode == 0, out.stdout + out.stderr
     assert plan.joints == ["a1", "a2", "a3", "a4", "a5", "a6", "phi1", "phi2", "delta"]
     assert [t.contour for t in plan.sequence] == r.order
     assert len(plan.intertask) == len(r.order) - 1
