@@ -83,7 +83,12 @@ UrdfWorldRobot urdf_world_robot(const io::CellDescription& cell, const CellWorld
   o.base_link = u->base_link;
   o.tip_link = u->tip_link;
   o.collision = true;
-  UrdfWorldRobot r{io::read_urdf(u->resolved, o), {}};
+  UrdfWorldRobot r;
+  try {
+    r.urdf = io::read_urdf(u->resolved, o);
+  } catch (const Error& e) {
+    throw Error(std::string("cell robot.collision.urdf: ") + e.what());
+  }
   std::map<std::pair<std::string, double>, std::shared_ptr<const TriangleMesh>> meshes;
   for (const auto& link : r.urdf.links) {
     std::vector<Shape> shapes;
@@ -102,6 +107,9 @@ UrdfWorldRobot urdf_world_robot(const io::CellDescription& cell, const CellWorld
       sh.geometry = Mesh{m};
       shapes.push_back(std::move(sh));
     }
+    if (shapes.empty() && options.mesh_warnings)
+      options.mesh_warnings->push_back("cell robot.collision.urdf: link \"" + link.name + "\" of " + u->resolved +
+                                       " has no <collision> element: nothing of it is checked for collision");
     r.geometry.links.push_back(std::move(shapes));
   }
   return r;

@@ -529,7 +529,8 @@ CellDescription parse_cell(std::string_view text, std::string_view source, Warni
     const Json doc = detail::parse_document(text, ctx);
     return detail::read_cell_node(Node(doc, "", ctx));
   });
-  if (c.robot.urdf) resolve_urdf(c, folder.empty() ? std::filesystem::current_path() : folder, std::string(source));
+  if (c.robot.urdf)
+    resolve_urdf(c, folder.empty() ? std::filesystem::current_path() : folder, std::string(source), warnings);
   return c;
 }
 

@@ -11,6 +11,10 @@
 #include <sstream>
 #include <urdf_parser/urdf_parser.h>
 
+#include <map>
+#include <set>
+#include <tinyxml.h>  // urdfdom's own XML parser (its public header includes it)
+
 #include "laserseq/core/error.hpp"
 #include "laserseq/kinematics/opw_fit.hpp"
 
@@ -35,7 +39,40 @@ std::mutex& parse_mutex() {
   return m;
 }
 
+// Joints that form a cycle (a link its own ancestor): urdfdom rejects them, but only after linking the links
+// by shared pointers in a ring that it then never frees. Found here first, from the joints' parent and child
+// names, with a message that names the ring. A file TinyXML cannot read is left to urdfdom's message.
+void refuse_cycles(std::string_view text, const std::string& source) {
+  TiXmlDocument doc;
+  doc.Parse(std::string(text).c_str());
+  if (doc.Error()) return;
+  const TiXmlElement* robot = doc.FirstChildElement("robot");
+  if (!robot) return;
+  std::map<std::string, std::string> parent_of;  // child link → parent link
+  for (const TiXmlElement* j = robot->FirstChildElement("joint"); j; j = j->NextSiblingElement("joint")) {
+    const TiXmlElement* parent = j->FirstChildElement("parent");
+    const TiXmlElement* child = j->FirstChildElement("child");
+    const char* p = parent ? parent->Attribute("link") : nullptr;
+    const char* c = child ? child->Attribute("link") : nullptr;
+    if (p && c) parent_of.emplace(c, p);  // a second parent is urdfdom's to refuse
+  }
+  for (const auto& [start, unused] : parent_of) {
+    std::vector<std::string> path{start};
+    std::set<std::string> seen{start};
+    for (auto it = parent_of.find(start); it != parent_of.end(); it = parent_of.find(it->second)) {
+      path.push_back(it->second);
+      if (!seen.insert(it->second).second) {
+        std::string ring;
+        for (auto k = std::find(path.begin(), path.end(), it->second); k != path.end(); ++k)
+          ring += (ring.empty() ? "" : " → ") + *k;
+        throw Error(source + ": not a valid URDF: its joints form a cycle (child → parent links: " + ring + ")");
+      }
+    }
+  }
+}
+
 urdf::ModelInterfaceSharedPtr parse(std::string_view text, const std::string& source) {
+  refuse_cycles(text, source);
   Collect collect;
   urdf::ModelInterfaceSharedPtr model;
   {
@@ -113,7 +150,8 @@ std::filesystem::path resolve_mesh(const std::string& name, const std::filesyste
   std::string looked;
   for (const auto& p : tried) looked += (looked.empty() ? "" : ", ") + p.string();
   throw Error(what + ": mesh \"" + name + "\" not found (looked for " + (looked.empty() ? "nothing" : looked) +
-              "; give its package's folder in UrdfReadOptions::packages)");
+              "; keep the URDF beside the folders its package:// names end in, e.g. collision/, or give the "
+              "package's folder in UrdfReadOptions::packages)");
 }
 
 UrdfShape to_shape(const urdf::Collision& c, const Pose& link_T_this, const std::string& name, const std::string& what,
@@ -319,7 +357,8 @@ UrdfRobot read_urdf(const std::filesystem::path& file, const UrdfReadOptions& op
   return r;
 }
 
-void resolve_urdf(CellDescription& cell, const std::filesystem::path& folder, const std::string& source) {
+void resolve_urdf(CellDescription& cell, const std::filesystem::path& folder, const std::string& source,
+                  Warnings* warnings) {
   if (cell.robot.kind != "urdf" || !cell.robot.urdf) return;
   UrdfRobotDescription& u = *cell.robot.urdf;
   const std::filesystem::path file = std::filesystem::absolute(folder / u.file).lexically_normal();
@@ -359,6 +398,9 @@ void resolve_urdf(CellDescription& cell, const std::filesystem::path& folder, co
   u.opw = d;
   u.flange_T_tip = fit.flange_T_tip;
   u.limits = r.limits;
+  if (warnings && !cell.robot.limits && u.limits)
+    warnings->push_back(source + ": robot.joint_limits not given: the URDF's limits and speeds are used (URDFs often "
+                        "carry placeholder limits; check them against the robot's datasheet)");
 }
 
 }  // namespace laserseq::io

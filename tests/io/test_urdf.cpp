@@ -238,7 +238,8 @@ TEST(urdf_reader, MalformedFilesNameTheElement) {
                                    "link=\"base_link\"/></joint></robot>");
     const std::string m = error(t);
     EXPECT_NE(m.find("bad.urdf"), std::string::npos) << m;
-    EXPECT_NE(m.find("not a valid URDF"), std::string::npos) << m;
+    EXPECT_NE(m.find("its joints form a cycle"), std::string::npos) << m;
+    EXPECT_NE(m.find("base_link → link_6"), std::string::npos) << m;
   }
   // A collision mesh that is not STL, when the collision geometry is read.
   {
@@ -308,10 +309,18 @@ TEST(urdf_cell, ACellNamingTheKr120UrdfBuildsTheBuiltInSystem) {
     // The same bits: the same inverse kinematics and samples downstream.
     EXPECT_TRUE(a.forward(q).matrix() == b.forward(q).matrix());
   }
-  // Without joint_limits the URDF's own (KR 16-2's, for this file) are used.
+  // Without joint_limits the URDF's own (KR 16-2's, for this file) are used, and the reader says so.
   ls::io::CellDescription own = read;
   own.robot.limits.reset();
   EXPECT_NEAR(ls::io::robot_limits(own).upper[0], 3.22885911619, 1e-12);
+  ls::io::Warnings warnings;
+  (void)ls::io::parse_cell(ls::io::format_cell(own), "own.json", &warnings, kKr120.parent_path());
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("own.json: robot.joint_limits not given: the URDF's limits"), std::string::npos)
+      << warnings[0];
+  warnings.clear();
+  (void)ls::io::parse_cell(text, "given.json", &warnings, kKr120.parent_path());
+  EXPECT_TRUE(warnings.empty());
   // A missing file and a non-OPW chain name the cell and the field.
   std::string missing = replaced(text, kKr120.filename().string(), "nothere.urdf");
   const std::string m = error_of([&] { (void)ls::io::parse_cell(missing, "c.json", nullptr, kKr120.parent_path()); });
