@@ -30,6 +30,12 @@ run(${WORK_DIR}/build/consumer)
 run(${WORK_DIR}/build/consumer_collision)
 if(WITH_C_API)
   run(${WORK_DIR}/build/consumer_c)
+  # C alone, with none of laserseq's C++ dependencies to be found.
+  run(${CMAKE_COMMAND} -S ${CONSUMER_SOURCE}/c_only -B ${WORK_DIR}/c_only -DCMAKE_BUILD_TYPE=${BUILD_TYPE}
+      -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_DISABLE_FIND_PACKAGE_Eigen3=ON -DCMAKE_DISABLE_FIND_PACKAGE_NLopt=ON
+      -DCMAKE_DISABLE_FIND_PACKAGE_nlohmann_json=ON -DCMAKE_DISABLE_FIND_PACKAGE_urdfdom=ON)
+  run(${CMAKE_COMMAND} --build ${WORK_DIR}/c_only --config ${BUILD_TYPE})
+  run(${WORK_DIR}/c_only/consumer_c_only)
 endif()
 # The embedding example (examples/embed_plan), as CAM software would build it: against the install tree.
 if(DEFINED EMBED_SOURCE)
