@@ -63,6 +63,18 @@ Eigen::Matrix<double, 6, 1> random_q(std::mt19937_64& rng) {
 // rounding that acos of a trace near 3 adds).
 double rotation_error(const ls::Pose& a, const ls::Pose& b) { return (a.linear() - b.linear()).norm(); }
 
+// Every length, offset and sign equal as a double.
+void expect_identical(const ls::kinematics::OpwParameters& got, const ls::kinematics::OpwParameters& want) {
+  const double g[7] = {got.a1, got.a2, got.b, got.c1, got.c2, got.c3, got.c4};
+  const double w[7] = {want.a1, want.a2, want.b, want.c1, want.c2, want.c3, want.c4};
+  const char* names[7] = {"a1", "a2", "b", "c1", "c2", "c3", "c4"};
+  for (int i = 0; i < 7; ++i) EXPECT_EQ(g[i], w[i]) << names[i];
+  for (std::size_t j = 0; j < 6; ++j) {
+    EXPECT_EQ(got.offsets[j], want.offsets[j]) << "joint " << j + 1;
+    EXPECT_EQ(got.signs[j], want.signs[j]) << "joint " << j + 1;
+  }
+}
+
 }  // namespace
 
 TEST(urdf_reader, Kr120ChainEqualsTheOpwModel) {
@@ -125,20 +137,8 @@ TEST(urdf_opw_fit, Kr120GivesTheBuiltInParametersExactly) {
   const auto chain = ls::io::read_urdf(kKr120).chain(ls::kinematics::kr120r2500pro_limits());
   const ls::kinematics::OpwFit fit = ls::kinematics::fit_opw(chain);
   ASSERT_TRUE(fit.parameters) << fit.reason;
-  const auto want = ls::kinematics::kr120r2500pro_parameters();
-  const auto& got = *fit.parameters;
   // Bit for bit: the same inverse kinematics, so the same samples and the same plan.
-  EXPECT_EQ(got.a1, want.a1);
-  EXPECT_EQ(got.a2, want.a2);
-  EXPECT_EQ(got.b, want.b);
-  EXPECT_EQ(got.c1, want.c1);
-  EXPECT_EQ(got.c2, want.c2);
-  EXPECT_EQ(got.c3, want.c3);
-  EXPECT_EQ(got.c4, want.c4);
-  for (std::size_t j = 0; j < 6; ++j) {
-    EXPECT_EQ(got.offsets[j], want.offsets[j]) << "joint " << j + 1;
-    EXPECT_EQ(got.signs[j], want.signs[j]) << "joint " << j + 1;
-  }
+  expect_identical(*fit.parameters, ls::kinematics::kr120r2500pro_parameters());
   EXPECT_TRUE(fit.flange_T_tip.matrix().isIdentity(0.0));
   EXPECT_LT(fit.max_position_error, 1e-12);
 }
@@ -153,17 +153,7 @@ TEST(urdf_opw_fit, Irb2400GivesTheDataReadmeSetAndATurnedTip) {
   for (const auto& s : ls::kinematics::opw_parameter_sets())
     if (s.name == "ABB IRB 2400-10") want = s.parameters;
   const auto& got = *fit.parameters;
-  EXPECT_EQ(got.a1, want.a1);
-  EXPECT_EQ(got.a2, want.a2);
-  EXPECT_EQ(got.b, want.b);
-  EXPECT_EQ(got.c1, want.c1);
-  EXPECT_EQ(got.c2, want.c2);
-  EXPECT_EQ(got.c3, want.c3);
-  EXPECT_EQ(got.c4, want.c4);
-  for (std::size_t j = 0; j < 6; ++j) {
-    EXPECT_EQ(got.offsets[j], want.offsets[j]) << "joint " << j + 1;
-    EXPECT_EQ(got.signs[j], want.signs[j]) << "joint " << j + 1;
-  }
+  expect_identical(got, want);
   // tool0 has x out of the flange: the OPW flange's z is tool0's x.
   EXPECT_LT((fit.flange_T_tip.linear() * ls::Vec3::UnitX() - ls::Vec3::UnitZ()).norm(), 1e-15);
   EXPECT_LT(fit.flange_T_tip.translation().norm(), 1e-15);
