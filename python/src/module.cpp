@@ -578,6 +578,13 @@ void bind(py::module_& m) {
   using System = io::CellSystem;
   py::class_<System>(m, "System", "A cell's 9-DOF system (io::make_system): a1…a6, φ1, φ2, δ")
       .def(py::init([](const io::CellDescription& c) { return io::make_system(c); }), py::arg("cell"))
+      .def(py::init([](const py::object& file) {
+             io::Warnings w;
+             const io::CellDescription c = io::read_cell(path_of(file), &w);
+             warn_all(w);
+             return io::make_system(c);
+           }),
+           py::arg("cell_file"), "The system of a cell file (a path), as plan() takes one")
       .def_property_readonly("dof", [](const System&) { return System::kDof; })
       .def_property_readonly("joint_names", [](const System& s) {
         std::vector<std::string> names;

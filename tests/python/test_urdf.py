@@ -24,8 +24,10 @@ def test_a_urdf_robots_cell_plans_and_checks():
     system = laserseq.System(cell)
     q = r.sequence[0].entry
     np.testing.assert_allclose(system.forward(q), laserseq.System(laserseq.read_cell(CELL)).forward(q), atol=0)
-    # The IRB 2400's joint limits are its URDF's.
+    # The IRB 2400's joint limits are its URDF's; a System is also made from the cell file's path.
     assert system.upper[0] == pytest.approx(3.1416)
+    np.testing.assert_allclose(laserseq.System(CELL).forward(q), system.forward(q), atol=0)
+    np.testing.assert_allclose(laserseq.System(str(CELL)).forward(q), system.forward(q), atol=0)
 
 
 def test_a_missing_urdf_names_the_cell_and_the_field(tmp_path):
