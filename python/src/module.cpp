@@ -216,8 +216,7 @@ struct Inputs {
 
 // The built-in reference workpiece, as `laserseq plan` makes it.
 Inputs plateaus38() {
-  geometry::Workpiece w = geometry::make_plateaus_workpiece();
-  w.name = "plateaus38";
+  geometry::Workpiece w = geometry::make_example_workpiece("plateaus38");
   return {io::example_cell(w), w.contours, ".", {}};
 }
 
@@ -439,19 +438,11 @@ void bind(py::module_& m) {
         py::arg("file"), py::arg("contours"), py::arg("unit") = "mm", py::arg("decimals") = -1);
   m.def("example", [](const std::string& name) {
     geometry::Workpiece w;
-    if (name == "plateaus38") {
-      Inputs in = plateaus38();
-      return py::make_tuple(std::move(in.contours), std::move(in.cell));
+    try {
+      w = geometry::make_example_workpiece(name);  // the folders of examples/
+    } catch (const Error& e) {
+      throw py::value_error(std::string("example: ") + e.what());
     }
-    if (name == "sheet")
-      w = geometry::make_sheet_workpiece();
-    else if (name == "box")
-      w = geometry::make_box_workpiece();
-    else if (name == "pipe")
-      w = geometry::make_pipe_workpiece();
-    else
-      throw py::value_error("example: \"" + name + "\" is none of plateaus38, sheet, box, pipe");
-    w.name = name;
     return py::make_tuple(w.contours, io::example_cell(w));
   }, py::arg("name") = "plateaus38", "(contours, cell) of a built-in example workpiece");
 

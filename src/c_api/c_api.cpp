@@ -475,17 +475,11 @@ ls_status ls_planner_create_builtin(const char* workpiece, const ls_options* opt
     const std::string name = require_text(workpiece, "workpiece");
     require(out, "out");
     geometry::Workpiece w;
-    if (name == "plateaus38")
-      w = geometry::make_plateaus_workpiece();
-    else if (name == "sheet")
-      w = geometry::make_sheet_workpiece();
-    else if (name == "walls")
-      w = geometry::make_box_workpiece();
-    else if (name == "pipe")
-      w = geometry::make_pipe_workpiece();
-    else
-      fail(LS_INVALID_ARGUMENT, "unknown workpiece \"" + name + "\" (known: plateaus38, sheet, walls, pipe)");
-    w.name = name;  // as `laserseq plan` names plateaus38
+    try {
+      w = geometry::make_example_workpiece(name);  // as `laserseq plan` makes plateaus38
+    } catch (const Error& e) {
+      fail(LS_INVALID_ARGUMENT, e.what());
+    }
     Inputs inputs;
     inputs.cell = io::example_cell(w);
     inputs.contours = std::move(w.contours);

@@ -349,6 +349,23 @@ Workpiece make_sheet_workpiece(const SheetOptions& o) {
   return w;
 }
 
+Workpiece make_example_workpiece(std::string_view name) {
+  Workpiece w;
+  if (name == "plateaus38") {
+    w = make_plateaus_workpiece();
+    w.name = "plateaus38";
+  } else if (name == "sheet") {
+    w = make_sheet_workpiece();
+  } else if (name == "walls") {
+    w = make_box_workpiece();
+  } else if (name == "pipe") {
+    w = make_pipe_workpiece();
+  } else {
+    throw Error("unknown example workpiece \"" + std::string(name) + "\" (known: plateaus38, sheet, walls, pipe)");
+  }
+  return w;
+}
+
 }  // namespace laserseq::geometry
 
 namespace laserseq::geometry {

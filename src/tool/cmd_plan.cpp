@@ -197,8 +197,7 @@ int run_plan(PlanArgs& a) {
   std::string source;
   planning::CellPlanningOptions checks;
   if (a.contours.empty()) {
-    geometry::Workpiece w = geometry::make_plateaus_workpiece();
-    w.name = "plateaus38";
+    geometry::Workpiece w = geometry::make_example_workpiece("plateaus38");
     cell = io::example_cell(w);
     contours = w.contours;
     source = "the built-in reference workpiece plateaus38";

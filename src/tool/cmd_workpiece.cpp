@@ -28,14 +28,12 @@ int run_workpiece(const WorkpieceArgs& a) {
     o.seed = a.seed;
     w = geometry::make_plateaus_workpiece(o);
     w.name = "plateaus38";
-  } else if (a.name == "sheet") {
-    w = geometry::make_sheet_workpiece();
-  } else if (a.name == "walls") {
-    w = geometry::make_box_workpiece();
-  } else if (a.name == "pipe") {
-    w = geometry::make_pipe_workpiece();
   } else {
-    throw Error("make-workpiece: unknown workpiece \"" + a.name + "\" (known: plateaus38, sheet, walls, pipe)");
+    try {
+      w = geometry::make_example_workpiece(a.name);
+    } catch (const Error& e) {
+      throw Error(std::string("make-workpiece: ") + e.what());
+    }
   }
   std::filesystem::create_directories(a.out);
   const std::filesystem::path dir(a.out);

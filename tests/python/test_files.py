@@ -39,7 +39,7 @@ def test_round_trips_and_a_plan_from_files(tmp_path, sheet):
     assert report.ok, report.summary()
     assert report.tasks == len(r.order)
     # A plan moved off its contours fails the check, with violations named.
-    other, _ = laserseq.example("box")
+    other, _ = laserseq.example("walls")
     bad = laserseq.check(plan, other, cell)
     assert not bad.ok and bad.violations
     assert {"kind", "what", "task", "sample", "intertask"} <= set(bad.violations[0])

@@ -9,6 +9,7 @@
 #include <array>
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "laserseq/core/types.hpp"
@@ -142,5 +143,11 @@ struct PipeOptions {
 /// slot around the circumference ("S1"), a line along the top ("L1") and an arc around it ("A1"). Throws
 /// laserseq::Error for a radius outside [0.04, 0.4] m or a length outside [0.3, 2] m.
 Workpiece make_pipe_workpiece(const PipeOptions& options = {});
+
+/// The example workpieces by name, with their default options: "plateaus38" (make_plateaus_workpiece, named
+/// "plateaus38" as `laserseq plan` names its built-in workpiece), "sheet", "walls" (make_box_workpiece) and
+/// "pipe" — the folders of examples/. The tool, the C API and the Python module make theirs with it. Throws
+/// laserseq::Error for another name, listing these.
+Workpiece make_example_workpiece(std::string_view name);
 
 }  // namespace laserseq::geometry
