@@ -399,8 +399,8 @@ void resolve_urdf(CellDescription& cell, const std::filesystem::path& folder, co
   u.flange_T_tip = fit.flange_T_tip;
   u.limits = r.limits;
   if (warnings && !cell.robot.limits && u.limits)
-    warnings->push_back(source + ": robot.joint_limits not given: the URDF's limits and speeds are used (URDFs often "
-                        "carry placeholder limits; check them against the robot's datasheet)");
+    warnings->push_back(source + ": robot.joint_limits not given: the URDF's limits and speeds are used (a URDF's "
+                        "limits are often another robot's; check them against the robot's datasheet)");
 }
 
 }  // namespace laserseq::io

@@ -105,8 +105,8 @@ UrdfRobot parse_urdf(std::string_view text, std::string_view source, const std::
 /// call it. Throws laserseq::Error naming `source` (the cell) and robot.urdf when the file cannot be read
 /// (read_urdf's reasons) or its chain is not ortho-parallel (fit_opw's reason: a cell file plans OPW robots;
 /// another chain plans through the library, as kinematics::NumericIkRobot with sequencing::CheckedPlanning).
-/// When the cell gives no robot.joint_limits and the URDF's are used, a warning says so in `warnings` (URDFs
-/// often carry placeholder limits: the KR 120's has a KR 16-2's).
+/// When the cell gives no robot.joint_limits and the URDF's are used, a warning says so in `warnings` (a
+/// URDF's limits are often another robot's: the KR 120's file has a KR 16-2's).
 void resolve_urdf(CellDescription& cell, const std::filesystem::path& folder, const std::string& source = "cell",
                   Warnings* warnings = nullptr);
 
