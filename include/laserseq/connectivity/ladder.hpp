@@ -97,10 +97,12 @@ class LadderRun;
 
 }  // namespace detail
 
-/// Rounds of ContourConnectivity::smooth that keep the path closer to the ladder's where it was not valid.
-inline constexpr int kSmoothingRounds = 8;
-/// Samples on either side of an invalid one whose fidelity weight ContourConnectivity::smooth raises.
-inline constexpr int kSmoothingReach = 15;
+/// Rounds of ContourConnectivity::smooth: smoothing, then moving the samples that are not valid back within
+/// the limits.
+inline constexpr int kSmoothingRounds = 16;
+/// How many times its correction ContourConnectivity::smooth adds to an invalid sample's target: the
+/// smoothing spreads a correction over the samples beside it, so that one correction would come back short.
+inline constexpr double kOvershoot = 2.0;
 
 /// The connectivity of one contour: its reachability matrix, its report, and what is needed to extract the
 /// trajectory of a reachable pair (the layers' nodes and bit sets). Movable and copyable; the motion model,
@@ -390,13 +392,16 @@ class ContourConnectivity {
   /// every robot joint's acceleration (sequencing's measure: the change of the mean velocities of the steps
   /// either side over half their length, at rest at the first and the last sample) stays within `margin` ×
   /// `max_acceleration` (one per robot joint), and places the scanner joints again for every sample's check
-  /// point. Per joint, x minimises Σ w_i (x_i − y_i)² + λ Σ a_i(x)² with the ends kept (y the ladder's
-  /// joint values, a_i the accelerations), λ the smallest (by bisection on its logarithm) that meets the limit; where a smoothed
-  /// configuration is not valid (the scanner out of range, the beam outside the incidence limits, a filter),
-  /// the weights w within kSmoothingReach samples are raised tenfold and the path smoothed again, at most
-  /// kSmoothingRounds times. Returns empty when done (traj replaced), else why not (traj unchanged): a
-  /// joint that cannot be slowed enough even at the largest λ, or a smoothed path still not valid.
-  /// Deterministic; costs a few dozen banded solves per joint and round.
+  /// point. Per joint, x minimises Σ (x_i − z_i)² + λ Σ a_i(x)² with the ends kept (a_i the accelerations),
+  /// λ the smallest (by bisection on its logarithm) that meets the limit; z is the ladder's path at first.
+  /// Where a smoothed configuration is not valid (the scanner out of range, the beam outside the incidence
+  /// or Z_R limits, a joint limit, a filter), it is moved back within the limits by the least change in
+  /// Σ_j (Δr_j / a_max,j)² — the fast joints do most of it — (Gauss–Newton on the oracle's margins; where
+  /// that fails or a filter rejects the result, the ladder's configuration there, which is valid), and the
+  /// next round smooths the smoothed path with those corrections, kOvershoot times, as its targets. At most
+  /// kSmoothingRounds rounds. Returns empty when done (traj replaced), else why not (traj unchanged): a
+  /// joint that cannot be slowed enough even on the smoothest path between the ends, or a smoothed path
+  /// still not valid. Deterministic; costs a few dozen banded solves per joint and round.
   /// `where`, when given, is set to the σ where the smoothed path was not valid (NaN for another failure).
   [[nodiscard]] std::string smooth(Trajectory<Config>& traj, const Eigen::VectorXd& max_acceleration, double margin,
                                    double* where = nullptr) const {
@@ -442,44 +447,108 @@ class ContourConnectivity {
       ends[static_cast<int>(n) - 1] = y[static_cast<std::size_t>(j)][static_cast<int>(n) - 1];
       c[static_cast<std::size_t>(j)] = D * ends;  // the fixed ends' part of a
     }
-    auto peak = [&](const Eigen::VectorXd& v) { return (D * v).cwiseAbs().maxCoeff(); };
-    // Fidelity weights of the interior samples: raised around samples where the smoothed path was not valid,
-    // so that the next round keeps closer to the ladder's (valid) path there.
-    Eigen::VectorXd w = Eigen::VectorXd::Ones(m);
+    // The clamped cubic spline through the samples (at rest at both ends), the program's interpolant of a
+    // task's robot joints: its second derivatives M at the samples (where a cubic's acceleration has its
+    // extremes) from the tridiagonal system h_{i−1} M_{i−1} + 2 (h_{i−1} + h_i) M_i + h_i M_{i+1} =
+    // 6 (Δ_i / h_i − Δ_{i−1} / h_{i−1}), 2 h₀ M₀ + h₀ M₁ = 6 Δ₀ / h₀², h M_{n−2} + 2 h M_{n−1} = −6 Δ / h²
+    // (Thomas' algorithm; its factors depend on the steps only). A path whose samples accelerate within the
+    // limit can still have a spline that does not: a correction's wiggle from sample to sample, which the
+    // spline's C² continuity amplifies up to threefold. Both must stay within the limit.
+    std::vector<double> tc(n), tb(n);
+    tb[0] = 2 * h[0];
+    tc[0] = h[0] / tb[0];
+    for (std::size_t i = 1; i + 1 < n; ++i) {
+      tb[i] = 2 * (h[i - 1] + h[i]) - h[i - 1] * tc[i - 1];
+      tc[i] = h[i] / tb[i];
+    }
+    tb[n - 1] = 2 * h[n - 2] - h[n - 2] * tc[n - 2];
+    std::vector<double> td2(n), tm(n);
+    auto spline_peak = [&](const Eigen::VectorXd& v) {
+      auto rate = [&](std::size_t i) { return (v[static_cast<int>(i) + 1] - v[static_cast<int>(i)]) / h[i]; };
+      td2[0] = 6 * rate(0) / tb[0];
+      for (std::size_t i = 1; i + 1 < n; ++i) td2[i] = (6 * (rate(i) - rate(i - 1)) - h[i - 1] * td2[i - 1]) / tb[i];
+      td2[n - 1] = (-6 * rate(n - 2) - h[n - 2] * td2[n - 2]) / tb[n - 1];
+      double top = std::abs(tm[n - 1] = td2[n - 1]);
+      for (std::size_t i = n - 1; i-- > 0;) top = std::max(top, std::abs(tm[i] = td2[i] - tc[i] * tm[i + 1]));
+      return top;
+    };
+    auto peak = [&](const Eigen::VectorXd& v) { return std::max((D * v).cwiseAbs().maxCoeff(), spline_peak(v)); };
     Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt;
-    {  // W + λ DᵀD has the pattern of I + DᵀD whatever the weights and λ: analysed once
+    {  // I + λ DᵀD has the pattern of I + DᵀD whatever λ: analysed once
       Eigen::SparseMatrix<double> I(m, m);
       I.setIdentity();
       ldlt.analyzePattern(I + DtD);
     }
+    Eigen::SparseMatrix<double> I(m, m);
+    I.setIdentity();
+    // Moves the robot joints r at check point k back within the limits (each margin at least kInside), by
+    // the least change in Σ_j (Δr_j / a_j)²: Gauss–Newton steps on the margins below kInside, their
+    // gradients by forward differences. False when the margins cannot be told or it does not get there.
+    constexpr double kInside = 0.02;
+    auto project = [&](Config& r, std::size_t k) {
+      detail::Margins g, gh;
+      for (int it = 0; it < 12; ++it) {
+        if (!oracle_->margins(r, k, g)) return false;
+        std::vector<int> low;
+        for (int l = 0; l < g.count; ++l)
+          if (g.v[static_cast<std::size_t>(l)] < kInside) low.push_back(l);
+        if (low.empty()) return true;
+        const auto nl = static_cast<int>(low.size());
+        Eigen::MatrixXd J(nl, kRobot);
+        constexpr double kStep = 1e-6;
+        for (int j = 0; j < kRobot; ++j) {
+          Config rh = r;
+          rh[j] += kStep;
+          if (!oracle_->margins(rh, k, gh)) return false;
+          for (int l = 0; l < nl; ++l) {
+            const auto gl = static_cast<std::size_t>(low[static_cast<std::size_t>(l)]);
+            J(l, j) = (gh.v[gl] - g.v[gl]) / kStep;
+          }
+        }
+        Eigen::VectorXd need(nl);
+        for (int l = 0; l < nl; ++l) need[l] = kInside - g.v[static_cast<std::size_t>(low[static_cast<std::size_t>(l)])];
+        const Eigen::VectorXd a2 = max_acceleration.head(kRobot).cwiseAbs2();
+        const Eigen::MatrixXd JA = J * a2.asDiagonal();
+        Eigen::MatrixXd M = JA * J.transpose();
+        M.diagonal().array() += 1e-12 * (1.0 + M.diagonal().array().abs());
+        Eigen::VectorXd d = JA.transpose() * M.ldlt().solve(need);
+        if (!d.allFinite()) return false;
+        const double big = d.cwiseAbs().maxCoeff();
+        if (big > 0.2) d *= 0.2 / big;  // at most 0.2 rad (or m) a step
+        for (int j = 0; j < kRobot; ++j) r[j] += d[j];
+      }
+      return oracle_->margins(r, k, g) &&
+             std::all_of(g.v.begin(), g.v.begin() + g.count, [](double v) { return v >= 0; });
+    };
+    // Rounds of: smooth the targets z (the ladder's path at first), check every sample; the next targets are
+    // the smoothed path, moved where a sample was not valid by kOvershoot times the change that brings it
+    // back within the limits (or the way back to the ladder's configuration, which is valid), so that the
+    // smoothing's spreading of a correction is made up.
+    std::vector<Eigen::VectorXd> z(y), x(kRobot);
     std::vector<Config> q(traj.q);
     std::size_t bad = 0;
     detail::Verdict why = detail::Verdict::pass();
     for (int round = 0; round < kSmoothingRounds; ++round) {
-      Eigen::SparseMatrix<double> W(m, m);
-      std::vector<Triplet> tw;
-      for (int i = 0; i < m; ++i) tw.emplace_back(i, i, w[i]);
-      W.setFromTriplets(tw.begin(), tw.end());
-      std::vector<Eigen::VectorXd> x(kRobot);
       bool smoothed = true;
       for (int j = 0; j < kRobot && smoothed; ++j) {
         const auto sj = static_cast<std::size_t>(j);
         const double limit = margin * max_acceleration[j];
+        const Eigen::VectorXd& cj = c[sj];
         auto solve = [&](double lambda) {
-          ldlt.factorize(W + lambda * DtD);
-          Eigen::VectorXd full = y[sj];
-          full.segment(1, m) = ldlt.solve(
-              Eigen::VectorXd(w.cwiseProduct(y[sj].segment(1, m)) - lambda * (DI.transpose() * c[sj])));
+          ldlt.factorize(I + lambda * DtD);
+          Eigen::VectorXd full = z[sj];
+          full.segment(1, m) =
+              ldlt.solve(Eigen::VectorXd(z[sj].segment(1, m) - lambda * (DI.transpose() * cj)));
           return full;
         };
-        if (peak(y[sj]) <= limit) {
-          x[sj] = y[sj];
+        if (peak(z[sj]) <= limit) {
+          x[sj] = z[sj];
           continue;
         }
-        double lo = -6, hi = 16 + std::log10(w.maxCoeff());  // log10(λ / scale)
+        double lo = -6, hi = 16;  // log10(λ / scale)
         Eigen::VectorXd best = solve(scale * std::pow(10.0, hi));
         const double least = peak(best);
-        if (!(least <= limit) && round > 0) {  // the weights keep it too close to the ladder's, which is invalid
+        if (!(least <= limit) && round > 0) {  // cannot happen with the ends kept: the smoothest path is z's
           smoothed = false;
           break;
         }
@@ -503,25 +572,33 @@ class ContourConnectivity {
         x[sj] = std::move(best);
       }
       if (!smoothed) break;
-      std::vector<int> failed;
+      std::vector<std::size_t> failed;
       for (std::size_t i = 1; i + 1 < n; ++i) {
         Config r = traj.q[i];
         for (int j = 0; j < kRobot; ++j) r[j] = x[static_cast<std::size_t>(j)][static_cast<int>(i)];
         const detail::Verdict v = oracle_->place_robot(r, traj.check[i], q[i]);
         if (!v.ok) {
           if (failed.empty()) why = v;
-          failed.push_back(static_cast<int>(i) - 1);
+          failed.push_back(i);
         }
       }
       if (failed.empty()) {
         traj.q = std::move(q);
         return {};
       }
-      bad = static_cast<std::size_t>(failed.front()) + 1;
-      // Raise the weights within ±kSmoothingReach samples of every failure.
-      for (const int f : failed)
-        for (int i = std::max(0, f - kSmoothingReach); i <= std::min(m - 1, f + kSmoothingReach); ++i)
-          w[i] = std::min(w[i] * 10.0, 1e6);
+      bad = failed.front();
+      Config scratch;
+      z = x;
+      for (const std::size_t i : failed) {
+        Config r = traj.q[i];
+        for (int j = 0; j < kRobot; ++j) r[j] = x[static_cast<std::size_t>(j)][static_cast<int>(i)];
+        const bool moved = project(r, traj.check[i]) && oracle_->place_robot(r, traj.check[i], scratch).ok;
+        for (int j = 0; j < kRobot; ++j) {
+          const auto sj = static_cast<std::size_t>(j);
+          const auto ii = static_cast<int>(i);
+          z[sj][ii] += kOvershoot * ((moved ? r[j] : y[sj][ii]) - x[sj][ii]);
+        }
+      }
     }
     std::ostringstream s;
     s << "on a robot path smooth enough for the acceleration limits, ";
@@ -546,8 +623,8 @@ class ContourConnectivity {
         break;
     }
     if (where) *where = traj.sigma[bad];
-    s << " at σ = " << traj.sigma[bad] << " (the path kept closer to the ladder's there, up to "
-      << kSmoothingRounds << " times)";
+    s << " at σ = " << traj.sigma[bad] << " (after " << kSmoothingRounds
+      << " rounds of smoothing and moving the samples back within the limits)";
     return s.str();
   }
 

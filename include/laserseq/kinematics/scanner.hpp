@@ -204,6 +204,17 @@ class TwoMirrorScanner {
     return s;
   }
 
+  /// The joints `solve(p)` would give without the scanner's limits — the same closed form, unclamped — and
+  /// false when no joints put the focus on p (p not finite, or not in front of the head). How far a point is
+  /// outside the range, for a caller that moves the head back into it (ContourConnectivity::smooth).
+  [[nodiscard]] bool solve_unlimited(const Vec3& p, Joints& u) const noexcept {
+    if (!p.allFinite() || !(p.z() > 0)) return false;
+    const double rho = std::sqrt(p.y() * p.y() + p.z() * p.z());
+    const double a = rho + p_.mirror_spacing;
+    u = Joints(0.5 * std::atan2(p.x(), a), 0.5 * std::atan2(p.y(), p.z()), std::sqrt(p.x() * p.x() + a * a) - path0_);
+    return true;
+  }
+
   /// What `quick_solve` tells.
   struct QuickSolution {
     /// kOk: `solve(p)` succeeds; kOut: it fails; kUnsure: p is too close to a mirror limit to tell

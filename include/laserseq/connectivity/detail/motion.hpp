@@ -200,6 +200,13 @@ std::vector<std::string_view> filter_names(const Filters& f) {
   return n;
 }
 
+/// Signed margins of a configuration at a check point (EdgeOracle::margins): each a fraction of its limit's
+/// range, >= 0 within the limit.
+struct Margins {
+  std::array<double, 32> v{};  ///< the margins
+  int count = 0;               ///< how many of v are set
+};
+
 /// The part of the motion model that a result keeps for extracting trajectories (cold path, virtual).
 template <class System>
 class EdgeOracle {
@@ -218,6 +225,12 @@ class EdgeOracle {
   /// The configuration with the robot joints of `robot` whose focus is on check point k (scanner joints
   /// solved) in q, and whether it is valid there (joint limits, scanner range, incidence, Z_R, filters).
   virtual Verdict place_robot(const Config& robot, std::size_t k, Config& q) const = 0;
+  /// The signed margins of the configuration with the robot joints of `robot` at check point k, each a
+  /// fraction of its limit's range (>= 0 within it): the robot joints' position limits, the scanner joints'
+  /// (solved without their limits), the incidence's and Z_R's — not the filters'. False when they cannot be
+  /// told: a scanner without `solve_unlimited`, or the point behind the head. Continuous in the robot
+  /// joints, for moving a configuration back within the limits.
+  virtual bool margins(const Config& robot, std::size_t k, Margins& g) const = 0;
 };
 
 /// The motion model of one contour: immutable, shared by the threads of a build.
@@ -369,6 +382,46 @@ class MotionModel final : public EdgeOracle<System> {
     for (int j = 0; j < kRobotDof; ++j)
       if (!(robot[j] >= jl.lower[j] && robot[j] <= jl.upper[j])) return Verdict::fail(FailureKind::kLimits, j);
     return place(robot.template head<kRobotDof>(), k, q);
+  }
+
+  bool margins(const Config& robot, std::size_t k, Margins& g) const override {
+    g.count = 0;
+    auto add = [&](double value, double lo, double hi) {
+      const double range = hi - lo;
+      g.v[static_cast<std::size_t>(g.count++)] = (value - lo) / range;
+      g.v[static_cast<std::size_t>(g.count++)] = (hi - value) / range;
+    };
+    const auto& jl = sys_->limits();
+    for (int j = 0; j < kRobotDof; ++j) add(robot[j], jl.lower[j], jl.upper[j]);
+    if constexpr (requires(const Scanner& sc, const Vec3& p, Eigen::Vector3d& u) {
+                    { sc.solve_unlimited(p, u) } -> std::convertible_to<bool>;
+                  }) {
+      const Pose flange = sys_->robot().forward(robot.template head<kRobotDof>());
+      const Vec3 head = mount_inv_ * (flange.inverse(Eigen::Isometry) * points_[k].base);
+      Eigen::Vector3d u;
+      if (!sys_->scanner().solve_unlimited(head, u)) return false;
+      const auto& sl = sys_->scanner().limits();
+      for (int j = 0; j < 3; ++j) add(u[j], sl.lower[j], sl.upper[j]);
+      Pose bw = Pose::Identity();
+      bw.linear() = sys_->base().linear() * flange.linear() * sys_->scanner().beam(u).linear();
+      const kinematics::Incidence a = kinematics::incidence_angles(path_.kerf[k], bw);
+      const auto& inc = limits_.incidence;
+      if (cone_) {
+        const double total = std::acos(std::clamp(std::cos(a.travel) * std::cos(a.work), -1.0, 1.0));
+        g.v[static_cast<std::size_t>(g.count++)] = (inc.cone - total) / inc.cone;
+      } else {
+        add(a.travel, inc.travel_min, inc.travel_max);
+        add(a.work, inc.work_min, inc.work_max);
+      }
+      if (!full_rotation_) {  // Z_R taken into the range as admits_rotation takes it
+        const double lo = limits_.rotation_min, hi = limits_.rotation_max;
+        add(lo + std::remainder(a.rotation - lo - 0.5 * (hi - lo), 2 * std::numbers::pi) + 0.5 * (hi - lo), lo, hi);
+      }
+      return true;
+    } else {
+      (void)k;
+      return false;
+    }
   }
 
   /// `edge` from lo to hi (klo < khi), appending the check points and configurations it passed (khi excluded).
