@@ -109,10 +109,9 @@ TEST_P(Deadline, OfOneSecondIsKeptAndTheResultHoldsACheckedPlan) {
                                                  : laserseq::io::example_cell(w);
   sq::PlanOptions options;
   options.threads = 2;
-  // With the default accelerations a few contours cannot be processed at their speed (issue 14: the smoothed
-  // paths of o03, c16 … leave the incidence limits); whether one of them is among those the deadline leaves
-  // time for depends on the machine, and without skip_unreachable it ends the run as kUnreachable. This test
-  // is about the deadline: those contours are skipped, named with their reason.
+  // With the default accelerations a contour whose smoothed paths keep failing is left out as "cannot be
+  // processed at its speed"; whether one is among those the deadline leaves time for depends on the machine,
+  // and without skip_unreachable it ends the run as kUnreachable. This test is about the deadline.
   options.skip_unreachable = GetParam();
   const CellPlanning planning(cell, w.contours, options);
   sq::PlanControl control;
@@ -124,11 +123,8 @@ TEST_P(Deadline, OfOneSecondIsKeptAndTheResultHoldsACheckedPlan) {
   // The sanitized suite runs beside other tests on both cores: within 25 % there, 10 % in Release.
   const double deadline = 8.0, tolerance = 0.25;
 #else
-  // With accelerations a contour that cannot be processed at its speed (o03, c16 … : issue 14) may be left out
-  // only after the deadline, by verification rounds that re-smooth every task on one thread: beside another
-  // test that overshot by 15 % (1.148 s). 10 % is kept for the speed-only cell; the accelerated one has 25 %
-  // until the verification rounds after a deadline are bounded (issue 14's note).
-  const double deadline = 1.0, tolerance = GetParam() ? 0.25 : 0.10;
+  // After the deadline no verification round follows: a plan that fails is cut before its first failure.
+  const double deadline = 1.0, tolerance = 0.10;
 #endif
   control.stop = laserseq::StopCondition().with_timeout(deadline);
   const sq::PlanResult r = planning.plan(control);

@@ -4,7 +4,8 @@
 // with a clean status naming what happened (never std::terminate); a custom metric's objective is the
 // tour's cost under it while the times stay physical; a custom sampling policy is the one the pipeline
 // draws with; the same seed gives the same plan with the machine idle and with both cores busy; a contour
-// whose trajectories a verifier always rejects is left out after kFailureStrikes rounds, the rest planned.
+// whose trajectories a verifier always rejects is left out after kFailureStrikes rounds, the rest planned;
+// a plan that fails its checks after a cancellation (or the deadline) is cut before its first failure.
 
 #include <gtest/gtest.h>
 
@@ -311,6 +312,41 @@ TEST(PlanControl, AContourWhoseTrajectoriesAlwaysFailIsLeftOutAndTheRestPlanned)
   EXPECT_EQ(strict.status, sq::PlanStatus::kUnreachable) << strict.message;
   EXPECT_NE(strict.message.find(hard), std::string::npos) << strict.message;
   EXPECT_NE(strict.message.find("the test's verifier rejects it"), std::string::npos) << strict.message;
+}
+
+// A failure found once the run is stopped starts no further round (each would decode and smooth every task
+// again, after the deadline): the plan is cut before its first failure, every task and move before it
+// checked, and the contours from there on are not planned, named with the failure. Here the verifier
+// cancels the run and rejects the last task.
+TEST(PlanControl, APlanThatFailsAfterTheRunWasStoppedIsCutBeforeItsFirstFailure) {
+  const Sheet& s = sheet();
+  std::stop_source cancel;
+  std::string rejected;
+  auto planner = std::make_unique<sq::Planner<Sys, Time>>(s.sys, small(2), Time(s.sys.limits()));
+  planner->set_verifier([&](const laserseq::io::PlanDescription& plan) {
+    cancel.request_stop();
+    rejected = plan.sequence.back().contour;
+    return std::vector<sq::RejectedTask>{{plan.sequence.size() - 1, "the test's verifier rejects it"}};
+  });
+  sq::PlanControl control;
+  control.stop = laserseq::StopCondition(cancel.get_token());
+  const sq::PlanResult r = planner->plan(s.world, control);
+  EXPECT_EQ(r.status, sq::PlanStatus::kCancelled) << r.message;
+  EXPECT_EQ(r.verification.rounds, 1u);
+  ASSERT_TRUE(r.has_plan()) << r.message;
+  EXPECT_FALSE(r.plan.complete);
+  ASSERT_EQ(r.plan.sequence.size(), s.world.size() - 1);
+  EXPECT_EQ(r.plan.intertask.size(), s.world.size() - 2);
+  for (const auto& t : r.plan.sequence) EXPECT_NE(t.contour, rejected);
+  ASSERT_EQ(r.plan.skipped.size(), 1u);
+  EXPECT_EQ(r.plan.skipped.front().contour, rejected);
+  EXPECT_NE(r.plan.skipped.front().reason.find("cancelled"), std::string::npos) << r.plan.skipped.front().reason;
+  EXPECT_NE(r.plan.skipped.front().reason.find("the test's verifier rejects it"), std::string::npos)
+      << r.plan.skipped.front().reason;
+  double moves = 0;
+  for (const auto& m : r.plan.intertask) moves += m.time;
+  EXPECT_NEAR(r.plan.metrics.intertask_time, moves, 1e-12);
+  EXPECT_TRUE(sq::check_plan(r.plan, s.world, s.sys).ok());
 }
 
 }  // namespace

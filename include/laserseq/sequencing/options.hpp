@@ -66,7 +66,8 @@ using PlanProgressFn = std::function<void(const PlanProgress&)>;
 
 /// PlanControl::finish_share when it is NaN, for a system without acceleration limits and with them (where
 /// decoding smooths every trajectory and verification takes more rounds): with these, plateaus38 at a 1 s
-/// deadline ended after 0.93–0.95 s speed-only and 0.84–0.95 s with accelerations (3 runs each).
+/// deadline ended after 0.92–0.93 s speed-only and 0.73–0.75 s with accelerations (3 runs each, beside
+/// other builds; a verification that fails after the deadline cuts the plan, no further round).
 inline constexpr double kFinishShare = 0.1;
 inline constexpr double kAcceleratedFinishShare = 0.35;  ///< see kFinishShare
 

@@ -505,6 +505,21 @@ class Planner {
         attempt.verification.moves_forbidden = graph->forbidden_moves.size();
         return finished(std::move(attempt));
       }
+      // After the deadline (or a cancellation) no more rounds, which would re-smooth every task: the plan is
+      // cut before its first failure — every task and move before it passed — and the contours after the
+      // cut are not planned.
+      if (const Interruption late = control.stop.check(); late != Interruption::kNone) {
+        interrupted(attempt, late, Step::kDecode);
+        attempt.verification = r.verification;
+        cut_before_failure(attempt, *graph, failures);
+        if (attempt.plan.sequence.empty()) {
+          attempt.status = status_of(late);
+          attempt.message = std::string(late == Interruption::kCancelled ? "cancelled" : "the deadline passed") +
+                            " before a plan passed its checks: " + failures.first();
+          return attempt;
+        }
+        return finished(std::move(attempt));
+      }
       if (round + 1 >= options_.verify_rounds) {
         attempt.status = PlanStatus::kInfeasible;
         attempt.message = "after " + std::to_string(round + 1) + " rounds, the plan still fails the checks: " +
@@ -570,6 +585,53 @@ class Planner {
       so.stop = finishing ? search : control.stop;
       if (finishing) so.population_size = 2;  // the smallest population: the warm start and one more
     }
+  }
+
+  // Cuts the decoded plan of `r` (its tour from the free node) before its first failure of `failures`: a
+  // task whose pair fails goes with everything after it; a failing move keeps the task before it. The
+  // contours cut off are not planned (skipped, unfinished), the tour cost and the metrics are the cut plan's.
+  void cut_before_failure(PlanResult& r, const Graph& g, const Failures& failures) const {
+    const std::vector<int>& tour = r.tour;
+    const std::size_t n = r.plan.sequence.size();
+    const std::string* why = nullptr;  // the failure the plan is cut at
+    auto pair_fails = [&](std::size_t k) {
+      const std::pair<int, int> pair{tour[1 + 2 * k], tour[2 + 2 * k]};
+      for (const auto& [p, reason] : failures.pairs)
+        if (p == pair) return why = &reason, true;
+      return false;
+    };
+    auto move_fails = [&](std::size_t k) {  // the move after task k
+      const std::uint64_t code = Graph::move_code(tour[2 + 2 * k], tour[3 + 2 * k]);
+      for (const auto& [m, reason] : failures.moves)
+        if (m == code) return why = &reason, true;
+      return false;
+    };
+    std::size_t keep = 0;
+    for (; keep < n; ++keep) {
+      if (pair_fails(keep)) break;
+      if (keep + 1 < n && move_fails(keep)) {
+        ++keep;
+        break;
+      }
+    }
+    const char* stopped_by = r.interrupted == Interruption::kCancelled ? "the run was cancelled" : "the deadline passed";
+    for (std::size_t k = keep; k < n; ++k) {
+      ContourSummary& s = r.contours[static_cast<std::size_t>(g.contour[static_cast<std::size_t>(tour[1 + 2 * k])])];
+      s.skipped = s.unfinished = true;
+      s.reason = std::string("not planned: ") + stopped_by + " before the plan passed its checks there (cut at " +
+                 (why ? *why : failures.first()) + ")";
+    }
+    r.plan.sequence.resize(keep);
+    r.plan.intertask.resize(keep > 0 ? keep - 1 : 0);
+    r.tour.resize(1 + 2 * keep);
+    double cost = 0;
+    for (std::size_t i = 0; i < r.tour.size(); ++i) cost += g.cost(r.tour[i], r.tour[(i + 1) % r.tour.size()]);
+    r.tour_cost = cost;
+    fill_metrics(r.plan, *system_, options_.move_samples, metric_.name(), r.tour_cost);
+    r.plan.skipped.clear();
+    r.plan.complete = true;
+    r.plan.incomplete_reason.clear();
+    add_skipped(r.contours, r.plan);
   }
 
   // What became of the E-GTSP after contours were rebuilt with every filter.
