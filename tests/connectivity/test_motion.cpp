@@ -1,10 +1,13 @@
 // The ladder's edge checks: MotionModel::edge_ok (the build's check: quick scanner test, filters last, no
 // reason) gives the verdict of MotionModel::edge (the reference order: every check at every check point, the
 // first failure's reason) on every edge, whatever the filters, the incidence limits and the Z_R range; a
-// filter that declares kIgnoresScannerJoints changes no result of a build.
+// filter that declares kIgnoresScannerJoints changes no result of a build; the model's continuous margins
+// are >= 0 exactly where a configuration is valid.
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -170,6 +173,53 @@ TEST(Motion, EdgeOkAgreesWithEdgeWithTightLimits) {
   const Tally t = compare_edges(c, ls::FilterChain<>(), 60, 9);
   report("|α| <= 1.5°, |β| <= 1°", t);
   EXPECT_GT(t.kinds[2], 10u);
+}
+
+// MotionModel::margins (what ContourConnectivity::smooth moves a configuration back within the limits by) has
+// every margin >= 0 exactly where place_robot finds the configuration valid (no filters), for box and cone
+// incidence limits and a restricted Z_R: random robot joints around valid configurations, near and far.
+void margins_agree(const lg::Contour& c, std::uint64_t seed, const char* what) {
+  const auto& sys = reference().sys;
+  const auto limits = ls::RedundancyLimits::from(c.process(), sys.scanner().limits());
+  const Model<ls::FilterChain<>> model(sys, lc::detail::make_path(c, 0.04, 0.001), limits, ls::FilterChain<>(), 1e-9);
+  const auto& path = model.path();
+  const ls::ConfigurationSampler cs(sys, limits);
+  ls::SamplingWorkspace<Sys> ws;
+  laserseq::Rng rng(seed);
+  std::size_t valid = 0, invalid = 0;
+  for (std::size_t g = 0; g < path.layers(); ++g) {
+    std::vector<Config> at;
+    ls::UniformSampler policy(laserseq::Rng::split(seed, g));
+    cs.collect(path.kerf[path.layer[g]], 10, 100000, policy, ws, at);
+    for (const Config& a : at)
+      for (const double step : {0.0, 1e-3, 1e-2, 3e-2, 1e-1}) {
+        Config r = a;
+        for (int j = 0; j < 6; ++j) r[j] += step * rng.uniform(-1.0, 1.0);
+        const std::size_t k = path.layer[g];
+        Config q;
+        const bool ok = model.place_robot(r, k, q).ok;
+        lc::detail::Margins m;
+        ASSERT_TRUE(model.margins(r, k, m)) << what;
+        const double least = *std::min_element(m.v.begin(), m.v.begin() + m.count);
+        if (std::abs(least) < 1e-9) continue;  // on a limit: either answer
+        EXPECT_EQ(ok, least > 0) << what << ": layer " << g << ", step " << step << ", least margin " << least;
+        ++(ok ? valid : invalid);
+      }
+  }
+  std::printf("  %s: %zu valid, %zu not\n", what, valid, invalid);
+  EXPECT_GT(valid, 20u) << what;
+  EXPECT_GT(invalid, 20u) << what;
+}
+
+TEST(Motion, MarginsAreNonNegativeExactlyWhereAConfigurationIsValid) {
+  margins_agree(reference().contour("o07"), 11, "box limits");
+  lg::ProcessData p = reference().contour("c13").process();
+  p.incidence = lg::IncidenceLimits::cone_of(lg::deg_to_rad(5));
+  margins_agree(reference().contour("c13").with_process(p), 12, "cone");
+  p = reference().contour("o07").process();
+  p.rotation_min = -0.5;
+  p.rotation_max = 1.5;
+  margins_agree(reference().contour("o07").with_process(p), 13, "Z_R in [-0.5, 1.5]");
 }
 
 bool same_bits(const Config& a, const Config& b) { return std::memcmp(a.data(), b.data(), sizeof(Config)) == 0; }

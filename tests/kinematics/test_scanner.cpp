@@ -1,5 +1,5 @@
 // Two-mirror scanner: the data README's closed form falls out of the reflection model, solve inverts beam,
-// out-of-range points are reported.
+// out-of-range points are reported, solve_unlimited extends solve beyond the range.
 
 #include <gtest/gtest.h>
 
@@ -110,6 +110,34 @@ TEST(TwoMirrorScanner, OutOfRangePointsAreReportedWithTheReason) {
   // Exactly at the mirror limit is still in range.
   const auto edge = s.solve(s.head_beam(Eigen::Vector3d(s.limits().upper[0], s.limits().lower[1], 0.05)).translation());
   EXPECT_TRUE(edge.ok());
+}
+
+// solve_unlimited: solve's joints inside the range, and beyond it the joints whose beam still puts the focus
+// on the point (outside the limits); nothing behind the head or for NaN.
+TEST(TwoMirrorScanner, SolveUnlimitedExtendsSolveBeyondTheRange) {
+  const lk::TwoMirrorScanner s;
+  Rng rng(7);
+  for (int i = 0; i < 10000; ++i) {
+    Eigen::Vector3d u;
+    for (int j = 0; j < 3; ++j) {
+      const double lo = s.limits().lower[j], hi = s.limits().upper[j];
+      u[j] = rng.uniform(lo - 0.5 * (hi - lo), hi + 0.5 * (hi - lo));  // inside and up to half a range outside
+    }
+    const Vec3 p = s.head_beam(u).translation();
+    Eigen::Vector3d v;
+    ASSERT_TRUE(s.solve_unlimited(p, v));
+    ASSERT_LT((v - u).lpNorm<Eigen::Infinity>(), 1e-12) << u.transpose();
+    const auto r = s.solve(p);
+    bool inside = true;
+    for (int j = 0; j < 3; ++j) inside = inside && u[j] >= s.limits().lower[j] && u[j] <= s.limits().upper[j];
+    ASSERT_EQ(r.ok(), inside) << u.transpose();
+    if (inside) {
+      ASSERT_LT((r.u - v).lpNorm<Eigen::Infinity>(), 1e-13);
+    }
+  }
+  Eigen::Vector3d v;
+  EXPECT_FALSE(s.solve_unlimited(Vec3(0, 0, -0.5), v));
+  EXPECT_FALSE(s.solve_unlimited(Vec3(std::numeric_limits<double>::quiet_NaN(), 0, 0.5), v));
 }
 
 TEST(TwoMirrorScanner, InvalidParametersAreRejected) {
