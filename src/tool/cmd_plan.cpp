@@ -47,6 +47,7 @@ struct PlanArgs {
   sequencing::PlanOptions options;
   bool quiet = false;
   bool no_check = false;
+  bool accelerations = false;
 };
 
 // Progress on stderr: a line per step, redrawn in place on a terminal, one line per finished step otherwise.
@@ -210,6 +211,13 @@ int run_plan(PlanArgs& a) {
     io::check_point_spacing(contours, a.options.ladder.resolution, a.contours, "--resolution");
     // Mesh paths in a cell are relative to the cell file's folder, not to the working directory.
     checks.cell_folder = std::filesystem::absolute(a.cell).parent_path();
+  }
+  if (a.accelerations) {
+    try {
+      cell = io::with_default_accelerations(std::move(cell));
+    } catch (const Error& e) {
+      throw Error(std::string("plan --accelerations: ") + e.what());
+    }
   }
   if (!a.quiet) std::fprintf(stderr, "planning %zu contours of %s\n", contours.size(), source.c_str());
   const SignalStop signals;
@@ -409,6 +417,9 @@ Command add_plan_command(CLI::App& app) {
   sub->add_option("--import-tour", a.import_tour, "Decode this TOUR file (of the exported E-GTSP) instead of solving")
       ->check(CLI::ExistingFile);
   sub->add_option("--write-tour", a.write_tour, "Write the E-GTSP tour as a TOUR file");
+  sub->add_flag("--accelerations", a.accelerations,
+                "Add the default acceleration limits where the cell gives none (the KR 120 R2500 pro's: KUKA's figures "
+                "for its sibling KR 120 R2700-2; the scanner's planning figures): synchronised moves, smoothed tasks");
   sub->add_flag("--no-check", a.no_check, "Do not re-check the plan");
   sub->add_flag("-q,--quiet", a.quiet, "No progress on stderr");
   return {sub, [args] { return run_plan(*args); }};

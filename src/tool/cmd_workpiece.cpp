@@ -19,6 +19,7 @@ struct WorkpieceArgs {
   std::string out;
   std::uint64_t seed = 38;
   std::string svg;
+  bool accelerations = false;
 };
 
 int run_workpiece(const WorkpieceArgs& a) {
@@ -41,7 +42,8 @@ int run_workpiece(const WorkpieceArgs& a) {
   opt.unit = io::LengthUnit::kMillimetre;
   opt.decimals = 3;
   io::write_contours(dir / "contours.json", w.contours, opt);
-  io::write_cell(dir / "cell.json", io::example_cell(w), opt);
+  const io::CellDescription cell = a.accelerations ? io::with_default_accelerations(io::example_cell(w)) : io::example_cell(w);
+  io::write_cell(dir / "cell.json", cell, opt);
   std::printf("wrote %s and %s (%zu contours)\n", (dir / "contours.json").c_str(), (dir / "cell.json").c_str(),
               w.contours.size());
   if (!a.svg.empty()) {
@@ -64,6 +66,9 @@ Command add_workpiece_command(CLI::App& app) {
   sub->add_option("--out", args->out, "Folder to write contours.json and cell.json into")->required();
   sub->add_option("--seed", args->seed, "Seed of the plateaus38 generator")->capture_default_str();
   sub->add_option("--svg", args->svg, "Also draw the contours to this SVG file");
+  sub->add_flag("--accelerations", args->accelerations,
+                "Give the cell acceleration limits: the KR 120 R2500 pro's defaults (KUKA's figures for its sibling "
+                "KR 120 R2700-2) and the scanner's planning figures; moves and tasks are then timed with them");
   return {sub, [args] { return run_workpiece(*args); }};
 }
 

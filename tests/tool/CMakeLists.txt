@@ -267,3 +267,17 @@ laserseq_add_cli_test(cli_report_missing_plan 1 "no-such-plan\\.json" report ${w
 # the exports passing `laserseq check`, and corrupted CSVs failing it naming the cycle (export.sh).
 add_test(NAME cli_export_program COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/export.sh $<TARGET_FILE:laserseq_tool> ${work}/export)
 set_tests_properties(cli_export_program PROPERTIES TIMEOUT 300 PASS_REGULAR_EXPRESSION "PASS: export")
+
+# Acceleration limits from the tool: make-workpiece writes them into the cell, plan adds them to a cell that
+# has none; either way the E-GTSP minimises the synchronised move time (speed-only: the per-joint time).
+set(acc ${work}/accelerations)
+set(acc_plan --samples 20 --samples-per-layer 20 --entry-candidates 10 --threads 2 -q)
+laserseq_add_cli_test(cli_make_workpiece_accelerations 0 "wrote .*sheet/cell.json"
+  make-workpiece sheet --accelerations --out ${acc}/sheet)
+laserseq_add_cli_test(cli_plan_cell_with_accelerations 0 "objective \\(synchronised trapezoidal time\\).*plan OK"
+  plan --contours ${acc}/sheet/contours.json --cell ${acc}/sheet/cell.json ${acc_plan} --out ${acc}/a.json --svg ${acc}/a.svg)
+set_tests_properties(cli_plan_cell_with_accelerations PROPERTIES DEPENDS cli_make_workpiece_accelerations)
+laserseq_add_cli_test(cli_plan_adds_accelerations 0 "objective \\(synchronised trapezoidal time\\).*plan OK"
+  plan --contours ${sheet}/contours.json --cell ${sheet}/cell.json --accelerations ${acc_plan} --out ${acc}/b.json --svg ${acc}/b.svg)
+laserseq_add_cli_test(cli_plan_speed_only_by_default 0 "objective \\(per-joint time\\).*plan OK"
+  plan --contours ${sheet}/contours.json --cell ${sheet}/cell.json ${acc_plan} --out ${acc}/c.json --svg ${acc}/c.svg)
