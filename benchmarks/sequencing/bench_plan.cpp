@@ -54,8 +54,8 @@ void seed_table(laserseq::geometry::Workpiece w, const Args& a) {
   w.name = "plateaus38";
   const laserseq::io::CellDescription cell = laserseq::io::example_cell(w);
   std::printf("\n== plateaus38, default options, %u threads: one run per seed ==\n", a.threads);
-  std::printf("%5s %8s %8s %8s %8s %8s %9s %12s %10s %6s %6s\n", "seed", "entry", "configs", "conn", "solve",
-              "decode", "end2end", "intertask s", "objective", "gens", "check");
+  std::printf("%5s %8s %8s %8s %8s %8s %9s %12s %10s %8s %7s %6s %6s\n", "seed", "entry", "configs", "conn", "solve",
+              "decode", "end2end", "intertask s", "objective", "bound", "gap", "gens", "check");
   double sum_wall = 0, sum_inter = 0;
   for (const std::uint64_t seed : a.seeds) {
     const auto t0 = std::chrono::steady_clock::now();
@@ -63,10 +63,11 @@ void seed_table(laserseq::geometry::Workpiece w, const Args& a) {
     const laserseq::sequencing::PlanResult r = planning.plan();
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const bool ok = r.ok() && laserseq::sequencing::check_plan(r.plan, w.contours, cell).ok();
-    std::printf("%5llu %8.3f %8.3f %8.3f %8.3f %8.3f %9.3f %12.4f %10.4f %6lld %6s\n",
+    std::printf("%5llu %8.3f %8.3f %8.3f %8.3f %8.3f %9.3f %12.4f %10.4f %8.4f %6.1f%% %6lld %6s\n",
                 static_cast<unsigned long long>(seed), r.times.seconds[0], r.times.seconds[1], r.times.seconds[2],
                 r.times.seconds[3], r.times.seconds[4], wall, r.plan.metrics.intertask_time, r.tour_cost,
-                static_cast<long long>(r.solver.iterations), ok ? "ok" : "FAIL");
+                r.bound.value, 100.0 * r.bound.gap(r.tour_cost), static_cast<long long>(r.solver.iterations),
+                ok ? "ok" : "FAIL");
     std::fflush(stdout);
     sum_wall += wall;
     sum_inter += r.plan.metrics.intertask_time;
@@ -131,6 +132,9 @@ void run(const char* name, laserseq::geometry::Workpiece w, const Args& a, std::
   std::printf("solver             %lld generations, best after %.3f s of %.3f s (%s)\n",
               static_cast<long long>(r.solver.iterations), r.solver.time_to_best, r.solver.time_total,
               laserseq::gtsp::to_string(r.solver.stop_reason));
+  std::printf("lower bound        %.4f (%s, %zu iterations, %zu cuts, %.3f s): gap <= %.1f %% of the objective %.4f\n",
+              r.bound.value, r.bound.method.c_str(), r.bound.iterations, r.bound.cuts, r.bound.seconds,
+              100.0 * r.bound.gap(r.tour_cost), r.tour_cost);
   std::printf("verification       %zu rounds, %zu pairs removed, %zu moves forbidden\n", r.verification.rounds,
               r.verification.pairs_removed, r.verification.moves_forbidden);
   const auto& m = r.plan.metrics;

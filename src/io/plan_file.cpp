@@ -207,9 +207,16 @@ PlanDescription read_plan_node(const Node& root) {
     m->expect_fields({"objective", "process_time", "intertask_time", "reconfiguration_time", "intertask_share",
                       "flange_travel", "intertask_flange_travel", "cycle_time", "extra"});
     if (const auto o = m->find("objective")) {
-      o->expect_fields({"metric", "value"});
+      o->expect_fields({"metric", "value", "lower_bound"});
       p.metrics.objective_metric = o->at("metric").string();
       p.metrics.objective = nonnegative(o->at("value"));
+      if (const auto lb = o->find("lower_bound")) {
+        p.metrics.objective_lower_bound = nonnegative(*lb);
+        // Written rounded to the file's digits like the value: a bound equal to the value may read a hair above.
+        if (p.metrics.objective_lower_bound > p.metrics.objective * (1 + 1e-9) + 1e-12)
+          lb->fail("the lower bound " + std::to_string(p.metrics.objective_lower_bound) + " exceeds the objective's value " +
+                   std::to_string(p.metrics.objective));
+      }
     }
     auto metric = [&](const char* key, bool length) {
       const auto v = m->find(key);
@@ -364,7 +371,10 @@ std::string format_plan(const PlanDescription& p, const WriteOptions& o) {
     if (std::isfinite(v)) met[key] = length ? detail::out_length(v, o) : v;
   };
   if (!p.metrics.objective_metric.empty() && std::isfinite(p.metrics.objective))
+  {
     met["objective"] = OJson{{"metric", p.metrics.objective_metric}, {"value", p.metrics.objective}};
+    if (std::isfinite(p.metrics.objective_lower_bound)) met["objective"]["lower_bound"] = p.metrics.objective_lower_bound;
+  }
   put("process_time", p.metrics.process_time, false);
   put("intertask_time", p.metrics.intertask_time, false);
   put("reconfiguration_time", p.metrics.reconfiguration_time, false);

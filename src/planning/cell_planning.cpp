@@ -73,6 +73,11 @@ const std::string& CellPlanning::Prepared::identity() const noexcept {
   return impl_ ? impl_->prepared.identity : none;
 }
 
+const sequencing::TourBound& CellPlanning::Prepared::bound() const noexcept {
+  static const sequencing::TourBound kNone;  // an empty Prepared: immutable, nothing computed
+  return impl_ ? impl_->prepared.bound : kNone;
+}
+
 CellPlanning::CellPlanning(io::CellDescription cell, const std::vector<geometry::Contour>& contours,
                            sequencing::PlanOptions options, const CellPlanningOptions& checks)
     : impl_(std::make_unique<Impl>(std::move(cell), contours, std::move(options), checks)) {}

@@ -165,6 +165,10 @@ void print_summary(const sequencing::PlanResult& r, double wall) {
               min_finite == static_cast<std::size_t>(-1) ? 0 : min_finite, max_finite);
   std::printf("  E-GTSP            %zu nodes, %zu clusters, objective (%s) %.4f, penalty %.1f\n", r.graph.nodes,
               r.graph.clusters, r.graph.metric.c_str(), r.tour_cost, r.graph.penalty);
+  if (r.bound.computed() && std::isfinite(r.bound.value))
+    std::printf("  lower bound       %.4f (%s, %.3f s): gap ≤ %.1f %% of the objective (the E-GTSP over these\n"
+                "                    configurations and entry points)\n",
+                r.bound.value, r.bound.method.c_str(), r.bound.seconds, 100.0 * r.bound.gap(r.tour_cost));
   std::printf("  solver            %lld generations, best after %.3f s of %.3f s (%s), %zu verification round%s\n",
               static_cast<long long>(r.solver.iterations), r.solver.time_to_best, r.solver.time_total,
               gtsp::to_string(r.solver.stop_reason), r.verification.rounds, r.verification.rounds == 1 ? "" : "s");

@@ -48,6 +48,7 @@ PlanDescription sample_plan(bool embed_cell) {
   p.metrics.extra["lower_bound"] = 1.0;
   p.metrics.objective_metric = "per-joint time + settle";
   p.metrics.objective = 1.65;
+  p.metrics.objective_lower_bound = 1.5;
   p.solver.name = "memetic";
   p.solver.seed = 18446744073709551615ULL;
   p.solver.stats = {{"time_total", 2.5}, {"iterations", 1234}};
@@ -123,6 +124,7 @@ void expect_same(const PlanDescription& a, const PlanDescription& b) {
   EXPECT_EQ(a.incomplete_reason, b.incomplete_reason);
   EXPECT_EQ(a.metrics.objective_metric, b.metrics.objective_metric);
   EXPECT_TRUE(same(a.metrics.objective, b.metrics.objective));
+  EXPECT_TRUE(same(a.metrics.objective_lower_bound, b.metrics.objective_lower_bound));
 }
 
 TEST(PlanFile, RoundTrips) {
@@ -142,6 +144,25 @@ TEST(PlanFile, RoundTrips) {
 
 // A plan of a 10-joint system (a track, then the arm and the scanner): the joints are written with their
 // names and kinds, the prismatic ones in the file's unit, and read back; an incomplete plan says so.
+// The objective's lower bound is optional (plans written before it, or without one, read as NaN) and never
+// above the objective's value.
+TEST(PlanFile, ObjectiveLowerBoundIsOptionalAndAtMostTheValue) {
+  PlanDescription p = sample_plan(true);
+  p.metrics.objective_lower_bound = PlanDescription{}.metrics.objective_lower_bound;
+  const std::string without = laserseq::io::format_plan(p);
+  EXPECT_TRUE(std::isnan(laserseq::io::parse_plan(without).metrics.objective_lower_bound));
+  p.metrics.objective_lower_bound = p.metrics.objective;  // tight: allowed
+  EXPECT_EQ(laserseq::io::parse_plan(laserseq::io::format_plan(p)).metrics.objective_lower_bound, p.metrics.objective);
+  p.metrics.objective_lower_bound = 1.7;  // above the value 1.65
+  try {
+    (void)laserseq::io::parse_plan(laserseq::io::format_plan(p), "bad.json");
+    FAIL() << "a lower bound above the objective was read";
+  } catch (const laserseq::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("metrics.objective.lower_bound"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("exceeds"), std::string::npos) << e.what();
+  }
+}
+
 TEST(PlanFile, AnyJointCountWithNamesAndUnits) {
   PlanDescription p = sample_plan(true);
   p.joints = laserseq::kinematics::reference_joints();

@@ -60,6 +60,9 @@ struct PlanMetrics {
   static constexpr double kUnset = std::numeric_limits<double>::quiet_NaN();  ///< "not computed"
   std::string objective_metric;   ///< the name of the reconfiguration metric the tour minimised
   double objective = kUnset;      ///< Σ of that metric over the intertask moves (its own unit)
+  /// A lower bound on `objective` over every feasible tour of the planned E-GTSP (the sampled
+  /// configurations at the plan's entry points; sequencing/bound.hpp), same unit; NaN when not computed.
+  double objective_lower_bound = kUnset;
   double process_time = kUnset;   ///< laser on
   double intertask_time = kUnset; ///< idle moves between tasks
   double reconfiguration_time = kUnset;     ///< all reconfiguration time (within and between tasks)

@@ -73,6 +73,9 @@ class CellPlanning {
     /// the instance "laserseq-" and those digits, GLKH keeps the name in its tours, and `laserseq plan
     /// --import-tour` compares it.
     [[nodiscard]] const std::string& identity() const noexcept;
+    /// The lower bound on the E-GTSP (sequencing/bound.hpp; not computed when none was built or
+    /// PlanOptions::bound is off).
+    [[nodiscard]] const sequencing::TourBound& bound() const noexcept;
     /// Private state.
     struct Impl;
 

@@ -106,6 +106,34 @@ enum class SharedPoses {
   kNever,              ///< never: both ends' sets drawn independently
 };
 
+/// Options of the lower bound on the configuration E-GTSP (sequencing/bound.hpp). Plain data; check with
+/// `validate`.
+struct BoundOptions {
+  bool enabled = true;  ///< compute it (the planner: once the E-GTSP is built)
+  /// Subgradient iterations of its Lagrangian ascent (a work budget: the bound does not depend on the
+  /// machine); 0: the relaxation alone. The default: plateaus38's bound 0.6942 s (400: 0.6886 s).
+  std::size_t iterations = 1000;
+  /// For a metric that declares kMonotone: the move costs are evaluated exactly between each contour and
+  /// the `neighbours` contours nearest to it in joint space (by the per-joint bounds of their
+  /// configurations), and bounded below by the metric across those bounds' gap for the others — the bound
+  /// stays valid but weakens (plateaus38 with 16: 0.627 s instead of 0.694 s: the bounds are wide), and its
+  /// pass costs O(contours · neighbours) instead of O(contours²) contour pairs. 0: every pair exactly
+  /// (always so for other metrics). The default keeps the reference parts exact.
+  std::size_t neighbours = 48;
+  /// Price in subtour cuts during the ascent (relax and cut; sequencing/bound.hpp): plateaus38 0.694 s
+  /// with them, 0.639 s without.
+  bool subtour_cuts = true;
+  /// Above this many contours the Held–Karp bound of the contour graph replaces the ascent: the ascent's
+  /// tables cost O(reachable pairs · contours) and its iterations O(contours³) (plateaus38's 38 contours:
+  /// 0.1 s for 1,000 iterations; 380 would take minutes), Held–Karp's O(contours²) — weaker (plateaus38:
+  /// 0.649 s against 0.694 s).
+  std::size_t ascent_contours = 120;
+  /// Throws laserseq::Error naming `where` and the field for a value out of range.
+  void validate(std::string_view where = "BoundOptions") const {
+    if (iterations > 1'000'000) throw Error(std::string(where) + ": iterations must be at most 1000000");
+  }
+};
+
 /// Options of the pipeline. Plain data; check with `validate`. Every budget that decides the plan is
 /// counted in work (draws, generations, rounds), never in seconds, so that the same input and seed give the
 /// same plan on any machine and under any load; wall-clock limits are safety nets (`time_limit`, and the
@@ -166,6 +194,9 @@ struct PlanOptions {
   /// Intertask moves sampled along the joint-linear path for the flange-travel metric.
   std::size_t move_samples = 32;
 
+  /// The lower bound on the E-GTSP reported with the plan (PlanResult::bound).
+  BoundOptions bound;
+
   // Everywhere.
   std::uint64_t seed = 1;  ///< seed of every randomised step
   unsigned threads = 0;    ///< worker threads of steps 2 and 3; 0 = hardware concurrency
@@ -191,6 +222,7 @@ struct PlanOptions {
     if (!(interpolation_tolerance >= 0) || !std::isfinite(interpolation_tolerance))
       fail("interpolation_tolerance must be finite and >= 0 m");
     ladder.validate(std::string(where) + ".ladder");
+    bound.validate(std::string(where) + ".bound");
   }
 };
 

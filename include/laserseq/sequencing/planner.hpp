@@ -54,6 +54,7 @@
 #include "laserseq/io/plan_file.hpp"
 #include "laserseq/sampling/filters.hpp"
 #include "laserseq/sampling/samplers.hpp"
+#include "laserseq/sequencing/bound.hpp"
 #include "laserseq/sequencing/concepts.hpp"
 #include "laserseq/sequencing/configurations.hpp"
 #include "laserseq/sequencing/contour_connectivity.hpp"
@@ -93,6 +94,8 @@ struct Prepared {
   /// The E-GTSP's identity (sequencing::instance_identity, "fnv1a64:…"), empty when none was built: what
   /// an exported instance and a tour of it carry, so that a tour of another run is told apart.
   std::string identity;
+  /// A lower bound on every feasible tour of `graph` (sequencing/bound.hpp; PlanOptions::bound).
+  TourBound bound;
 
   /// The configuration E-GTSP (asymmetric). Throws laserseq::Error when none was built.
   [[nodiscard]] ConfigInstance<Config, Metric> instance() const {
@@ -433,6 +436,7 @@ class Planner {
       p.message = std::string("stopped while the E-GTSP was built (") + to_string(p.interrupted) + ")";
     } else {
       p.identity = instance_identity(*p.graph, metric_.name());
+      if (!guarded(p, Step::kSolve, [&] { p.bound = bound_of(*p.graph, control.stop); })) return p;
     }
     p.times.at(Step::kSolve) = seconds_since(t0);
     return p;
@@ -572,6 +576,13 @@ class Planner {
     }
   }
 
+  // The lower bound on `g` (not computed when switched off or stopped by the hard deadline: the plan does
+  // not need it).
+  TourBound bound_of(const Graph& g, const StopCondition& stop) const {
+    if (!options_.bound.enabled) return {};
+    return tour_lower_bound(g, options_.bound, options_.threads, stop);
+  }
+
   // What became of the E-GTSP after contours were rebuilt with every filter.
   enum class Rebuilt {
     kPatched,  // every rebuilt contour kept some pairs: `graph` is a copy with their new bits
@@ -618,7 +629,10 @@ class Planner {
       std::erase_if(failures.pairs, [&](const auto& f) {
         return redo[static_cast<std::size_t>(copy->contour[static_cast<std::size_t>(f.first.first)])] != 0;
       });
+      // Removed pairs only raise the optimum; a pair the rebuilt ladders found anew may lower it.
+      const bool gained = gained_pairs(*graph, *copy);
       graph = std::move(copy);
+      if (gained && !guarded(r, Step::kSolve, [&] { r.bound = bound_of(*graph, control.stop); })) return Rebuilt::kStop;
       return Rebuilt::kPatched;
     }
     return without_contours(p, control, gone, own, planned, graph, r);
@@ -662,7 +676,22 @@ class Planner {
     }
     graph = std::move(fresh);
     record_graph(*graph, r.graph);
+    // Another instance (fewer contours): the bound of the first does not hold for it.
+    if (!guarded(r, Step::kSolve, [&] { r.bound = bound_of(*graph, control.stop); })) return Rebuilt::kStop;
     return Rebuilt::kResolve;
+  }
+
+  // True when `after` (the same nodes) allows an entry → exit pair that `before` does not.
+  static bool gained_pairs(const Graph& before, const Graph& after) {
+    const std::vector<ReachBits>* sides[][2] = {{&before.from_a, &after.from_a}, {&before.from_b, &after.from_b}};
+    for (const auto& side : sides)
+      for (std::size_t c = 0; c < side[1]->size(); ++c) {
+        if (c >= side[0]->size()) return true;
+        const ReachBits &a = (*side[0])[c], &b = (*side[1])[c];
+        for (std::size_t k = 0; k < b.bits.size(); ++k)
+          if (b.bits[k] && (k >= a.bits.size() || !a.bits[k])) return true;
+      }
+    return false;
   }
 
   // The figures of an E-GTSP in a result (its metric's name aside).
@@ -879,6 +908,7 @@ class Planner {
     const double deviation = refine_trajectories(plan, r.tour, g, p.processed, *system_,
                                                  options_.interpolation_tolerance, inserted);
     fill_metrics(plan, *system_, options_.move_samples, metric_.name(), r.tour_cost);
+    if (r.bound.computed() && std::isfinite(r.bound.value)) plan.metrics.objective_lower_bound = r.bound.value;
     plan.metrics.extra["max_interpolation_deviation"] = deviation;
     plan.metrics.extra["samples_inserted"] = static_cast<double>(inserted);
     plan.metrics.extra[kInterpolationToleranceKey] = options_.interpolation_tolerance;
@@ -910,6 +940,7 @@ class Planner {
     r.interrupted_in = p.interrupted_in;
     if (p.graph) record_graph(*p.graph, r.graph);
     r.graph.metric = metric_.name();
+    r.bound = p.bound;
     r.plan.joints = kinematics::joint_info(*system_);
     r.plan.solver.name = "memetic";
     r.plan.solver.seed = p.seed;

@@ -4,9 +4,12 @@
 /// per contour, per step and per solve, and the plan. Plain data, light to include (no template of the
 /// pipeline), so that a facade's header can return it.
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <numeric>
 #include <optional>
 #include <string>
@@ -102,6 +105,29 @@ struct GraphSummary {
   std::string metric;             ///< the name of the reconfiguration metric (the objective)
 };
 
+/// A lower bound on the configuration E-GTSP (sequencing/bound.hpp): no feasible tour of the instance it
+/// was computed for — the sampled configurations at the fixed entry points, the reachable pairs — costs
+/// less than `value` (the metric summed over the intertask moves, the objective's unit). Not a bound on
+/// the continuous problem (other entry points or configurations).
+struct TourBound {
+  double value = std::numeric_limits<double>::quiet_NaN();    ///< the bound; NaN when not computed
+  double relaxed = std::numeric_limits<double>::quiet_NaN();  ///< the relaxation before the ascent (λ = 0)
+  std::string method;           ///< how it was computed ("lagrangian contour pairs")
+  std::size_t contours = 0;     ///< contours of the E-GTSP it bounds
+  std::size_t iterations = 0;   ///< ascent iterations run
+  std::size_t cuts = 0;         ///< subtour cuts priced in by the ascent
+  std::size_t exact_pairs = 0;  ///< ordered contour pairs whose moves were evaluated exactly (the rest bounded)
+  double seconds = 0;           ///< wall time of its computation
+  /// True when computed.
+  [[nodiscard]] bool computed() const noexcept { return !std::isnan(value); }
+  /// (cost − value) / cost for a tour of that cost: the share by which the tour can at most exceed the
+  /// optimum of the instance; NaN when not computed or the cost is not positive.
+  [[nodiscard]] double gap(double cost) const noexcept {
+    if (!computed() || !(cost > 0)) return std::numeric_limits<double>::quiet_NaN();
+    return std::max(0.0, (cost - value) / cost);
+  }
+};
+
 /// The verify → re-solve loop of a run.
 struct VerificationSummary {
   std::size_t rounds = 0;           ///< solves (1 when the first plan passed)
@@ -123,6 +149,9 @@ struct PlanResult {
   /// The objective: the decoded tour's cost under the metric (Σ metric over the intertask moves).
   double tour_cost = 0;
   std::vector<int> tour;                 ///< the E-GTSP tour (from the free node)
+  /// A lower bound on tour_cost's instance (every feasible tour costs at least its value): computed when the
+  /// E-GTSP is built (PlanOptions::bound_iterations), again when verification left contours out.
+  TourBound bound;
   gtsp::SolverStats solver;              ///< the solver's runs, summed over the verification rounds
   VerificationSummary verification;      ///< the verify → re-solve loop
   sampling::SamplingStats sampling;      ///< step 2 in all

@@ -1,0 +1,257 @@
+// The lower bound on the configuration E-GTSP (sequencing/bound.hpp) against the exact optimum (dynamic
+// programming over clusters, tests/gtsp/gtsp_oracle.hpp, independent of the bound) on random small
+// configuration E-GTSPs — closed and open contours, sparse reachability, a monotone metric with and without
+// the neighbour pruning and a metric that declares nothing — and on a tiny part planned end to end: never
+// above the optimum, not trivially zero, the same on any thread count.
+#include <gtest/gtest.h>
+
+#include <Eigen/Core>
+#include <cmath>
+#include <cstdint>
+#include <laserseq/core/random.hpp>
+#include <laserseq/geometry.hpp>
+#include <laserseq/io.hpp>
+#include <laserseq/planning/basic_cell_planning.hpp>
+#include <laserseq/sequencing/bound.hpp>
+#include <laserseq/sequencing/transform.hpp>
+#include <memory>
+#include <string_view>
+#include <vector>
+
+#include "gtsp/gtsp_oracle.hpp"
+
+namespace {
+
+using Config = Eigen::Vector3d;
+
+// A weighted per-joint maximum (like the per-joint time), declared monotone and symmetric.
+struct MaxMetric {
+  static constexpr bool kSymmetric = true;
+  static constexpr bool kMonotone = true;
+  [[nodiscard]] static constexpr std::string_view name() noexcept { return "max"; }
+  double operator()(const Config& a, const Config& b) const { return (b - a).cwiseAbs().cwiseProduct(w).maxCoeff(); }
+  Config w{1.0, 0.5, 2.0};
+};
+
+// A metric that declares nothing (asymmetric: a climb costs more than a descent), so every pair is exact.
+struct UphillMetric {
+  double operator()(const Config& a, const Config& b) const {
+    const double d = (b - a).norm();
+    return b[2] > a[2] ? 1.5 * d : d;
+  }
+};
+
+template <class Metric>
+using Graph = laserseq::sequencing::ConfigGraph<Config, Metric>;
+
+// A random configuration E-GTSP with `contours` contours (about a third open), 1–3 configurations per end,
+// each pair reachable with probability `density` (at least one per contour and direction), laid out as
+// build_config_graph lays it out: entry cluster 2k, exit cluster 2k + 1, the free node last.
+template <class Metric>
+std::shared_ptr<const Graph<Metric>> random_graph(laserseq::Rng& rng, int contours, double density) {
+  using laserseq::sequencing::End;
+  using laserseq::sequencing::NodeRole;
+  using laserseq::sequencing::ReachBits;
+  auto g = std::make_shared<Graph<Metric>>(Metric{});
+  g->open.assign(static_cast<std::size_t>(contours), false);
+  g->from_a.resize(static_cast<std::size_t>(contours));
+  g->from_b.resize(static_cast<std::size_t>(contours));
+  auto add = [&](const Config& q, int c, NodeRole role, End end, std::size_t local) {
+    g->clusters.back().push_back(static_cast<int>(g->q.size()));
+    g->q.push_back(q);
+    g->contour.push_back(c);
+    g->role.push_back(role);
+    g->end.push_back(end);
+    g->local.push_back(static_cast<int>(local));
+  };
+  auto bits = [&](std::size_t entries, std::size_t exits) {
+    ReachBits b;
+    b.entries = entries;
+    b.exits = exits;
+    b.bits.assign(entries * exits, 0);
+    for (auto& bit : b.bits) bit = rng.uniform01() < density ? 1 : 0;
+    b.bits[rng.below(b.bits.size())] = 1;
+    return b;
+  };
+  for (int c = 0; c < contours; ++c) {
+    const auto sc = static_cast<std::size_t>(c);
+    const bool open = rng.uniform01() < 0.35;
+    g->open[sc] = open;
+    auto random = [&](double half) {
+      Config q;
+      for (double& v : q) v = rng.uniform(-half, half);  // in order: the same instance with any compiler
+      return q;
+    };
+    const Config centre = random(2.0);
+    auto cloud = [&](int count) {
+      std::vector<Config> v;
+      for (int k = 0; k < count; ++k) v.push_back(centre + random(0.4));
+      return v;
+    };
+    const std::vector<Config> a = cloud(rng.uniform_int(1, 3)), b = cloud(rng.uniform_int(1, 3));
+    g->from_a[sc] = bits(a.size(), b.size());
+    if (open) g->from_b[sc] = bits(b.size(), a.size());
+    g->clusters.emplace_back();
+    for (std::size_t i = 0; i < a.size(); ++i) add(a[i], c, NodeRole::kEntry, End::kA, i);
+    if (open)
+      for (std::size_t i = 0; i < b.size(); ++i) add(b[i], c, NodeRole::kEntry, End::kB, i);
+    g->clusters.emplace_back();
+    if (open)
+      for (std::size_t i = 0; i < a.size(); ++i) add(a[i], c, NodeRole::kExit, End::kA, i);
+    for (std::size_t i = 0; i < b.size(); ++i) add(b[i], c, NodeRole::kExit, End::kB, i);
+  }
+  g->clusters.emplace_back();
+  add(Config::Zero(), -1, NodeRole::kFree, End::kA, 0);
+  double worst = 0;
+  for (std::size_t x = 0; x < g->q.size(); ++x)
+    for (std::size_t e = 0; e < g->q.size(); ++e)
+      if (g->role[x] == NodeRole::kExit && g->role[e] == NodeRole::kEntry && g->contour[x] != g->contour[e])
+        worst = std::max(worst, g->metric(g->q[x], g->q[e]));
+  g->max_metric = worst;
+  g->penalty = static_cast<double>(contours + 1) * worst + 1.0;
+  return g;
+}
+
+struct Tally {
+  int instances = 0, positive = 0;
+  double ratio = 0;  // Σ bound / optimum
+};
+
+template <class Metric>
+Tally check_random(std::uint64_t seed, int count, const laserseq::sequencing::BoundOptions& options) {
+  laserseq::Rng rng(seed);
+  Tally t;
+  for (int k = 0; k < count; ++k) {
+    const int contours = rng.uniform_int(2, 5);
+    const auto g = random_graph<Metric>(rng, contours, rng.uniform(0.15, 0.7));
+    const double optimum = laserseq::gtsp::testing::exact_optimum(laserseq::sequencing::make_instance(g));
+    EXPECT_LT(optimum, g->penalty);  // every contour has a pair: feasible
+    const auto bound = laserseq::sequencing::tour_lower_bound(*g, options, 1);
+    EXPECT_TRUE(bound.computed());
+    EXPECT_LE(bound.value, optimum + 1e-12) << "instance " << k << " of seed " << seed << ", " << contours << " contours";
+    EXPECT_GE(bound.value, 0.0);
+    EXPECT_LE(bound.relaxed, bound.value);  // the ascent keeps its best
+    ++t.instances;
+    if (bound.value > 0) ++t.positive;
+    if (optimum > 0) t.ratio += bound.value / optimum;
+  }
+  return t;
+}
+
+TEST(TourBound, NeverAboveTheExactOptimumOfRandomSmallInstances) {
+  laserseq::sequencing::BoundOptions all;  // 5 contours at most: fewer than the neighbours, all exact
+  const Tally exact = check_random<MaxMetric>(11, 120, all);
+  laserseq::sequencing::BoundOptions pruned;
+  pruned.neighbours = 1;  // one exact neighbour, the gap bound for the rest
+  const Tally gap = check_random<MaxMetric>(12, 120, pruned);
+  const Tally uphill = check_random<UphillMetric>(13, 120, all);
+  laserseq::sequencing::BoundOptions held_karp;  // the bound of large instances, on small ones
+  held_karp.ascent_contours = 0;
+  const Tally hk = check_random<MaxMetric>(14, 120, held_karp);
+  // Not trivially zero: positive on every instance (configurations never coincide), and a good share of the
+  // optimum on average (measured: 0.99 — the bound is often the optimum itself on instances this small).
+  for (const Tally* t : {&exact, &gap, &uphill, &hk}) {
+    EXPECT_EQ(t->positive, t->instances);
+    EXPECT_GT(t->ratio / t->instances, 0.9) << t->ratio / t->instances;
+  }
+  RecordProperty("mean_ratio_exact", std::to_string(exact.ratio / exact.instances));
+  RecordProperty("mean_ratio_pruned", std::to_string(gap.ratio / gap.instances));
+  RecordProperty("mean_ratio_uphill", std::to_string(uphill.ratio / uphill.instances));
+  RecordProperty("mean_ratio_held_karp", std::to_string(hk.ratio / hk.instances));
+}
+
+TEST(TourBound, TheAscentRaisesTheRelaxationAndNoIterationsIsTheRelaxation) {
+  laserseq::Rng rng(5);
+  const auto g = random_graph<MaxMetric>(rng, 5, 0.3);
+  laserseq::sequencing::BoundOptions none;
+  none.iterations = 0;
+  const auto relaxed = laserseq::sequencing::tour_lower_bound(*g, none);
+  EXPECT_EQ(relaxed.iterations, 0u);
+  EXPECT_EQ(relaxed.value, relaxed.relaxed);
+  const auto ascended = laserseq::sequencing::tour_lower_bound(*g);
+  EXPECT_GE(ascended.value, relaxed.value);
+  EXPECT_EQ(ascended.contours, 5u);
+  laserseq::sequencing::BoundOptions bad;
+  bad.iterations = 2'000'000;
+  EXPECT_THROW((void)laserseq::sequencing::tour_lower_bound(*g, bad), laserseq::Error);
+  auto shuffled = std::make_shared<Graph<MaxMetric>>(*g);
+  std::swap(shuffled->clusters.front(), shuffled->clusters.back());  // the free node first: not the layout
+  EXPECT_THROW((void)laserseq::sequencing::tour_lower_bound(*shuffled), laserseq::Error);
+}
+
+// Above ascent_contours the Held–Karp bound: below a tour (the contours in order, each with its first pair),
+// positive, and the same on one and two threads.
+TEST(TourBound, ManyContoursGetTheHeldKarpBound) {
+  laserseq::Rng rng(7);
+  const auto g = random_graph<MaxMetric>(rng, 130, 0.5);
+  const auto one = laserseq::sequencing::tour_lower_bound(*g, {}, 1);
+  EXPECT_EQ(one.method, "held-karp contour graph");
+  EXPECT_EQ(laserseq::sequencing::tour_lower_bound(*g, {}, 2).value, one.value);
+  std::vector<int> tour{g->clusters.back().front()};
+  for (std::size_t k = 0; k + 1 < g->clusters.size(); k += 2) {
+    bool found = false;
+    for (const int e : g->clusters[k])
+      for (const int x : g->clusters[k + 1])
+        if (!found && g->cost(e, x) == 0.0) {
+          tour.push_back(e);
+          tour.push_back(x);
+          found = true;
+        }
+    ASSERT_TRUE(found);
+  }
+  const double cost = laserseq::gtsp::tour_cost(laserseq::sequencing::make_instance(g), tour);
+  EXPECT_GT(one.value, 0.0);
+  EXPECT_LE(one.value, cost);
+  EXPECT_GE(one.value, one.relaxed);
+}
+
+TEST(TourBound, OneContourIsZeroAndAContourWithoutPairsIsInfinite) {
+  laserseq::Rng rng(6);
+  auto one = std::const_pointer_cast<Graph<MaxMetric>>(random_graph<MaxMetric>(rng, 1, 0.5));
+  EXPECT_EQ(laserseq::sequencing::tour_lower_bound(*one).value, 0.0);
+  auto two = std::const_pointer_cast<Graph<MaxMetric>>(random_graph<MaxMetric>(rng, 2, 0.5));
+  for (auto* side : {&two->from_a, &two->from_b})
+    for (auto& b : *side) std::fill(b.bits.begin(), b.bits.end(), 0);
+  EXPECT_TRUE(std::isinf(laserseq::sequencing::tour_lower_bound(*two).value));
+}
+
+// A tiny part planned end to end: three contours of the sheet with 3 configurations per point (as the
+// planner's exact-optimum test): the planner's bound is below the exact optimum of its E-GTSP and the tour,
+// and the same on one and two threads.
+TEST(TourBound, ATinyPartsBoundIsBelowItsExactOptimum) {
+  laserseq::geometry::Workpiece w = laserseq::geometry::make_sheet_workpiece();
+  w.name = "sheet";
+  const laserseq::io::CellDescription cell = laserseq::io::example_cell(w);
+  std::vector<laserseq::geometry::Contour> three;
+  for (const auto& c : w.contours)
+    if (three.size() < 3 && ((c.closed() && three.size() < 2) || (!c.closed() && three.size() == 2))) three.push_back(c);
+  ASSERT_EQ(three.size(), 3u);
+  int tried = 0;
+  for (std::uint64_t seed = 1; seed <= 10 && tried < 2; ++seed) {
+    laserseq::sequencing::PlanOptions o;
+    o.entry_candidates = 12;
+    o.samples_per_point = 3;
+    o.max_draws_per_point = 20'000;
+    o.ladder.samples_per_layer = 30;
+    o.ladder.layer_spacing = 0.02;
+    o.iteration_limit = 100;
+    o.seed = seed;
+    o.threads = 1;
+    const laserseq::planning::BasicCellPlanning<> planning(cell, three, o);
+    const auto prepared = planning.prepare();
+    if (prepared.status != laserseq::sequencing::PlanStatus::kOk) continue;
+    ++tried;
+    const double optimum = laserseq::gtsp::testing::exact_optimum(prepared.instance());
+    ASSERT_TRUE(prepared.bound.computed());
+    EXPECT_LE(prepared.bound.value, optimum + 1e-12) << "seed " << seed;
+    EXPECT_GT(prepared.bound.value, 0.0) << "seed " << seed;
+    EXPECT_EQ(laserseq::sequencing::tour_lower_bound(*prepared.graph, o.bound, 2).value, prepared.bound.value);
+    const auto r = planning.solve(prepared);
+    ASSERT_TRUE(r.ok()) << r.message;
+    EXPECT_EQ(r.bound.value, prepared.bound.value);
+    EXPECT_LE(r.bound.value, r.tour_cost);
+  }
+  EXPECT_GE(tried, 1);
+}
+
+}  // namespace
