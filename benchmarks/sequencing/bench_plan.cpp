@@ -4,6 +4,7 @@
 // peak memory, the E-GTSP size and the Table 2 metrics next to the paper's; with several seeds, one row per
 // seed (steps, end to end, intertask time). Run in Release:
 //   bench_plan [--threads 2] [--seeds 1,2,3] [--stall N] [--entry-stall N] [--population N] [--time-limit S] [--dense] [--dense-samples K]
+// With --baselines: the table of baseline_table (below) on plateaus38, sheet and walls instead.
 #include <sys/resource.h>
 
 #include <chrono>
@@ -32,6 +33,7 @@ struct Args {
   int population = -1;                        // -1: the default options'
   bool dense = false;
   bool reference = true;
+  bool baselines = false;
   std::vector<std::uint64_t> seeds{1};
   std::size_t dense_samples = 100;
 };
@@ -148,6 +150,46 @@ void run(const char* name, laserseq::geometry::Workpiece w, const Args& a, std::
   std::printf("check: %s\n", check.ok() ? "ok" : check.summary().c_str());
 }
 
+// The baselines on the example workpieces, per seed: (a) what CAM tools do today — Cartesian
+// nearest-neighbour order, per contour one entry and one exit configuration, the sampled ones nearest to the
+// nominal pose (sequencing/baseline.hpp), decoded and verified without a re-solve; (b) the reference paper's
+// method (step 1's entry points, the configuration E-GTSP at its sizes) and (c) laserseq's defaults — today
+// the same run: the defaults are the paper's sizes, and what laserseq adds (the checks, re-solving what
+// fails them) is what makes the plan valid for the cell. Each with the E-GTSP's lower bound (the same
+// instance: the bound holds for every tour of it, the baseline's too).
+void baseline_table(const Args& a) {
+  std::printf("\n== baselines, %u threads: intertask and cycle time, s; bound and gap on the E-GTSP's objective ==\n",
+              a.threads);
+  std::printf("%-11s %4s %-24s %-6s %11s %9s %10s %8s %7s %8s %6s\n", "workpiece", "seed", "method", "status",
+              "intertask", "cycle", "objective", "bound", "gap", "bound s", "check");
+  std::printf("(b) the paper's method and (c) laserseq's defaults are one run today: the defaults are the paper's "
+              "sizes, and the checks and re-solves laserseq adds are what make its plan valid for the cell\n");
+  for (const char* name : {"plateaus38", "sheet", "walls"}) {
+    laserseq::geometry::Workpiece w = laserseq::geometry::make_example_workpiece(name);
+    const laserseq::io::CellDescription cell = laserseq::io::example_cell(w);
+    for (const std::uint64_t seed : a.seeds) {
+      const laserseq::planning::CellPlanning planning(cell, w.contours, options_of(a, seed, 100));
+      const auto prepared = planning.prepare();
+      auto row = [&](const char* method, const laserseq::sequencing::PlanResult& r) {
+        const bool checked = r.has_plan() && laserseq::sequencing::check_plan(r.plan, w.contours, cell).ok();
+        std::printf("%-11s %4llu %-24s %-6s %11.4f %9.3f %10.4f %8.4f %6.1f%% %8.3f %6s\n", name,
+                    static_cast<unsigned long long>(seed), method, r.ok() ? "ok" : "FAIL",
+                    r.plan.metrics.intertask_time, r.plan.metrics.cycle_time, r.tour_cost, r.bound.value,
+                    100.0 * r.bound.gap(r.tour_cost), r.bound.seconds, checked ? "ok" : "FAIL");
+        if (!r.ok()) std::printf("    %s: %s\n", laserseq::sequencing::to_string(r.status), r.message.c_str());
+        std::fflush(stdout);
+      };
+      if (prepared.status() != laserseq::sequencing::PlanStatus::kOk) {
+        std::printf("%-11s %4llu not prepared: %s\n", name, static_cast<unsigned long long>(seed),
+                    prepared.message().c_str());
+        continue;
+      }
+      row("(a) CAM nearest-nbr", planning.decode(prepared, planning.nearest_neighbour_tour(prepared)));
+      row("(b)=(c) paper = laserseq", planning.solve(prepared));
+    }
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -180,6 +222,8 @@ int main(int argc, char** argv) {
         p = q + 1;
       }
       if (a.seeds.empty()) a.seeds.push_back(1);
+    } else if (s == "--baselines") {
+      a.baselines = true;
     } else if (s == "--dense") {
       a.dense = true;
     } else if (s == "--dense-samples") {
@@ -190,9 +234,13 @@ int main(int argc, char** argv) {
     } else {
       std::fprintf(stderr,
                    "usage: bench_plan [--threads N] [--seeds 1,2,…] [--stall N] [--entry-stall N] [--population N] [--time-limit S] "
-                   "[--dense | --dense-only] [--dense-samples K]\n");
+                   "[--dense | --dense-only] [--dense-samples K] [--baselines]\n");
       return 2;
     }
+  }
+  if (a.baselines) {
+    baseline_table(a);
+    return 0;
   }
   if (a.reference) {
     run("plateaus38 (reference, paper sizes)", laserseq::geometry::make_plateaus_workpiece(), a);

@@ -5,6 +5,7 @@
 /// the plan's picture, and the independent plan checker. No collision (FCL) here: planning a cell with its
 /// collision checks is the planning module (laserseq/planning.hpp).
 
+#include "laserseq/sequencing/baseline.hpp"
 #include "laserseq/sequencing/bound.hpp"
 #include "laserseq/sequencing/check.hpp"
 #include "laserseq/sequencing/check_system.hpp"

@@ -6,6 +6,7 @@
 
 #include "laserseq/gtsp/tsplib.hpp"
 #include "laserseq/planning/basic_cell_planning.hpp"
+#include "laserseq/sequencing/baseline.hpp"
 
 namespace laserseq::planning {
 
@@ -105,6 +106,15 @@ sequencing::PlanResult CellPlanning::solve(const Prepared& p, const sequencing::
 sequencing::PlanResult CellPlanning::decode(const Prepared& p, std::span<const int> tour) const {
   if (!p.impl_) throw Error("CellPlanning::decode: nothing was prepared");
   return impl_->planning.decode(p.impl_->prepared, tour);
+}
+
+std::vector<int> CellPlanning::nearest_neighbour_tour(const Prepared& p) const {
+  if (!p.impl_) throw Error("CellPlanning::nearest_neighbour_tour: nothing was prepared");
+  const auto& prepared = p.impl_->prepared;
+  if (!prepared.graph)
+    throw Error("CellPlanning::nearest_neighbour_tour: no E-GTSP was built (" + prepared.message + ")");
+  return sequencing::nearest_neighbour_tour(impl_->planning.system(), *prepared.graph, prepared.processed,
+                                            prepared.entry_points.order);
 }
 
 sequencing::PlanResult CellPlanning::plan(const sequencing::PlanControl& control) const {

@@ -2,7 +2,8 @@
 // programming over clusters, tests/gtsp/gtsp_oracle.hpp, independent of the bound) on random small
 // configuration E-GTSPs — closed and open contours, sparse reachability, a monotone metric with and without
 // the neighbour pruning and a metric that declares nothing — and on a tiny part planned end to end: never
-// above the optimum, not trivially zero, the same on any thread count.
+// above the optimum, not trivially zero, the same on any thread count; the CAM baseline's tour of that part
+// (sequencing/baseline.hpp) is a tour of its E-GTSP and decodes into a plan.
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
@@ -12,6 +13,7 @@
 #include <laserseq/geometry.hpp>
 #include <laserseq/io.hpp>
 #include <laserseq/planning/basic_cell_planning.hpp>
+#include <laserseq/sequencing/baseline.hpp>
 #include <laserseq/sequencing/bound.hpp>
 #include <laserseq/sequencing/transform.hpp>
 #include <memory>
@@ -250,6 +252,16 @@ TEST(TourBound, ATinyPartsBoundIsBelowItsExactOptimum) {
     ASSERT_TRUE(r.ok()) << r.message;
     EXPECT_EQ(r.bound.value, prepared.bound.value);
     EXPECT_LE(r.bound.value, r.tour_cost);
+    // The CAM baseline's tour is a tour of the same instance: its plan is checked, and bounded too.
+    const auto cam = laserseq::sequencing::nearest_neighbour_tour(planning.system(), *prepared.graph,
+                                                                  prepared.processed, prepared.entry_points.order);
+    EXPECT_EQ(laserseq::gtsp::tour_error(prepared.instance(), cam), "");
+    const auto decoded = planning.decode(prepared, cam);
+    EXPECT_TRUE(decoded.ok() || decoded.status == laserseq::sequencing::PlanStatus::kInfeasible) << decoded.message;
+    EXPECT_LE(prepared.bound.value, laserseq::gtsp::tour_cost(prepared.instance(), cam));
+    if (decoded.ok()) {
+      EXPECT_EQ(decoded.plan.sequence.size(), 3u);
+    }
   }
   EXPECT_GE(tried, 1);
 }

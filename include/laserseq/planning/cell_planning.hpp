@@ -106,6 +106,10 @@ class CellPlanning {
   /// the cell) and verifies its plan with every check a solved plan gets (status kInfeasible, no plan, when
   /// it fails). Throws laserseq::Error when it is not a tour of the instance.
   [[nodiscard]] sequencing::PlanResult decode(const Prepared& p, std::span<const int> tour) const;
+  /// The CAM baseline's tour of the prepared E-GTSP (sequencing/baseline.hpp: the contours in Cartesian
+  /// nearest-neighbour order, each with its reachable entry/exit pair nearest to the nominal pose); `decode`
+  /// gives its checked plan. Throws laserseq::Error when no E-GTSP was built.
+  [[nodiscard]] std::vector<int> nearest_neighbour_tour(const Prepared& p) const;
   /// The whole pipeline.
   [[nodiscard]] sequencing::PlanResult plan(const sequencing::PlanControl& control = {}) const;
   /// Writes the prepared E-GTSP as a GTSPLIB file (AGTSP, integer costs scaled to fit; NAME "laserseq-" and
