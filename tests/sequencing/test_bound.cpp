@@ -176,6 +176,8 @@ TEST(TourBound, TheAscentRaisesTheRelaxationAndNoIterationsIsTheRelaxation) {
   laserseq::sequencing::BoundOptions bad;
   bad.iterations = 2'000'000;
   EXPECT_THROW((void)laserseq::sequencing::tour_lower_bound(*g, bad), laserseq::Error);
+  // A stop before the pass: not computed.
+  EXPECT_FALSE(laserseq::sequencing::tour_lower_bound(*g, {}, 1, laserseq::StopCondition{}.with_timeout(0)).computed());
   auto shuffled = std::make_shared<Graph<MaxMetric>>(*g);
   std::swap(shuffled->clusters.front(), shuffled->clusters.back());  // the free node first: not the layout
   EXPECT_THROW((void)laserseq::sequencing::tour_lower_bound(*shuffled), laserseq::Error);

@@ -222,8 +222,9 @@ inline double rounding_safe(double v, std::size_t n) {
 
 /// A lower bound on the cost of every feasible tour of `g` (see the file comment): the metric summed over
 /// the intertask moves, in the metric's unit. `threads` workers for the pass over the move costs (0 = the
-/// hardware's concurrency); `stop` is asked between contours — a stopped bound is not computed (value
-/// NaN). A graph without a feasible tour (a contour without a reachable pair) gives +∞. Throws
+/// hardware's concurrency); `stop` is asked between contours — stopped there, the bound is not computed
+/// (value NaN) — and during the ascent — stopped there, it is the best value by then (`iterations` says how
+/// far it got). A graph without a feasible tour (a contour without a reachable pair) gives +∞. Throws
 /// laserseq::Error for invalid options.
 template <class Config, class Metric>
 TourBound tour_lower_bound(const ConfigGraph<Config, Metric>& g, const BoundOptions& options = {},
@@ -530,6 +531,7 @@ TourBound tour_lower_bound(const ConfigGraph<Config, Metric>& g, const BoundOpti
   std::vector<double> grad(v_count * v_count, 0.0);
   std::vector<double> cut_leave, cut_enter;
   for (std::size_t it = 0; it < options.iterations && std::isfinite(value); ++it) {
+    if (it % 16 == 15 && stop.check() != Interruption::kNone) break;  // every value so far is a bound
     if (it % 5 == 0) add_cuts();
     std::fill(grad.begin(), grad.end(), 0.0);
     for (std::size_t v = 0; v < v_count; ++v) {

@@ -436,7 +436,7 @@ class Planner {
       p.message = std::string("stopped while the E-GTSP was built (") + to_string(p.interrupted) + ")";
     } else {
       p.identity = instance_identity(*p.graph, metric_.name());
-      if (!guarded(p, Step::kSolve, [&] { p.bound = bound_of(*p.graph, control.stop); })) return p;
+      if (!guarded(p, Step::kSolve, [&] { p.bound = bound_of(*p.graph, search); })) return p;
     }
     p.times.at(Step::kSolve) = seconds_since(t0);
     return p;
@@ -576,11 +576,15 @@ class Planner {
     }
   }
 
-  // The lower bound on `g` (not computed when switched off or stopped by the hard deadline: the plan does
-  // not need it).
+  // The lower bound on `g` (not computed when switched off). Under a deadline it may take a tenth of the
+  // time left to `stop`'s (the plan does not need it): stopped in its pass it is not computed, stopped in
+  // its ascent it is the best value by then.
   TourBound bound_of(const Graph& g, const StopCondition& stop) const {
     if (!options_.bound.enabled) return {};
-    return tour_lower_bound(g, options_.bound, options_.threads, stop);
+    StopCondition own = stop;
+    if (const auto& deadline = stop.deadline())
+      own = stop.with_deadline(Clock::now() + (*deadline - Clock::now()) / 10);
+    return tour_lower_bound(g, options_.bound, options_.threads, own);
   }
 
   // What became of the E-GTSP after contours were rebuilt with every filter.
