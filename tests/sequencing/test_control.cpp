@@ -346,6 +346,9 @@ TEST(PlanControl, APlanThatFailsAfterTheRunWasStoppedIsCutBeforeItsFirstFailure)
   double moves = 0;
   for (const auto& m : r.plan.intertask) moves += m.time;
   EXPECT_NEAR(r.plan.metrics.intertask_time, moves, 1e-12);
+  // The lower bound was of the whole instance, which the cut plan no longer covers.
+  EXPECT_FALSE(r.bound.computed());
+  EXPECT_TRUE(std::isnan(r.plan.metrics.objective_lower_bound));
   EXPECT_TRUE(sq::check_plan(r.plan, s.world, s.sys).ok());
 }
 
