@@ -2,12 +2,16 @@
 // seeds and a time limit, and prints a table (instance, nodes, sets, best known, min / median cost,
 // median gap, median time to best, runs reaching the best known) with a summary per group.
 //
-//   bench_gtsplib [--data DIR] [--set all|small|glns45|asym|NAME,NAME,...] [--seeds K]
-//                 [--time-per-node S] [--max-time S] [--stop-at-best-known] [--jobs J] [--cpu-time]
+//   bench_gtsplib [--data DIR] [--set all|small|glns45|asym|large|NAME,NAME,...] [--seeds K] [--first-seed S]
+//                 [--time-per-node S] [--max-time S] [--stop-at-best-known] [--jobs J] [--cpu-time] [--runs]
 //
 // The time limit of a run is nodes × time-per-node seconds (default 0.01, the n/100 s of the GLNS
 // comparison), capped by --max-time. Each run is single-threaded; --jobs runs that many at once.
 // --cpu-time measures the limit and the times in thread CPU time, for a machine that is not idle.
+// `large` is the library's instances of 1,000 nodes and more and the generated ones above it
+// (generated.hpp: 1,173–3,038 nodes), whose gaps are to the best tour found for them (no best known
+// exists); a generated instance's name also works in a list. --runs also prints every run (instance, seed,
+// cost, gap, time to best, time).
 
 #include <algorithm>
 #include <atomic>
@@ -25,6 +29,8 @@
 #include <thread>
 #include <vector>
 
+#include "generated.hpp"
+
 namespace {
 
 struct Known {
@@ -33,6 +39,7 @@ struct Known {
   bool asymmetric = false;
   double best = 0;
   std::string status;
+  const laserseq_bench::GeneratedSpec* generated = nullptr;  // made by generated.hpp, not read
 };
 
 const char* const kGlns45[] = {
@@ -76,11 +83,13 @@ int main(int argc, char** argv) {
   std::filesystem::path data = std::filesystem::path(LASERSEQ_SHARED_DATA_DIR) / "gtsplib";
   std::string selection = "all";
   int seeds = 5;
+  int first_seed = 1;
   double per_node = 0.01;
   double max_time = 1e9;
   bool stop_at_best = false;
   int jobs = 1;
   bool cpu_time = false;
+  bool print_runs = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&]() -> std::string {
@@ -96,6 +105,8 @@ int main(int argc, char** argv) {
       selection = value();
     else if (a == "--seeds")
       seeds = std::stoi(value());
+    else if (a == "--first-seed")
+      first_seed = std::stoi(value());
     else if (a == "--time-per-node")
       per_node = std::stod(value());
     else if (a == "--max-time")
@@ -106,22 +117,36 @@ int main(int argc, char** argv) {
       jobs = std::max(1, std::stoi(value()));
     else if (a == "--cpu-time")
       cpu_time = true;
+    else if (a == "--runs")
+      print_runs = true;
     else {
       std::fprintf(stderr, "unknown argument %s\n", a.c_str());
       return 2;
     }
   }
 
-  const auto known = read_known(data / "best_known.tsv");
+  auto known = read_known(data / "best_known.tsv");
+  for (const auto& g : laserseq_bench::kGenerated) {
+    Known k;
+    k.name = g.name;
+    k.nodes = g.nodes;
+    k.sets = (g.nodes + 4) / 5;
+    k.best = g.reference;
+    k.status = "generated";
+    k.generated = &g;
+    known.push_back(k);
+  }
   std::vector<Known> chosen;
   const std::set<std::string> glns(std::begin(kGlns45), std::end(kGlns45));
   std::set<std::string> named;
-  if (selection != "all" && selection != "small" && selection != "glns45" && selection != "asym") {
+  if (selection != "all" && selection != "small" && selection != "glns45" && selection != "asym" &&
+      selection != "large") {
     std::istringstream s(selection);
     for (std::string x; std::getline(s, x, ',');) named.insert(x);
   }
   for (const auto& k : known) {
-    const bool take = selection == "all" || (selection == "small" && k.sets <= 25) ||
+    const bool take = (selection == "all" && !k.generated) || (selection == "small" && k.sets <= 25) ||
+                      (selection == "large" && k.nodes >= 1000) ||
                       (selection == "glns45" && glns.count(k.name)) || (selection == "asym" && k.asymmetric) ||
                       named.count(k.name);
     if (take) chosen.push_back(k);
@@ -140,12 +165,13 @@ int main(int argc, char** argv) {
       if (job >= chosen.size() * static_cast<std::size_t>(seeds)) return;
       const std::size_t i = job / static_cast<std::size_t>(seeds);
       const int seed = static_cast<int>(job % static_cast<std::size_t>(seeds));
-      const auto inst = laserseq::gtsp::read_gtsplib(data / (chosen[i].name + ".gtsp"));
+      const auto inst = chosen[i].generated ? laserseq_bench::generate_instance(*chosen[i].generated)
+                                            : laserseq::gtsp::read_gtsplib(data / (chosen[i].name + ".gtsp"));
       laserseq::gtsp::SolverOptions opt;
       opt.time_limit = std::min(max_time, per_node * inst.node_count());
-      opt.seed = static_cast<std::uint64_t>(seed + 1);
+      opt.seed = static_cast<std::uint64_t>(seed + first_seed);
       if (cpu_time) opt.clock = laserseq::gtsp::SolverOptions::Clock::ThreadCpu;
-      if (stop_at_best) opt.target = chosen[i].best;
+      if (stop_at_best && chosen[i].best > 0) opt.target = chosen[i].best;
       const auto sol = laserseq::gtsp::solve(inst, opt);
       const std::string bad = laserseq::gtsp::tour_error(inst, sol.tour);
       if (!bad.empty()) {
@@ -160,6 +186,15 @@ int main(int argc, char** argv) {
   for (int j = 0; j < jobs; ++j) pool.emplace_back(worker);
   for (auto& t : pool) t.join();
 
+  if (print_runs) {
+    for (std::size_t i = 0; i < chosen.size(); ++i)
+      for (std::size_t s = 0; s < runs[i].size(); ++s)
+        std::printf("run %-12s seed %3d cost %12.0f gap %8.3f %% ttb %8.3f s time %8.3f s\n", chosen[i].name.c_str(),
+                    static_cast<int>(s) + first_seed, runs[i][s].cost,
+                    100.0 * (runs[i][s].cost - chosen[i].best) / chosen[i].best, runs[i][s].time_to_best,
+                    runs[i][s].time_total);
+    std::printf("\n");
+  }
   std::printf("%-12s %6s %5s %10s %10s %10s %8s %8s %8s %5s\n", "instance", "nodes", "sets", "best_known", "min",
               "median", "gap_med%", "gap_avg%", "ttb_med", "hits");
   struct Group {
@@ -185,6 +220,8 @@ int main(int argc, char** argv) {
     if (chosen[i].sets <= 25) in_groups.emplace_back("sets<=25");
     if (glns.count(chosen[i].name)) in_groups.emplace_back("glns45");
     if (chosen[i].asymmetric) in_groups.emplace_back("asymmetric");
+    if (chosen[i].nodes >= 1000) in_groups.emplace_back("n>=1000");
+    if (chosen[i].generated) in_groups.emplace_back("generated");
     for (const auto& g : in_groups) {
       auto& G = groups[g];
       ++G.instances;
@@ -194,8 +231,9 @@ int main(int argc, char** argv) {
       G.gap_sum += gap_sum;
     }
   }
-  std::printf("\nsummary (time limit %.3g s per node, %s, %d seeds%s)\n", per_node,
-              cpu_time ? "thread CPU time" : "wall time", seeds, stop_at_best ? ", runs stop at the best known" : "");
+  std::printf("\nsummary (time limit %.3g s per node, %s, seeds %d-%d%s)\n", per_node,
+              cpu_time ? "thread CPU time" : "wall time", first_seed, first_seed + seeds - 1,
+              stop_at_best ? ", runs stop at the best known" : "");
   for (const auto& [name, G] : groups) {
     std::printf("  %-11s %3d instances: mean gap %.4f %%, best known reached on %d/%d instances, in %d/%d runs\n",
                 name.c_str(), G.instances, G.gap_sum / G.runs, G.with_hit, G.instances, G.hit_runs, G.runs);
