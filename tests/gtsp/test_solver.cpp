@@ -57,6 +57,23 @@ INSTANTIATE_TEST_SUITE_P(Gtsp, SolverOracle,
                                   (case_info.param.penalty_share > 0 ? "WithPenalties" : "");
                          });
 
+// Every move the local search applies keeps a tour and prices itself exactly: a checked run re-evaluates
+// the tour after each one and throws otherwise (the solver only recomputes the cost at the end of a local
+// search, where a wrong delta would be hidden). Random instances of 40-80 clusters, both symmetries.
+TEST(Solver, EveryMoveKeepsATourAndItsCost) {
+  laserseq::Rng rng(21);
+  for (int trial = 0; trial < 4; ++trial) {
+    const auto inst = random_instance(rng, rng.uniform_int(40, 80), 6, trial % 2 == 0, trial >= 2 ? 0.2 : 0.0);
+    SolverOptions opt = deterministic_options(static_cast<std::uint64_t>(trial + 1));
+    opt.iteration_limit = 3;
+    laserseq::gtsp::detail::Memetic<DenseCost, true> engine(inst, opt);
+    Solution s;
+    ASSERT_NO_THROW(s = engine.run()) << "trial " << trial;
+    expect_valid(inst, s);
+    EXPECT_GT(engine.checked_moves(), 100) << "trial " << trial;
+  }
+}
+
 TEST(Solver, SameSeedSameTour) {
   laserseq::Rng rng(5);
   const auto inst = random_instance(rng, 30, 5, false, 0.2);

@@ -9,6 +9,7 @@
 #include <limits>
 #include <numeric>
 #include <span>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -19,8 +20,10 @@
 namespace laserseq::gtsp::detail {
 
 /// One run of the memetic algorithm. Holds the scratch buffers, so that local search allocates
-/// nothing per move. Not thread-safe; one object per run.
-template <CostFunction Cost>
+/// nothing per move. Not thread-safe; one object per run. With `kCheckMoves` (for tests), every move the
+/// local search applies is checked — the tour still visits every cluster once, its incrementally updated
+/// cost equals the recomputed one — and counted; a failed check throws `Error`.
+template <CostFunction Cost, bool kCheckMoves = false>
 class Memetic {
  public:
   Memetic(const Instance<Cost>& inst, const SolverOptions& opt)
@@ -48,6 +51,9 @@ class Memetic {
     // and closes the gap to a full segment-insertion (3-opt) neighbourhood.
     max_segment_ = m_ <= 16 ? std::max(3, m_ / 2) : 3;
   }
+
+  /// Local-search moves applied so far (counted only with kCheckMoves).
+  [[nodiscard]] std::int64_t checked_moves() const noexcept { return checked_moves_; }
 
   Solution run() {
     Solution sol;
@@ -335,10 +341,22 @@ class Memetic {
   // Tries every move around cluster C; applies the first improving one and wakes the clusters whose
   // edges it changed.
   bool improve_at(Tour& T, int C) {
-    if (two_opt_at(T, C) || insertion_at(T, C)) return true;
+    if (two_opt_at(T, C) || insertion_at(T, C)) return applied(T);
     for (int len = 2; len <= max_segment_; ++len)
-      if (or_opt_at(T, C, len)) return true;
+      if (or_opt_at(T, C, len)) return applied(T);
     return false;
+  }
+  bool applied(const Tour& T) {
+    if constexpr (kCheckMoves) {
+      ++checked_moves_;
+      const std::string bad = tour_error(inst_, T.t);
+      if (!bad.empty()) throw Error("gtsp local search: a move broke the tour: " + bad);
+      const double cost = tour_cost(inst_, T.t);
+      if (std::abs(cost - T.cost) > 1e-6 * (1.0 + std::abs(cost)))
+        throw Error("gtsp local search: a move left the cost at " + std::to_string(T.cost) + ", the tour costs " +
+                    std::to_string(cost));
+    }
+    return true;
   }
 
   // Best node of every cluster for the fixed cluster order: shortest paths through the layered graph
@@ -849,6 +867,7 @@ class Memetic {
   bool prefix_dirty_ = true;
   std::vector<int> best_co_;
   std::vector<char> mark_;
+  std::int64_t checked_moves_ = 0;  // kCheckMoves only
 };
 
 }  // namespace laserseq::gtsp::detail
