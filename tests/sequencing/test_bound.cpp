@@ -58,14 +58,6 @@ std::shared_ptr<const Graph<Metric>> random_graph(laserseq::Rng& rng, int contou
   g->open.assign(static_cast<std::size_t>(contours), false);
   g->from_a.resize(static_cast<std::size_t>(contours));
   g->from_b.resize(static_cast<std::size_t>(contours));
-  auto add = [&](const Config& q, int c, NodeRole role, End end, std::size_t local) {
-    g->clusters.back().push_back(static_cast<int>(g->q.size()));
-    g->q.push_back(q);
-    g->contour.push_back(c);
-    g->role.push_back(role);
-    g->end.push_back(end);
-    g->local.push_back(static_cast<int>(local));
-  };
   auto bits = [&](std::size_t entries, std::size_t exits) {
     ReachBits b;
     b.entries = entries;
@@ -91,19 +83,11 @@ std::shared_ptr<const Graph<Metric>> random_graph(laserseq::Rng& rng, int contou
       return v;
     };
     const std::vector<Config> a = cloud(rng.uniform_int(1, 3)), b = cloud(rng.uniform_int(1, 3));
-    g->from_a[sc] = bits(a.size(), b.size());
-    if (open) g->from_b[sc] = bits(b.size(), a.size());
-    g->clusters.emplace_back();
-    for (std::size_t i = 0; i < a.size(); ++i) add(a[i], c, NodeRole::kEntry, End::kA, i);
-    if (open)
-      for (std::size_t i = 0; i < b.size(); ++i) add(b[i], c, NodeRole::kEntry, End::kB, i);
-    g->clusters.emplace_back();
-    if (open)
-      for (std::size_t i = 0; i < a.size(); ++i) add(a[i], c, NodeRole::kExit, End::kA, i);
-    for (std::size_t i = 0; i < b.size(); ++i) add(b[i], c, NodeRole::kExit, End::kB, i);
+    ReachBits ra = bits(a.size(), b.size());
+    ReachBits rb = open ? bits(b.size(), a.size()) : ReachBits{};
+    g->add_contour(c, open, std::move(ra), std::move(rb), a, b);
   }
-  g->clusters.emplace_back();
-  add(Config::Zero(), -1, NodeRole::kFree, End::kA, 0);
+  g->add_free_node();
   double worst = 0;
   for (std::size_t x = 0; x < g->q.size(); ++x)
     for (std::size_t e = 0; e < g->q.size(); ++e)

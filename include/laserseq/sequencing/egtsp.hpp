@@ -49,39 +49,15 @@ std::shared_ptr<const ConfigGraph<typename System::Config, Metric>> build_config
   g->open.assign(m, false);
   g->from_a.resize(m);
   g->from_b.resize(m);
-  auto add = [&](const Config& q, int c, NodeRole role, End end, std::size_t local) {
-    g->clusters.back().push_back(static_cast<int>(g->q.size()));
-    g->q.push_back(q);
-    g->contour.push_back(c);
-    g->role.push_back(role);
-    g->end.push_back(end);
-    g->local.push_back(static_cast<int>(local));
-  };
   for (const int ci : planned) {
     const auto c = static_cast<std::size_t>(ci);
     if (c >= m || !connectivity.forward[c] || !connectivity.finished[c])
       throw Error("build_config_graph: contour " + std::to_string(ci) + " has no finished connectivity");
     const bool open = !input[c].closed();
-    g->open[c] = open;
-    g->from_a[c] = reach_bits(connectivity.forward[c]->matrix());
-    if (open) g->from_b[c] = reach_bits(connectivity.backward[c]->matrix());
-    const auto& a = configs.a[c];
-    const auto& b = configs.b[c];
-    // Entry cluster: closed → the entry set (A); open → A-entries then B-entries.
-    g->clusters.emplace_back();
-    for (std::size_t i = 0; i < a.size(); ++i) add(a[i], ci, NodeRole::kEntry, End::kA, i);
-    if (open)
-      for (std::size_t i = 0; i < b.size(); ++i) add(b[i], ci, NodeRole::kEntry, End::kB, i);
-    // Exit cluster: closed → the exit set (B, at end A geometrically, but indexed as the matrix's exits);
-    // open → A-exits then B-exits. A closed contour's exit nodes carry End::kB only to tell them apart;
-    // their reachability is from_a.
-    g->clusters.emplace_back();
-    if (open)
-      for (std::size_t i = 0; i < a.size(); ++i) add(a[i], ci, NodeRole::kExit, End::kA, i);
-    for (std::size_t i = 0; i < b.size(); ++i) add(b[i], ci, NodeRole::kExit, End::kB, i);
+    g->add_contour(ci, open, reach_bits(connectivity.forward[c]->matrix()),
+                   open ? reach_bits(connectivity.backward[c]->matrix()) : ReachBits{}, configs.a[c], configs.b[c]);
   }
-  g->clusters.emplace_back();
-  add(Config::Zero(), -1, NodeRole::kFree, End::kA, 0);
+  g->add_free_node();
 
   // The penalty: (planned + 1) times the largest allowed metric edge, plus one.
   std::vector<int> entry_nodes, exit_nodes;

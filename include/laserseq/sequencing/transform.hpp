@@ -25,6 +25,7 @@
 #include <string>
 #include <string_view>
 #include <utility>
+#include <span>
 #include <vector>
 
 #include "laserseq/connectivity/reachability.hpp"
@@ -87,6 +88,42 @@ struct ConfigGraph {
   /// Exit → entry moves found invalid (e.g. colliding), as sorted codes `exit << 32 | entry`: they cost the
   /// penalty. Empty unless the verification found some.
   std::vector<std::uint64_t> forbidden_moves;
+
+  /// Appends contour `c`'s two clusters as build_config_graph lays them out: the entry cluster (closed: the
+  /// entry set a; open: A-entries a, then B-entries b), then the exit cluster (closed: the exit set b;
+  /// open: A-exits a, then B-exits b), with the contour's reachability (`from_b` only for an open contour).
+  /// `open`, `from_a` and `from_b` must have room for c. What sequencing/bound.hpp and the solver rely on.
+  void add_contour(int c, bool is_open, ReachBits reach_a, ReachBits reach_b, std::span<const Config> a,
+                   std::span<const Config> b) {
+    const auto sc = static_cast<std::size_t>(c);
+    open[sc] = is_open;
+    from_a[sc] = std::move(reach_a);
+    if (is_open) from_b[sc] = std::move(reach_b);
+    clusters.emplace_back();
+    for (std::size_t i = 0; i < a.size(); ++i) add_node(a[i], c, NodeRole::kEntry, End::kA, i);
+    if (is_open)
+      for (std::size_t i = 0; i < b.size(); ++i) add_node(b[i], c, NodeRole::kEntry, End::kB, i);
+    // A closed contour's exit nodes carry End::kB only to tell them apart; their reachability is from_a.
+    clusters.emplace_back();
+    if (is_open)
+      for (std::size_t i = 0; i < a.size(); ++i) add_node(a[i], c, NodeRole::kExit, End::kA, i);
+    for (std::size_t i = 0; i < b.size(); ++i) add_node(b[i], c, NodeRole::kExit, End::kB, i);
+  }
+  /// Appends the free node's cluster (last, after every contour's).
+  void add_free_node() {
+    clusters.emplace_back();
+    add_node(Config::Zero(), -1, NodeRole::kFree, End::kA, 0);
+  }
+
+  /// Appends one node to the last cluster.
+  void add_node(const Config& config, int c, NodeRole r, End e, std::size_t local_index) {
+    clusters.back().push_back(static_cast<int>(q.size()));
+    q.push_back(config);
+    contour.push_back(c);
+    role.push_back(r);
+    end.push_back(e);
+    local.push_back(static_cast<int>(local_index));
+  }
 
   /// The code of the move from exit node x to entry node e in `forbidden_moves`.
   [[nodiscard]] static std::uint64_t move_code(int x, int e) noexcept {
