@@ -3,8 +3,9 @@
 // default options, and a dense variant of 380 contours on the same footprint. Prints the wall time per step,
 // peak memory, the E-GTSP size and the Table 2 metrics next to the paper's; with several seeds, one row per
 // seed (steps, end to end, intertask time). Run in Release:
-//   bench_plan [--threads 2] [--seeds 1,2,3] [--stall N] [--entry-stall N] [--population N] [--time-limit S] [--dense] [--dense-samples K]
-// With --baselines: the table of baseline_table (below) on plateaus38, sheet and walls instead.
+//   bench_plan [--threads 2] [--seeds 1,2,3] [--stall N] [--entry-stall N] [--population N] [--time-limit S] [--dense] [--dense-samples K] [--baselines] [--accelerations]
+// With --baselines: the table of baseline_table (below) on plateaus38, sheet and walls instead. With
+// --accelerations: every cell with the default acceleration limits (io::with_default_accelerations).
 #include <sys/resource.h>
 
 #include <chrono>
@@ -34,9 +35,16 @@ struct Args {
   bool dense = false;
   bool reference = true;
   bool baselines = false;
+  bool accelerations = false;  // the cells with io::with_default_accelerations
   std::vector<std::uint64_t> seeds{1};
   std::size_t dense_samples = 100;
 };
+
+// The example cell of `w`, with the default acceleration limits under --accelerations.
+laserseq::io::CellDescription cell_of(const laserseq::geometry::Workpiece& w, const Args& a) {
+  const laserseq::io::CellDescription c = laserseq::io::example_cell(w);
+  return a.accelerations ? laserseq::io::with_default_accelerations(c) : c;
+}
 
 laserseq::sequencing::PlanOptions options_of(const Args& a, std::uint64_t seed, std::size_t samples) {
   laserseq::sequencing::PlanOptions o;  // the paper's sizes are the defaults
@@ -54,7 +62,7 @@ laserseq::sequencing::PlanOptions options_of(const Args& a, std::uint64_t seed, 
 // One row per seed: the steps, end to end, and the plan's figures.
 void seed_table(laserseq::geometry::Workpiece w, const Args& a) {
   w.name = "plateaus38";
-  const laserseq::io::CellDescription cell = laserseq::io::example_cell(w);
+  const laserseq::io::CellDescription cell = cell_of(w, a);
   std::printf("\n== plateaus38, default options, %u threads: one run per seed ==\n", a.threads);
   std::printf("%5s %8s %8s %8s %8s %8s %9s %12s %10s %8s %7s %6s %6s\n", "seed", "entry", "configs", "conn", "solve",
               "decode", "end2end", "intertask s", "objective", "bound", "gap", "gens", "check");
@@ -80,7 +88,7 @@ void seed_table(laserseq::geometry::Workpiece w, const Args& a) {
 
 void run(const char* name, laserseq::geometry::Workpiece w, const Args& a, std::size_t samples = 100) {
   w.name = "plateaus38";
-  const laserseq::io::CellDescription cell = laserseq::io::example_cell(w);
+  const laserseq::io::CellDescription cell = cell_of(w, a);
   const std::uint64_t seed = a.seeds.front();
   const auto t0 = std::chrono::steady_clock::now();
   const laserseq::planning::CellPlanning planning(cell, w.contours, options_of(a, seed, samples));
@@ -166,7 +174,7 @@ void baseline_table(const Args& a) {
               "sizes, and the checks and re-solves laserseq adds are what make its plan valid for the cell\n");
   for (const char* name : {"plateaus38", "sheet", "walls"}) {
     laserseq::geometry::Workpiece w = laserseq::geometry::make_example_workpiece(name);
-    const laserseq::io::CellDescription cell = laserseq::io::example_cell(w);
+    const laserseq::io::CellDescription cell = cell_of(w, a);
     for (const std::uint64_t seed : a.seeds) {
       const laserseq::planning::CellPlanning planning(cell, w.contours, options_of(a, seed, 100));
       const auto prepared = planning.prepare();
@@ -224,6 +232,8 @@ int main(int argc, char** argv) {
       if (a.seeds.empty()) a.seeds.push_back(1);
     } else if (s == "--baselines") {
       a.baselines = true;
+    } else if (s == "--accelerations") {
+      a.accelerations = true;
     } else if (s == "--dense") {
       a.dense = true;
     } else if (s == "--dense-samples") {
@@ -234,7 +244,7 @@ int main(int argc, char** argv) {
     } else {
       std::fprintf(stderr,
                    "usage: bench_plan [--threads N] [--seeds 1,2,…] [--stall N] [--entry-stall N] [--population N] [--time-limit S] "
-                   "[--dense | --dense-only] [--dense-samples K] [--baselines]\n");
+                   "[--dense | --dense-only] [--dense-samples K] [--baselines] [--accelerations]\n");
       return 2;
     }
   }
