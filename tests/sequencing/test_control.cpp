@@ -314,6 +314,42 @@ TEST(PlanControl, AContourWhoseTrajectoriesAlwaysFailIsLeftOutAndTheRestPlanned)
   EXPECT_NE(strict.message.find("the test's verifier rejects it"), std::string::npos) << strict.message;
 }
 
+// When the verification rounds run out before a contour has failed kFailureStrikes times, the contours that
+// failed in the last round are left out (with skip_unreachable) and one more round plans the rest: a part
+// with a hard contour still gets a plan. Without skip_unreachable the run ends kInfeasible, as before.
+TEST(PlanControl, WhenTheRoundsRunOutTheContoursThatFailedInTheLastAreLeftOut) {
+  const Sheet& s = sheet();
+  const std::string hard = s.world[1].id();
+  auto rejecting = [&](sq::PlanOptions o) {
+    auto planner = std::make_unique<sq::Planner<Sys, Time>>(s.sys, std::move(o), Time(s.sys.limits()));
+    planner->set_verifier([hard](const laserseq::io::PlanDescription& plan) {
+      std::vector<sq::RejectedTask> out;
+      for (std::size_t k = 0; k < plan.sequence.size(); ++k)
+        if (plan.sequence[k].contour == hard) out.push_back({k, "the test's verifier rejects it"});
+      return out;
+    });
+    return planner;
+  };
+  sq::PlanOptions o = small(2);
+  o.verify_rounds = 3;  // fewer than kFailureStrikes
+  o.skip_unreachable = true;
+  const sq::PlanResult r = rejecting(o)->plan(s.world);
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_EQ(r.verification.rounds, 4u);
+  EXPECT_EQ(r.plan.sequence.size(), s.world.size() - 1);
+  for (const auto& t : r.plan.sequence) EXPECT_NE(t.contour, hard);
+  ASSERT_EQ(r.plan.skipped.size(), 1u);
+  EXPECT_EQ(r.plan.skipped.front().contour, hard);
+  const std::string& why = r.plan.skipped.front().reason;
+  EXPECT_NE(why.find("when the 3 verification rounds ran out"), std::string::npos) << why;
+  EXPECT_NE(why.find("the test's verifier rejects it"), std::string::npos) << why;
+  EXPECT_TRUE(sq::check_plan(r.plan, s.world, s.sys).ok());
+  o.skip_unreachable = false;
+  const sq::PlanResult strict = rejecting(o)->plan(s.world);
+  EXPECT_EQ(strict.status, sq::PlanStatus::kInfeasible) << strict.message;
+  EXPECT_EQ(strict.verification.rounds, 3u);
+}
+
 // A failure found once the run is stopped starts no further round (each would decode and smooth every task
 // again, after the deadline): the plan is cut before its first failure, every task and move before it
 // checked, and the contours from there on are not planned, named with the failure. Here the verifier

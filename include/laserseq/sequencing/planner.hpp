@@ -461,6 +461,7 @@ class Planner {
     const ConnectivitySet<System>* conn = &p.connectivity;
     std::vector<int> planned = p.planned;
     std::vector<int> strikes(p.input.size(), 0);  // per contour: rounds in which its trajectory failed
+    bool extra_round = false;  // the round after the last, without the contours that failed in it
     double solve_time = 0;
     // A new E-GTSP (contours left out): the solver starts again from the entry-point order.
     auto restart = [&] {
@@ -515,7 +516,8 @@ class Planner {
       if (const Interruption late = control.stop.check(); late != Interruption::kNone) {
         interrupted(attempt, late, Step::kDecode);
         attempt.verification = r.verification;
-        cut_before_failure(attempt, *graph, failures);
+        cut_before_failure(attempt, *graph, failures,
+                           late == Interruption::kCancelled ? "the run was cancelled" : "the deadline passed");
         if (attempt.plan.sequence.empty()) {
           attempt.status = status_of(late);
           attempt.message = std::string(late == Interruption::kCancelled ? "cancelled" : "the deadline passed") +
@@ -524,7 +526,19 @@ class Planner {
         }
         return finished(std::move(attempt));
       }
-      if (round + 1 >= options_.verify_rounds) {
+      // The rounds ran out. With skip_unreachable the contours that failed in the last round are left out
+      // and one more round is solved without them (a part with a few hard contours still gets a plan of the
+      // rest); a plan that fails in that one too is cut before its first failure.
+      const bool last = round + 1 >= options_.verify_rounds;
+      if (extra_round) {
+        cut_before_failure(attempt, *graph, failures, "the verification rounds ran out");
+        if (!attempt.plan.sequence.empty()) {
+          attempt.verification = r.verification;
+          attempt.verification.moves_forbidden = graph->forbidden_moves.size();
+          return finished(std::move(attempt));
+        }
+      }
+      if (extra_round || (last && !options_.skip_unreachable)) {
         attempt.status = PlanStatus::kInfeasible;
         attempt.message = "after " + std::to_string(round + 1) + " rounds, the plan still fails the checks: " +
                           failures.first();
@@ -542,22 +556,32 @@ class Planner {
         const auto sc = static_cast<std::size_t>(c);
         if (counted[sc]) return;
         counted[sc] = 1;
-        if (++strikes[sc] < kFailureStrikes) return;
+        if (++strikes[sc] < kFailureStrikes && !last) return;
         struck.push_back(c);
         r.contours[sc].reason = reason();
       };
+      const std::string rounds_out = "when the " + std::to_string(options_.verify_rounds) + " verification rounds ran out";
       for (const sequencing::Unsmoothed& u : unsmoothed) {
         if (u.task >= attempt.plan.sequence.size()) continue;
-        strike(graph->contour[static_cast<std::size_t>(attempt.tour[1 + 2 * u.task])], [&] {
+        const int c = graph->contour[static_cast<std::size_t>(attempt.tour[1 + 2 * u.task])];
+        strike(c, [&] {
           return "cannot be processed at its speed: " + u.reason + " (the smoothed paths of " +
-                 std::to_string(kFailureStrikes) + " of its entry/exit pairs failed)";
+                 (strikes[static_cast<std::size_t>(c)] >= kFailureStrikes
+                      ? std::to_string(kFailureStrikes) + " of its entry/exit pairs failed)"
+                      : std::to_string(strikes[static_cast<std::size_t>(c)]) + " of its entry/exit pairs failed " +
+                            rounds_out + ")");
         });
       }
-      for (const auto& [pair, why] : failures.pairs)
-        strike(graph->contour[static_cast<std::size_t>(pair.first)], [&] {
-          return "its trajectories failed the checks in " + std::to_string(kFailureStrikes) +
-                 " rounds of verification (each round without the pairs that failed), the last: " + why;
+      for (const auto& [pair, why] : failures.pairs) {
+        const int c = graph->contour[static_cast<std::size_t>(pair.first)];
+        strike(c, [&] {
+          return strikes[static_cast<std::size_t>(c)] >= kFailureStrikes
+                     ? "its trajectories failed the checks in " + std::to_string(kFailureStrikes) +
+                           " rounds of verification (each round without the pairs that failed), the last: " + why
+                     : "its trajectories still failed the checks " + rounds_out + ", the last: " + why;
         });
+      }
+      if (last) extra_round = true;
       if (!struck.empty()) {
         if (without_contours(p, control, struck, *conn, planned, graph, r) == Rebuilt::kStop) return r;
         restart();
@@ -594,7 +618,7 @@ class Planner {
   // Cuts the decoded plan of `r` (its tour from the free node) before its first failure of `failures`: a
   // task whose pair fails goes with everything after it; a failing move keeps the task before it. The
   // contours cut off are not planned (skipped, unfinished), the tour cost and the metrics are the cut plan's.
-  void cut_before_failure(PlanResult& r, const Graph& g, const Failures& failures) const {
+  void cut_before_failure(PlanResult& r, const Graph& g, const Failures& failures, const char* stopped_by) const {
     const std::vector<int>& tour = r.tour;
     const std::size_t n = r.plan.sequence.size();
     const std::string* why = nullptr;  // the failure the plan is cut at
@@ -618,7 +642,6 @@ class Planner {
         break;
       }
     }
-    const char* stopped_by = r.interrupted == Interruption::kCancelled ? "the run was cancelled" : "the deadline passed";
     for (std::size_t k = keep; k < n; ++k) {
       ContourSummary& s = r.contours[static_cast<std::size_t>(g.contour[static_cast<std::size_t>(tour[1 + 2 * k])])];
       s.skipped = s.unfinished = true;
