@@ -187,10 +187,11 @@ struct PlanOptions {
   /// machine's speed and load, and the result says so (solver stop reason "time limit").
   double time_limit = std::numeric_limits<double>::infinity();
   /// Rounds of solve → verify the plan's trajectories with every filter → remove the failing pairs; the
-  /// last round's plan must pass (otherwise status kInfeasible). Matters when the connectivity step uses
-  /// cheaper checks than the configurations (CellPlanning: collision only at the sampled points), and with
-  /// acceleration limits, where a decoded trajectory cannot be smoothed (measured: sheet 2 rounds,
-  /// plateaus38 7, walls 24).
+  /// last round's plan must pass (otherwise status kInfeasible; with skip_unreachable the contours that
+  /// failed in it are left out and one more round solved without them). Matters when the connectivity step
+  /// uses cheaper checks than the configurations (CellPlanning: collision only at the sampled points), and
+  /// with acceleration limits, where a decoded trajectory cannot be smoothed (measured: sheet 2 rounds,
+  /// plateaus38 2–6, walls 4–5, pipe 17).
   std::size_t verify_rounds = 32;
   /// Intertask moves sampled along the joint-linear path for the flange-travel metric.
   std::size_t move_samples = 32;
