@@ -278,22 +278,25 @@ TEST(PlanControl, ADeadlineInThePastStopsAtOnceAndSaysSo) {
   for (const auto& k : r.plan.skipped) EXPECT_NE(k.reason.find("deadline"), std::string::npos) << k.reason;
 }
 
+// A planner of the sheet whose verifier rejects every trajectory of contour `hard`.
+std::unique_ptr<sq::Planner<Sys, Time>> rejecting_planner(const Sheet& s, const std::string& hard, sq::PlanOptions o) {
+  auto planner = std::make_unique<sq::Planner<Sys, Time>>(s.sys, std::move(o), Time(s.sys.limits()));
+  planner->set_verifier([hard](const laserseq::io::PlanDescription& plan) {
+    std::vector<sq::RejectedTask> out;
+    for (std::size_t k = 0; k < plan.sequence.size(); ++k)
+      if (plan.sequence[k].contour == hard) out.push_back({k, "the test's verifier rejects it"});
+    return out;
+  });
+  return planner;
+}
+
 // A verifier that rejects every trajectory of one contour: each round removes that task's pair and the next
 // pair fails too. After kFailureStrikes rounds the contour is left out, named with the verifier's reason,
 // and the rest is planned (not "still fails the checks" after the last round, with no plan at all).
 TEST(PlanControl, AContourWhoseTrajectoriesAlwaysFailIsLeftOutAndTheRestPlanned) {
   const Sheet& s = sheet();
   const std::string hard = s.world[1].id();
-  auto rejecting = [&](sq::PlanOptions o) {
-    auto planner = std::make_unique<sq::Planner<Sys, Time>>(s.sys, std::move(o), Time(s.sys.limits()));
-    planner->set_verifier([hard](const laserseq::io::PlanDescription& plan) {
-      std::vector<sq::RejectedTask> out;
-      for (std::size_t k = 0; k < plan.sequence.size(); ++k)
-        if (plan.sequence[k].contour == hard) out.push_back({k, "the test's verifier rejects it"});
-      return out;
-    });
-    return planner;
-  };
+  auto rejecting = [&](sq::PlanOptions o) { return rejecting_planner(s, hard, std::move(o)); };
   sq::PlanOptions o = small(2);
   o.skip_unreachable = true;
   const sq::PlanResult r = rejecting(o)->plan(s.world);
@@ -320,16 +323,7 @@ TEST(PlanControl, AContourWhoseTrajectoriesAlwaysFailIsLeftOutAndTheRestPlanned)
 TEST(PlanControl, WhenTheRoundsRunOutTheContoursThatFailedInTheLastAreLeftOut) {
   const Sheet& s = sheet();
   const std::string hard = s.world[1].id();
-  auto rejecting = [&](sq::PlanOptions o) {
-    auto planner = std::make_unique<sq::Planner<Sys, Time>>(s.sys, std::move(o), Time(s.sys.limits()));
-    planner->set_verifier([hard](const laserseq::io::PlanDescription& plan) {
-      std::vector<sq::RejectedTask> out;
-      for (std::size_t k = 0; k < plan.sequence.size(); ++k)
-        if (plan.sequence[k].contour == hard) out.push_back({k, "the test's verifier rejects it"});
-      return out;
-    });
-    return planner;
-  };
+  auto rejecting = [&](sq::PlanOptions o) { return rejecting_planner(s, hard, std::move(o)); };
   sq::PlanOptions o = small(2);
   o.verify_rounds = 3;  // fewer than kFailureStrikes
   o.skip_unreachable = true;
