@@ -3,7 +3,9 @@
 /// The E-GTSP solver's options, statistics and result (gtsp/solver.hpp holds the solver), apart from it so
 /// that result types can hold them without the solver's templates.
 
+#include <chrono>
 #include <cstdint>
+#include <ctime>
 #include <functional>
 #include <limits>
 #include <string>
@@ -62,6 +64,22 @@ struct SolverOptions {
   /// True when the options are usable; otherwise writes the reason to `*why` (when given).
   [[nodiscard]] bool is_valid(std::string* why = nullptr) const;
 };
+
+/// Seconds on `clock` (SolverOptions::Clock) from an arbitrary origin: what a solver's time limit and
+/// reported times are measured with. ThreadCpu falls back to wall time where POSIX thread CPU clocks are
+/// missing.
+[[nodiscard]] inline double clock_seconds(SolverOptions::Clock clock) noexcept {
+#if defined(CLOCK_THREAD_CPUTIME_ID)
+  if (clock == SolverOptions::Clock::ThreadCpu) {
+    timespec ts{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+  }
+#else
+  (void)clock;
+#endif
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
 
 /// Why the solver stopped.
 enum class StopReason { TimeLimit, IterationLimit, StallLimit, Target, Callback, Cancelled, Deadline };

@@ -2,10 +2,8 @@
 // The memetic E-GTSP solver behind laserseq::gtsp::solve. Private: include laserseq/gtsp/solver.hpp.
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdint>
-#include <ctime>
 #include <limits>
 #include <numeric>
 #include <span>
@@ -16,6 +14,7 @@
 #include "laserseq/core/error.hpp"
 #include "laserseq/core/random.hpp"
 #include "laserseq/gtsp/instance.hpp"
+#include "laserseq/gtsp/solver_options.hpp"
 
 namespace laserseq::gtsp::detail {
 
@@ -116,16 +115,7 @@ class Memetic {
   double c(int i, int j) const { return static_cast<double>(inst_.cost()(i, j)); }
   int cluster(int v) const { return cl_.cluster_of(v); }
   double elapsed() const { return now() - start_; }
-  double now() const {
-#if defined(CLOCK_THREAD_CPUTIME_ID)
-    if (opt_.clock == SolverOptions::Clock::ThreadCpu) {
-      timespec ts{};
-      clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-      return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-    }
-#endif
-    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-  }
+  double now() const { return clock_seconds(opt_.clock); }
   int next(int k) const { return k + 1 == m_ ? 0 : k + 1; }
   int prev(int k) const { return k == 0 ? m_ - 1 : k - 1; }
 
