@@ -4,8 +4,10 @@
 // peak memory, the E-GTSP size and the Table 2 metrics next to the paper's; with several seeds, one row per
 // seed (steps, end to end, intertask time). Run in Release:
 //   bench_plan [--threads 2] [--seeds 1,2,3] [--stall N] [--entry-stall N] [--population N] [--time-limit S] [--dense] [--dense-samples K] [--baselines] [--accelerations]
+//              [--sequencer contours|memetic] [--sequencers]
 // With --baselines: the table of baseline_table (below) on plateaus38, sheet and walls instead. With
-// --accelerations: every cell with the default acceleration limits (io::with_default_accelerations).
+// --accelerations: every cell with the default acceleration limits (io::with_default_accelerations). With
+// --sequencers: the table of sequencer_table (below), step 4's two searches side by side.
 #include <sys/resource.h>
 
 #include <chrono>
@@ -36,6 +38,8 @@ struct Args {
   bool reference = true;
   bool baselines = false;
   bool accelerations = false;  // the cells with io::with_default_accelerations
+  bool sequencers = false;     // the table of sequencer_table
+  laserseq::sequencing::Sequencer sequencer = laserseq::sequencing::Sequencer::kContourSearch;
   std::vector<std::uint64_t> seeds{1};
   std::size_t dense_samples = 100;
 };
@@ -52,11 +56,22 @@ laserseq::sequencing::PlanOptions options_of(const Args& a, std::uint64_t seed, 
   o.time_limit = a.time_limit;
   o.seed = seed;
   o.skip_unreachable = true;
+  o.sequencer = a.sequencer;
   o.samples_per_point = samples;
   if (a.stall >= 0) o.stall_limit = a.stall;
   if (a.entry_stall >= 0) o.entry_stall = a.entry_stall;
   if (a.population >= 0) o.population_size = a.population;
   return o;
+}
+
+// The dense variant: 380 contours on plateaus38's footprint.
+laserseq::geometry::Workpiece dense_workpiece() {
+  laserseq::geometry::PlateausOptions d;
+  d.closed_count = 240;
+  d.open_count = 140;
+  d.min_size = 0.01;
+  d.max_size = 0.045;
+  return laserseq::geometry::make_plateaus_workpiece(d);
 }
 
 // One row per seed: the steps, end to end, and the plan's figures.
@@ -139,8 +154,10 @@ void run(const char* name, laserseq::geometry::Workpiece w, const Args& a, std::
               ladders, layers, nodes, edges, ladders ? 1e3 * ladder_s / static_cast<double>(ladders) : 0.0);
   std::printf("skipped            %zu\n", r.plan.skipped.size());
   for (const auto& sk : r.plan.skipped) std::printf("  %s: %s\n", sk.contour.c_str(), sk.reason.c_str());
-  std::printf("solver             %lld generations, best after %.3f s of %.3f s (%s)\n",
-              static_cast<long long>(r.solver.iterations), r.solver.time_to_best, r.solver.time_total,
+  std::printf("solver             %s, %lld %s, best after %.3f s of %.3f s (%s)\n", r.plan.solver.name.c_str(),
+              static_cast<long long>(r.solver.iterations),
+              a.sequencer == laserseq::sequencing::Sequencer::kMemetic ? "generations" : "kicks", r.solver.time_to_best,
+              r.solver.time_total,
               laserseq::gtsp::to_string(r.solver.stop_reason));
   std::printf("lower bound        %.4f (%s, %zu iterations, %zu cuts, %.3f s): gap <= %.1f %% of the objective %.4f\n",
               r.bound.value, r.bound.method.c_str(), r.bound.iterations, r.bound.cuts, r.bound.seconds,
@@ -156,6 +173,38 @@ void run(const char* name, laserseq::geometry::Workpiece w, const Args& a, std::
   std::printf("process %.3f s, intertask %.3f s, cycle %.3f s\n", m.process_time, m.intertask_time, m.cycle_time);
   const auto check = laserseq::sequencing::check_plan(r.plan, w.contours, cell);
   std::printf("check: %s\n", check.ok() ? "ok" : check.summary().c_str());
+}
+
+// Step 4's two searches on the same instances (the same seed prepares the same E-GTSP): per workpiece, seed
+// and sequencer the solve step's wall time (every round), the search's kicks or generations, the objective
+// (the E-GTSP tour's cost), the plan's intertask and cycle time, the bound and the gap, the plan checker.
+// plateaus38 per seed of --seeds, the sheet and the walls with the first seed, the dense part with --dense.
+void sequencer_table(const Args& a) {
+  using laserseq::sequencing::Sequencer;
+  std::printf("\n== step 4: contour search and memetic solver on the same E-GTSPs, %u threads ==\n", a.threads);
+  std::printf("%-11s %4s %-15s %8s %7s %10s %10s %9s %8s %7s %6s\n", "workpiece", "seed", "sequencer", "solve s",
+              "search", "objective", "intertask", "cycle", "bound", "gap", "check");
+  auto rows = [&](const char* name, const laserseq::geometry::Workpiece& w, std::uint64_t seed, std::size_t samples) {
+    const laserseq::io::CellDescription cell = cell_of(w, a);
+    for (const Sequencer s : {Sequencer::kMemetic, Sequencer::kContourSearch}) {
+      Args b = a;
+      b.sequencer = s;
+      const laserseq::planning::CellPlanning planning(cell, w.contours, options_of(b, seed, samples));
+      const laserseq::sequencing::PlanResult r = planning.plan();
+      const bool checked = r.has_plan() && laserseq::sequencing::check_plan(r.plan, w.contours, cell).ok();
+      std::printf("%-11s %4llu %-15s %8.3f %7lld %10.4f %10.4f %9.3f %8.4f %6.1f%% %6s\n", name,
+                  static_cast<unsigned long long>(seed), laserseq::sequencing::to_string(s),
+                  r.times[laserseq::sequencing::Step::kSolve], static_cast<long long>(r.solver.iterations), r.tour_cost,
+                  r.plan.metrics.intertask_time, r.plan.metrics.cycle_time, r.bound.value,
+                  100.0 * r.bound.gap(r.tour_cost), checked ? "ok" : "FAIL");
+      if (!r.ok()) std::printf("    %s: %s\n", laserseq::sequencing::to_string(r.status), r.message.c_str());
+      std::fflush(stdout);
+    }
+  };
+  for (const std::uint64_t seed : a.seeds) rows("plateaus38", laserseq::geometry::make_plateaus_workpiece(), seed, 100);
+  rows("sheet", laserseq::geometry::make_example_workpiece("sheet"), a.seeds.front(), 100);
+  rows("walls", laserseq::geometry::make_example_workpiece("walls"), a.seeds.front(), 100);
+  if (a.dense) rows("dense", dense_workpiece(), a.seeds.front(), a.dense_samples);
 }
 
 // The baselines on the example workpieces, per seed: (a) what CAM tools do today — Cartesian
@@ -230,6 +279,16 @@ int main(int argc, char** argv) {
         p = q + 1;
       }
       if (a.seeds.empty()) a.seeds.push_back(1);
+    } else if (s == "--sequencers") {
+      a.sequencers = true;
+    } else if (s == "--sequencer") {
+      const std::string v = value();
+      if (v != "contours" && v != "memetic") {
+        std::fprintf(stderr, "--sequencer: contours or memetic, not %s\n", v.c_str());
+        return 2;
+      }
+      a.sequencer = v == "memetic" ? laserseq::sequencing::Sequencer::kMemetic
+                                   : laserseq::sequencing::Sequencer::kContourSearch;
     } else if (s == "--baselines") {
       a.baselines = true;
     } else if (s == "--accelerations") {
@@ -244,12 +303,17 @@ int main(int argc, char** argv) {
     } else {
       std::fprintf(stderr,
                    "usage: bench_plan [--threads N] [--seeds 1,2,…] [--stall N] [--entry-stall N] [--population N] [--time-limit S] "
-                   "[--dense | --dense-only] [--dense-samples K] [--baselines] [--accelerations]\n");
+                   "[--dense | --dense-only] [--dense-samples K] [--baselines] [--accelerations] [--sequencer contours|memetic] "
+                   "[--sequencers]\n");
       return 2;
     }
   }
   if (a.baselines) {
     baseline_table(a);
+    return 0;
+  }
+  if (a.sequencers) {
+    sequencer_table(a);
     return 0;
   }
   if (a.reference) {
@@ -258,14 +322,8 @@ int main(int argc, char** argv) {
   }
   std::fflush(stdout);
   if (a.dense) {
-    laserseq::geometry::PlateausOptions d;
-    d.closed_count = 240;
-    d.open_count = 140;
-    d.min_size = 0.01;
-    d.max_size = 0.045;
     try {
-      run("dense: 380 contours on the same footprint", laserseq::geometry::make_plateaus_workpiece(d), a,
-          a.dense_samples);
+      run("dense: 380 contours on the same footprint", dense_workpiece(), a, a.dense_samples);
     } catch (const laserseq::Error& e) {
       std::printf("dense variant: %s\n", e.what());
     }

@@ -30,6 +30,9 @@ public enum Step { EntryPoints = 0, Configurations = 1, Connectivity = 2, Solve 
 /// <summary>What the E-GTSP minimises (ls_metric, the tool's --metric).</summary>
 public enum Metric { Auto = 0, PerJointTime = 1, Synchronised = 2 }
 
+/// <summary>Step 4's search (ls_sequencer).</summary>
+public enum Sequencer { Contours = 0, Memetic = 1 }
+
 /// <summary>Length unit of a written plan file (ls_unit).</summary>
 public enum Unit { Millimetre = 0, Metre = 1 }
 
@@ -114,6 +117,14 @@ internal static class Native {
   internal static extern Status ls_options_set_time_limit(IntPtr o, double v, out IntPtr e);
   [DllImport(Lib, CallingConvention = Cdecl)]
   internal static extern Status ls_options_set_stall(IntPtr o, long v, out IntPtr e);
+  [DllImport(Lib, CallingConvention = Cdecl)]
+  internal static extern Status ls_options_set_sequencer(IntPtr o, Sequencer v, out IntPtr e);
+  [DllImport(Lib, CallingConvention = Cdecl)]
+  internal static extern Status ls_options_set_search_stall(IntPtr o, long v, out IntPtr e);
+  [DllImport(Lib, CallingConvention = Cdecl)]
+  internal static extern Status ls_options_set_kicks(IntPtr o, long v, out IntPtr e);
+  [DllImport(Lib, CallingConvention = Cdecl)]
+  internal static extern Status ls_options_set_chains(IntPtr o, long v, out IntPtr e);
   [DllImport(Lib, CallingConvention = Cdecl)]
   internal static extern Status ls_options_set_iterations(IntPtr o, long v, out IntPtr e);
   [DllImport(Lib, CallingConvention = Cdecl)]
@@ -257,6 +268,10 @@ public sealed class Options : IDisposable {
   /// <summary>Seconds from the start of Planner.Plan; double.PositiveInfinity for none.</summary>
   public double Deadline { set { Set<double>(Native.ls_options_set_deadline, value); } }
   public double TimeLimit { set { Set<double>(Native.ls_options_set_time_limit, value); } }
+  public Sequencer Sequencer { set { Set<Sequencer>(Native.ls_options_set_sequencer, value); } }
+  public long SearchStall { set { Set<long>(Native.ls_options_set_search_stall, value); } }
+  public long Kicks { set { Set<long>(Native.ls_options_set_kicks, value); } }
+  public long Chains { set { Set<long>(Native.ls_options_set_chains, value); } }
   public long Stall { set { Set<long>(Native.ls_options_set_stall, value); } }
   public long Iterations { set { Set<long>(Native.ls_options_set_iterations, value); } }
   public long Population { set { Set<long>(Native.ls_options_set_population, value); } }

@@ -122,6 +122,12 @@ typedef enum ls_metric LS_ENUM_BASE {
   LS_METRIC_SYNCHRONISED = 2    /**< the synchronised trapezoidal move time */
 } ls_metric;
 
+/** Step 4's search (--sequencer). */
+typedef enum ls_sequencer LS_ENUM_BASE {
+  LS_SEQUENCER_CONTOURS = 0, /**< the contour search: moves on the contours' order (the default) */
+  LS_SEQUENCER_MEMETIC = 1   /**< the memetic E-GTSP solver on the configuration nodes */
+} ls_sequencer;
+
 /** Length unit of a written plan file (configurations: revolute joints in degrees, prismatic in this). */
 typedef enum ls_unit LS_ENUM_BASE {
   LS_UNIT_MILLIMETRE = 0, /**< mm (the tool's default) */
@@ -187,11 +193,19 @@ LS_API ls_status ls_options_set_entry_candidates(ls_options* options, int64_t ca
 LS_API ls_status ls_options_set_deadline(ls_options* options, double seconds, ls_error** error);
 /** Wall-clock safety net per E-GTSP solve, s, > 0; INFINITY for none (--time-limit). */
 LS_API ls_status ls_options_set_time_limit(ls_options* options, double seconds, ls_error** error);
-/** Solver generations without improvement before it stops, >= 0; 0 never (--stall). */
+/** Step 4's search: the contour search (the default) or the memetic solver (--sequencer). */
+LS_API ls_status ls_options_set_sequencer(ls_options* options, ls_sequencer sequencer, ls_error** error);
+/** Contour search: kicks without improvement before a chain stops, >= 0; 0 never (--search-stall). */
+LS_API ls_status ls_options_set_search_stall(ls_options* options, int64_t kicks, ls_error** error);
+/** Contour search: kicks per chain at most, >= 0; 0 none (--kicks). */
+LS_API ls_status ls_options_set_kicks(ls_options* options, int64_t kicks, ls_error** error);
+/** Contour search: independent chains, 1 … 64; the best wins, whatever the thread count (--chains). */
+LS_API ls_status ls_options_set_chains(ls_options* options, int64_t chains, ls_error** error);
+/** Memetic solver: generations without improvement before it stops, >= 0; 0 never (--stall). */
 LS_API ls_status ls_options_set_stall(ls_options* options, int64_t generations, ls_error** error);
-/** Solver generation limit per solve, >= 0; 0 none (--iterations). */
+/** Memetic solver: generation limit per solve, >= 0; 0 none (--iterations). */
 LS_API ls_status ls_options_set_iterations(ls_options* options, int64_t generations, ls_error** error);
-/** Tours in the solver's population: 0 (automatic) or 2 … 10000 (--population). */
+/** Memetic solver: tours in its population: 0 (automatic) or 2 … 10000 (--population). */
 LS_API ls_status ls_options_set_population(ls_options* options, int64_t tours, ls_error** error);
 /** Rounds of solve, verify, remove what failed, 1 … 1000 (--verify-rounds). */
 LS_API ls_status ls_options_set_verify_rounds(ls_options* options, int64_t rounds, ls_error** error);

@@ -412,6 +412,34 @@ ls_status ls_options_set_time_limit(ls_options* options, double seconds, ls_erro
                     [&](ls_options& o) { o.plan.time_limit = require_seconds(seconds, "time limit"); });
 }
 
+ls_status ls_options_set_sequencer(ls_options* options, ls_sequencer sequencer, ls_error** error) {
+  return set_option("ls_options_set_sequencer", options, error, [&](ls_options& o) {
+    if (sequencer != LS_SEQUENCER_CONTOURS && sequencer != LS_SEQUENCER_MEMETIC)
+      fail(LS_INVALID_ARGUMENT, "sequencer " + std::to_string(static_cast<int>(sequencer)) +
+                                    " is not LS_SEQUENCER_CONTOURS or LS_SEQUENCER_MEMETIC");
+    o.plan.sequencer = sequencer == LS_SEQUENCER_MEMETIC ? sequencing::Sequencer::kMemetic
+                                                          : sequencing::Sequencer::kContourSearch;
+  });
+}
+
+ls_status ls_options_set_search_stall(ls_options* options, int64_t kicks, ls_error** error) {
+  return set_option("ls_options_set_search_stall", options, error, [&](ls_options& o) {
+    o.plan.contour_search.stall = require_range(kicks, 0, std::numeric_limits<std::int64_t>::max(), "search stall");
+  });
+}
+
+ls_status ls_options_set_kicks(ls_options* options, int64_t kicks, ls_error** error) {
+  return set_option("ls_options_set_kicks", options, error, [&](ls_options& o) {
+    o.plan.contour_search.kicks = require_range(kicks, 0, std::numeric_limits<std::int64_t>::max(), "kicks");
+  });
+}
+
+ls_status ls_options_set_chains(ls_options* options, int64_t chains, ls_error** error) {
+  return set_option("ls_options_set_chains", options, error, [&](ls_options& o) {
+    o.plan.contour_search.chains = static_cast<std::size_t>(require_range(chains, 1, 64, "chains"));
+  });
+}
+
 ls_status ls_options_set_stall(ls_options* options, int64_t generations, ls_error** error) {
   return set_option("ls_options_set_stall", options, error, [&](ls_options& o) {
     o.plan.stall_limit = require_range(generations, 0, std::numeric_limits<std::int64_t>::max(), "stall");

@@ -43,6 +43,7 @@ struct PlanArgs {
   std::string report;
   std::string unit = "mm";
   std::string metric = "auto";
+  std::string sequencer = "contours";  // PlanOptions::sequencer
   double deadline = std::numeric_limits<double>::infinity();
   sequencing::PlanOptions options;
   bool quiet = false;
@@ -170,8 +171,9 @@ void print_summary(const sequencing::PlanResult& r, double wall) {
     std::printf("  lower bound       %.4f (%s, %.3f s): gap ≤ %.1f %% of the objective (the E-GTSP over these\n"
                 "                    configurations and entry points)\n",
                 r.bound.value, r.bound.method.c_str(), r.bound.seconds, 100.0 * r.bound.gap(r.tour_cost));
-  std::printf("  solver            %lld generations, best after %.3f s of %.3f s (%s), %zu verification round%s\n",
-              static_cast<long long>(r.solver.iterations), r.solver.time_to_best, r.solver.time_total,
+  std::printf("  solver            %s, %lld %s, best after %.3f s of %.3f s (%s), %zu verification round%s\n",
+              r.plan.solver.name.c_str(), static_cast<long long>(r.solver.iterations),
+              r.plan.solver.name == "memetic" ? "generations" : "kicks", r.solver.time_to_best, r.solver.time_total,
               gtsp::to_string(r.solver.stop_reason), r.verification.rounds, r.verification.rounds == 1 ? "" : "s");
   std::string rebuilt;
   for (const auto& c : r.contours)
@@ -193,6 +195,7 @@ int run_plan(PlanArgs& a) {
   if (a.contours.empty() != a.cell.empty())
     throw Error("plan: give both --contours and --cell, or neither (the built-in reference workpiece)");
   if (!(a.deadline > 0)) throw Error("plan: --deadline must be positive (seconds; inf for none)");
+  a.options.sequencer = a.sequencer == "memetic" ? sequencing::Sequencer::kMemetic : sequencing::Sequencer::kContourSearch;
   if (a.options.max_draws_per_point < a.options.samples_per_point)
     throw Error("plan: --max-draws (" + std::to_string(a.options.max_draws_per_point) + ") must be at least --samples (" +
                 std::to_string(a.options.samples_per_point) + ")");
@@ -360,13 +363,28 @@ Command add_plan_command(CLI::App& app) {
   sub->add_option("--time-limit", a.options.time_limit,
                   "Wall-clock safety net per E-GTSP solve, s (inf: none; when it bites the plan depends on the machine)")
       ->capture_default_str();
-  sub->add_option("--iterations", a.options.iteration_limit, "E-GTSP solver generation limit per solve (0: none)")
+  sub->add_option("--sequencer", a.sequencer,
+                  "Step 4's search: contours (moves on the contours' order, their configurations found exactly) or "
+                  "memetic (the E-GTSP solver on the configuration nodes)")
+      ->check(CLI::IsMember({"contours", "memetic"}))
+      ->capture_default_str();
+  sub->add_option("--kicks", a.options.contour_search.kicks, "Contour search: kicks at most per chain (0: none)")
+      ->capture_default_str();
+  sub->add_option("--search-stall", a.options.contour_search.stall,
+                  "Contour search: stop a chain after this many kicks without improvement (0: never)")
+      ->capture_default_str();
+  sub->add_option("--chains", a.options.contour_search.chains,
+                  "Contour search: independent chains, the best wins (run on the threads; the plan does not depend on "
+                  "their number)")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{64}))
+      ->capture_default_str();
+  sub->add_option("--iterations", a.options.iteration_limit, "Memetic solver: generation limit per solve (0: none)")
       ->capture_default_str();
   sub->add_option("--stall", a.options.stall_limit,
-                  "Stop the solver after this many generations without improvement (0: never)")
+                  "Memetic solver: stop after this many generations without improvement (0: never)")
       ->capture_default_str();
   sub->add_option("--population", a.options.population_size,
-                  "Tours in the E-GTSP solver's population (0: picked from the instance size; at most 10000)")
+                  "Memetic solver: tours in its population (0: picked from the instance size; at most 10000)")
       ->check(CLI::Range(0, 10000))
       ->capture_default_str();
   sub->add_option("--entry-candidates", a.options.entry_candidates,

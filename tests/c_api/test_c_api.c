@@ -240,6 +240,13 @@ static void test_options(void) {
   EXPECT(ls_planner_create_builtin("sheet", o, &planner, &error), LS_INVALID_ARGUMENT, "max_draws_per_point");
   CHECK(planner == NULL);
   EXPECT_OK(ls_options_set_max_draws(o, 1000, &error));
+  EXPECT_OK(ls_options_set_search_stall(o, 0, &error));
+  EXPECT_OK(ls_options_set_kicks(o, 0, &error)); /* with no time limit the contour search would never stop */
+  EXPECT(ls_planner_create_builtin("sheet", o, &planner, &error), LS_INVALID_ARGUMENT, "never stops");
+  CHECK(planner == NULL);
+  EXPECT(ls_options_set_chains(o, 0, &error), LS_INVALID_ARGUMENT, "chains");
+  EXPECT(ls_options_set_sequencer(o, (ls_sequencer)7, &error), LS_INVALID_ARGUMENT, "LS_SEQUENCER_MEMETIC");
+  EXPECT_OK(ls_options_set_sequencer(o, LS_SEQUENCER_MEMETIC, &error)); /* its own limits apply */
   EXPECT_OK(ls_options_set_stall(o, 0, &error));
   EXPECT_OK(ls_options_set_iterations(o, 0, &error)); /* with no time limit the solver would never stop */
   EXPECT(ls_planner_create_builtin("sheet", o, &planner, &error), LS_INVALID_ARGUMENT, "never stops");

@@ -2,7 +2,8 @@
 /// @file
 /// Step 4 of the pipeline: the configuration E-GTSP (the graph of sequencing/transform.hpp) built from
 /// what steps 1–3 found, and its solve: the solver's options with the structure it cannot see from sampled
-/// costs (neighbour hints), a warm start in the order of step 1's Cartesian tour, and the run.
+/// costs (neighbour hints), a warm start in the order of step 1's Cartesian tour, and the run — by the
+/// contour search (sequencing/contour_search.hpp, the default) or the memetic solver (PlanOptions::sequencer).
 ///
 /// Example (another solver between the steps: export the instance, decode its tour with `decode_tour`):
 /// @code
@@ -28,6 +29,7 @@
 #include "laserseq/gtsp/solver.hpp"
 #include "laserseq/sequencing/configurations.hpp"
 #include "laserseq/sequencing/contour_connectivity.hpp"
+#include "laserseq/sequencing/contour_search.hpp"
 #include "laserseq/sequencing/options.hpp"
 #include "laserseq/sequencing/transform.hpp"
 
@@ -169,11 +171,32 @@ gtsp::SolverOptions config_solver_options(const PlanOptions& options, const Conf
   return so;
 }
 
-/// Solves the configuration E-GTSP of `graph` with the built-in solver.
+/// Solves the configuration E-GTSP of `graph` with the built-in memetic solver.
 template <class Config, class Metric>
 gtsp::Solution solve_config_graph(const std::shared_ptr<const ConfigGraph<Config, Metric>>& graph,
                                   const gtsp::SolverOptions& options) {
   return gtsp::solve(make_instance(graph), options);
+}
+
+/// Solves the configuration E-GTSP of `graph` with `sequencer`: the memetic solver with `options`, or the
+/// contour search with `limits` (its chains on `threads` workers) and, from `options`, the seed, warm start (its order of contours), time
+/// limit and clock, target, stop condition and progress callback.
+template <class Config, class Metric>
+gtsp::Solution solve_sequence(const std::shared_ptr<const ConfigGraph<Config, Metric>>& graph, Sequencer sequencer,
+                              const gtsp::SolverOptions& options, const ContourSearchLimits& limits,
+                              unsigned threads = 1) {
+  if (sequencer == Sequencer::kMemetic) return solve_config_graph(graph, options);
+  ContourSearchOptions o;
+  o.limits = limits;
+  o.seed = options.seed;
+  o.warm_start = options.warm_start;
+  o.time_limit = options.time_limit;
+  o.clock = options.clock;
+  o.target = options.target;
+  o.stop = options.stop;
+  o.progress = options.progress;
+  o.threads = threads;
+  return contour_search(*graph, o);
 }
 
 }  // namespace laserseq::sequencing

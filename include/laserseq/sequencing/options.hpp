@@ -135,6 +135,44 @@ struct BoundOptions {
   }
 };
 
+/// Which search step 4 runs.
+enum class Sequencer {
+  /// The contour search (sequencing/contour_search.hpp): moves on the order of the contours, the best
+  /// configurations of an order found exactly. The default: plateaus38 0.709–0.729 s against the memetic
+  /// solver's 0.729 s (docs/design.md, "Step 4").
+  kContourSearch,
+  /// The memetic E-GTSP solver on the configuration E-GTSP's nodes (gtsp/solver.hpp), as the reference
+  /// paper solves it with GLKH.
+  kMemetic,
+};
+
+/// The name of a sequencer: "contour search" or "memetic" (the plan file's solver name).
+[[nodiscard]] constexpr const char* to_string(Sequencer s) noexcept {
+  return s == Sequencer::kMemetic ? "memetic" : "contour search";
+}
+
+/// The work budget of the contour search (sequencing/contour_search.hpp), in kicks (a perturbation of the
+/// order and the descent after it): a count, not seconds, so that the plan does not depend on the machine.
+/// Plain data; check with `validate`.
+struct ContourSearchLimits {
+  std::int64_t kicks = 0;    ///< kicks at most per chain; 0 for no limit
+  std::int64_t stall = 200;  ///< a chain stops after this many kicks without a better tour; 0 for never
+  /// Independent searches from the same start, each with its own seed, run on the pipeline's threads; the
+  /// best tour wins. The plan does not depend on the thread count.
+  std::size_t chains = 2;
+  /// Insertion places tried per contour: next to its `neighbours` nearest contours; 0 (or at least the
+  /// number of contours) for every place.
+  std::size_t neighbours = 16;
+  /// Memory for the tables of moves between contours that follow each other in the orders searched (each
+  /// exits × entries doubles, computed once), bytes; beyond it the metric is evaluated again for every
+  /// move. Speed only: the search is the same with any value.
+  std::size_t table_memory = std::size_t{256} << 20;
+  /// Throws laserseq::Error naming `where` and the field for a value out of range.
+  void validate(std::string_view where = "ContourSearchLimits") const {
+    if (kicks < 0 || stall < 0) throw Error(std::string(where) + ": kicks and stall must be >= 0 (0 for none)");
+  }
+};
+
 /// Options of the pipeline. Plain data; check with `validate`. Every budget that decides the plan is
 /// counted in work (draws, generations, rounds), never in seconds, so that the same input and seed give the
 /// same plan on any machine and under any load; wall-clock limits are safety nets (`time_limit`, and the
@@ -174,11 +212,15 @@ struct PlanOptions {
   double interpolation_tolerance = 2e-5;
 
   // 4. E-GTSP.
-  std::int64_t iteration_limit = 0;  ///< solver generation limit per solve, 0 for none
-  /// The solver stops after this many generations without a better tour (0: never; then give an
+  /// The search: the contour search (its budget in `contour_search`) or the memetic solver (its budget in
+  /// iteration_limit, stall_limit and population_size).
+  Sequencer sequencer = Sequencer::kContourSearch;
+  ContourSearchLimits contour_search;  ///< the contour search's budget
+  std::int64_t iteration_limit = 0;  ///< memetic solver: generation limit per solve, 0 for none
+  /// Memetic solver: it stops after this many generations without a better tour (0: never; then give an
   /// iteration limit). The default keeps the plan quality of a 3 s search on the reference workpiece.
   std::int64_t stall_limit = 3;
-  /// Tours in the solver's population (0: the solver picks from the instance size, 13 for the reference
+  /// Memetic solver: tours in its population (0: the solver picks from the instance size, 13 for the reference
   /// workpiece). The search starts from the entry-point order, polished, which on the reference workpiece is
   /// the best tour of every seed tried; filling a large population then costs most of the solve (a
   /// population of 4: the same plans as 13 for seeds 1–5, the solve 3× faster).
@@ -217,8 +259,12 @@ struct PlanOptions {
     if (!(time_limit > 0)) fail("time_limit must be positive (infinity for none)");
     if (iteration_limit < 0 || stall_limit < 0) fail("iteration_limit and stall_limit must be >= 0");
     if (population_size < 0 || population_size == 1) fail("population_size must be 0 (auto) or at least 2");
-    if (!std::isfinite(time_limit) && iteration_limit == 0 && stall_limit == 0)
+    if (sequencer == Sequencer::kMemetic && !std::isfinite(time_limit) && iteration_limit == 0 && stall_limit == 0)
       fail("with no time limit, give an iteration_limit or a stall_limit, or the solver never stops");
+    if (sequencer == Sequencer::kContourSearch && !std::isfinite(time_limit) && contour_search.kicks == 0 &&
+        contour_search.stall == 0)
+      fail("with no time limit, give contour_search.kicks or contour_search.stall, or the search never stops");
+    contour_search.validate(std::string(where) + ".contour_search");
     if (move_samples < 1 || move_samples > 1'000'000) fail("move_samples must lie in [1, 1000000]");
     if (verify_rounds < 1) fail("verify_rounds must be at least 1");
     if (!(interpolation_tolerance >= 0) || !std::isfinite(interpolation_tolerance))

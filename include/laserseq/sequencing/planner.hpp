@@ -454,6 +454,7 @@ class Planner {
         return true;
       };
     }
+    ContourSearchLimits search_limits = options_.contour_search;
     std::shared_ptr<const Graph> graph = p.graph;
     // The connectivity of this run: the prepared one until a contour is rebuilt with every filter (then a
     // copy), and the contours in the E-GTSP.
@@ -474,7 +475,7 @@ class Planner {
       // 4b. Solve.
       auto t0 = Clock::now();
       gtsp::Solution sol;
-      if (!guarded(r, Step::kSolve, [&] { sol = solve_config_graph(graph, so); })) return r;
+      if (!guarded(r, Step::kSolve, [&] { sol = solve_sequence(graph, options_.sequencer, so, search_limits, options_.threads); })) return r;
       const double took = seconds_since(t0);
       r.times.at(Step::kSolve) += took;
       r.solver.iterations += sol.stats.iterations;
@@ -607,11 +608,14 @@ class Planner {
       graph = without_failures(*graph, failures, r.verification.pairs_removed);
       so.warm_start = sol.tour;
       // Later rounds: the hard deadline only — unless the search steps' deadline has passed already (then the
-      // run is finishing: each round repairs the last tour with the smallest population, not a search that
-      // would take the time kept for decoding and verifying).
+      // run is finishing: each round repairs the last tour with the smallest population, or the descent and
+      // one kick, not a search that would take the time kept for decoding and verifying).
       const bool finishing = search.deadline() && Clock::now() >= *search.deadline();
       so.stop = finishing ? search : control.stop;
-      if (finishing) so.population_size = 2;  // the smallest population: the warm start and one more
+      if (finishing) {
+        so.population_size = 2;  // the smallest population: the warm start and one more
+        search_limits.kicks = 1;  // the descent from the last tour and one kick
+      }
     }
   }
 
@@ -1034,7 +1038,7 @@ class Planner {
     r.graph.metric = metric_.name();
     r.bound = p.bound;
     r.plan.joints = kinematics::joint_info(*system_);
-    r.plan.solver.name = "memetic";
+    r.plan.solver.name = to_string(options_.sequencer);
     r.plan.solver.seed = p.seed;
     return r;
   }
