@@ -93,7 +93,6 @@ TEST(ContourSearch, TheSameSeedGivesTheSameTour) {
 TEST(ContourSearch, StartsFromTheWarmStartsOrderAndNeverEndsAboveIt) {
   laserseq::Rng rng(6);
   const auto g = random_graph<MaxMetric>(rng, 30, 0.3);
-  const auto inst = sq::make_instance(g);
   sq::ContourSearchOptions o;
   o.limits.kicks = 1;
   const auto first = sq::contour_search(*g, o);
