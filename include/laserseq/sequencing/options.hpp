@@ -138,8 +138,8 @@ struct BoundOptions {
 /// Which search step 4 runs.
 enum class Sequencer {
   /// The contour search (sequencing/contour_search.hpp): moves on the order of the contours, the best
-  /// configurations of an order found exactly. The default: plateaus38 0.709–0.729 s against the memetic
-  /// solver's 0.729 s (docs/design.md, "Step 4").
+  /// configurations of an order found exactly. The default: plateaus38 seeds 1–5, mean intertask time
+  /// 0.7299 s against the memetic solver's 0.7445 s (docs/design.md, "Step 4: the contour search").
   kContourSearch,
   /// The memetic E-GTSP solver on the configuration E-GTSP's nodes (gtsp/solver.hpp), as the reference
   /// paper solves it with GLKH.
