@@ -22,6 +22,7 @@ list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")
 include(GNUInstallDirs)         # before any target names CMAKE_INSTALL_INCLUDEDIR
 include(laserseqDependencies)   # every find_package of the project, in one place
 include(laserseqWarnings)
+include(laserseqTestFlags)      # the tests' and examples' optimisation (laserseq_set_test_optimization)
 
 laserseq_find_core_dependencies()
 

@@ -11,6 +11,7 @@ function(laserseq_add_test name)
   target_compile_definitions(${name} PRIVATE LASERSEQ_SHARED_DATA_DIR="${LASERSEQ_SHARED_DATA_DIR}"
                                              LASERSEQ_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   laserseq_set_warnings(${name})
+  laserseq_set_test_optimization(${name})
   if(LASERSEQ_SANITIZE)
     # Under the sanitizers every step is 25–45× slower than in Release: the few tests that plan whole parts
     # with collision checks plan smaller ones there (#ifdef LASERSEQ_SANITIZED), the same code paths.

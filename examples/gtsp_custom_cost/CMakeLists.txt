@@ -1,3 +1,4 @@
 add_executable(example_gtsp_custom_cost main.cpp)
 target_link_libraries(example_gtsp_custom_cost PRIVATE laserseq::laserseq)
 laserseq_set_warnings(example_gtsp_custom_cost)
+laserseq_set_test_optimization(example_gtsp_custom_cost)

@@ -4,6 +4,7 @@ add_executable(test_report test_plan_report.cpp)
 target_link_libraries(test_report PRIVATE laserseq::report GTest::gtest GTest::gtest_main)
 target_include_directories(test_report PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 laserseq_set_warnings(test_report)
+laserseq_set_test_optimization(test_report)
 gtest_discover_tests(test_report TEST_PREFIX "report." DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600)
 
 if(TARGET laserseq_tool)
