@@ -7,6 +7,7 @@
 #include <laserseq/io/cell_file.hpp>
 #include <laserseq/io/cell_system.hpp>
 #include <laserseq/io/urdf.hpp>
+#include <laserseq/kinematics/opw_chain.hpp>
 #include <laserseq/kinematics/opw_fit.hpp>
 #include <laserseq/kinematics/robots.hpp>
 

@@ -20,7 +20,14 @@
 #include "laserseq/geometry/contour.hpp"
 #include "laserseq/io/cell_file.hpp"
 #include "laserseq/io/example_cell.hpp"  // default_cell()
-#include "laserseq/kinematics.hpp"
+// The kinematics headers this needs, not the module's umbrella: the umbrella also brings the numeric
+// inverse, the OPW fit and the linear track, whose inline code cost every includer ~1.4 s of g++ (47 of
+// the 109 translation units of a full build include this header).
+#include "laserseq/kinematics/joint_limits.hpp"
+#include "laserseq/kinematics/opw.hpp"
+#include "laserseq/kinematics/robots.hpp"
+#include "laserseq/kinematics/scanner.hpp"
+#include "laserseq/kinematics/system.hpp"
 
 namespace laserseq::io {
 
