@@ -1,10 +1,11 @@
 # The plan report: the library's page (unit tests), and the page in a real browser (headless Chromium).
 # (laserseq_add_test's steps, with "report." before every case's name, so that `ctest -R report` runs them.)
 add_executable(test_report test_plan_report.cpp)
-target_link_libraries(test_report PRIVATE laserseq::report GTest::gtest GTest::gtest_main)
-target_include_directories(test_report PRIVATE ${PROJECT_SOURCE_DIR}/tests)
-laserseq_set_warnings(test_report)
-laserseq_set_test_optimization(test_report)
+laserseq_set_test_options(test_report)
+target_link_libraries(test_report PRIVATE laserseq::report)
+if(LASERSEQ_TEST_PCH)
+  target_precompile_headers(test_report REUSE_FROM laserseq_test_pch)
+endif()
 gtest_discover_tests(test_report TEST_PREFIX "report." DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600)
 
 if(TARGET laserseq_tool)
