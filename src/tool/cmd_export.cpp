@@ -125,11 +125,11 @@ int run_export(const ExportArgs& a) {
       std::printf("tasks      joint-linear between samples (--linear)\n");
     } else {
       std::printf("tasks      cubic splines on %zu of %zu sample intervals, the spot within %.3g m of the samples' "
-                  "path at every cycle (tolerance %.3g m); joint-linear on %zu (a joint at its speed limit) and %zu "
-                  "(the spline off the path), in %zu of %zu tasks\n",
-                  r.intervals - r.linear_for_speed - r.linear_for_path, r.intervals, r.max_spline_deviation,
-                  r.interpolation_tolerance, r.linear_for_speed, r.linear_for_path, r.linear_tasks.size(),
-                  plan.sequence.size());
+                  "path at every cycle (tolerance %.3g m); joint-linear on %zu (a joint at its speed limit), %zu "
+                  "(the spline off the path) and %zu (past a joint's position limit), in %zu of %zu tasks\n",
+                  r.intervals - r.linear_for_speed - r.linear_for_path - r.linear_for_limits, r.intervals,
+                  r.max_spline_deviation, r.interpolation_tolerance, r.linear_for_speed, r.linear_for_path,
+                  r.linear_for_limits, r.linear_tasks.size(), plan.sequence.size());
     }
     if (!r.retimed_tasks.empty())
       std::printf("corners    %zu tasks retimed so that their sharp corners fall on cycles (+%.6f s, a stretch "

@@ -100,6 +100,9 @@ struct ProgramReport {
   std::size_t intervals = 0;         ///< sample intervals of all tasks
   std::size_t linear_for_speed = 0;  ///< of them joint-linear because the spline exceeds a speed limit there
   std::size_t linear_for_path = 0;   ///< of them joint-linear because the spline leaves the path at a cycle
+  /// Of them joint-linear because the spline takes a joint past its position limit at a cycle (a trajectory
+  /// that runs along a limit: the samples are within it, the cubic between them overshoots).
+  std::size_t linear_for_limits = 0;
   /// m, the largest spot distance from the samples' polyline at a cycle on a spline interval
   double max_spline_deviation = 0;
   double interpolation_tolerance = 0;     ///< m, the tolerance the tasks were held to
@@ -323,9 +326,10 @@ struct TaskInterpolation {
   double cycle, tolerance, max_retime;
   std::vector<bool> at_rest;  // per joint: the spline clamped at rest at the task's ends (TaskSpline)
   Eigen::VectorXd max_acceleration;  // per joint, or empty: the limits of the clamped joints' accelerations
+  Eigen::VectorXd lower, upper;      // per joint: the position limits
 
   struct Stats {
-    std::size_t intervals = 0, fast = 0, off_path = 0;
+    std::size_t intervals = 0, fast = 0, off_path = 0, off_limits = 0;
     double deviation = 0;
   };
 
@@ -344,6 +348,11 @@ struct TaskInterpolation {
     for (std::size_t k = 0; k < cycles; ++k) {
       spline.eval(static_cast<double>(k) * cycle, q, qd, qdd, at);
       if (spline.linear(at)) continue;
+      if ((q.array() < lower.array()).any() || (q.array() > upper.array()).any()) {
+        spline.make_linear(at);
+        ++stats.off_limits;
+        continue;
+      }
       const Vec3 x = spot(q);
       double d = segment_distance(x, knots[at], knots[at + 1]);
       if (at > 0) d = std::min(d, segment_distance(x, knots[at - 1], knots[at]));
@@ -353,7 +362,7 @@ struct TaskInterpolation {
       else
         stats.deviation = std::max(stats.deviation, d);
     }
-    stats.off_path = spline.linear_intervals() - stats.fast;
+    stats.off_path = spline.linear_intervals() - stats.fast - stats.off_limits;
     return spline;
   }
 
@@ -449,8 +458,9 @@ struct TaskInterpolation {
     report.intervals += stats.intervals;
     report.linear_for_speed += stats.fast;
     report.linear_for_path += stats.off_path;
+    report.linear_for_limits += stats.off_limits;
     report.max_spline_deviation = std::max(report.max_spline_deviation, stats.deviation);
-    if (stats.fast + stats.off_path > 0 && !linear) report.linear_tasks.push_back(t.contour);
+    if (stats.fast + stats.off_path + stats.off_limits > 0 && !linear) report.linear_tasks.push_back(t.contour);
     report.missed_samples += missed.size();
     report.max_sample_miss = std::max(report.max_sample_miss, worst);
     return spline;
@@ -534,7 +544,8 @@ ProgramResult make_program(const System& system, const io::PlanDescription& plan
     for (int j = 0; j < System::kRobotDof; ++j) at_rest[static_cast<std::size_t>(j)] = true;
   const detail::TaskInterpolation<decltype(spot)> interpolation{spot, system.limits().max_velocity, cycle, tol,
                                                                 options.max_retime, std::move(at_rest),
-                                                                system.limits().max_acceleration};
+                                                                system.limits().max_acceleration,
+                                                                system.limits().lower, system.limits().upper};
   const auto& seq = plan.sequence;
   // Retimed tasks' samples (sized once: the splines point into them).
   std::vector<std::vector<io::TrajectoryPoint>> retimed(seq.size());
