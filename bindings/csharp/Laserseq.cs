@@ -126,6 +126,8 @@ internal static class Native {
   [DllImport(Lib, CallingConvention = Cdecl)]
   internal static extern Status ls_options_set_chains(IntPtr o, long v, out IntPtr e);
   [DllImport(Lib, CallingConvention = Cdecl)]
+  internal static extern Status ls_options_set_refine(IntPtr o, long v, out IntPtr e);
+  [DllImport(Lib, CallingConvention = Cdecl)]
   internal static extern Status ls_options_set_iterations(IntPtr o, long v, out IntPtr e);
   [DllImport(Lib, CallingConvention = Cdecl)]
   internal static extern Status ls_options_set_population(IntPtr o, long v, out IntPtr e);
@@ -272,6 +274,7 @@ public sealed class Options : IDisposable {
   public long SearchStall { set { Set<long>(Native.ls_options_set_search_stall, value); } }
   public long Kicks { set { Set<long>(Native.ls_options_set_kicks, value); } }
   public long Chains { set { Set<long>(Native.ls_options_set_chains, value); } }
+  public long Refine { set { Set<long>(Native.ls_options_set_refine, value); } }
   public long Stall { set { Set<long>(Native.ls_options_set_stall, value); } }
   public long Iterations { set { Set<long>(Native.ls_options_set_iterations, value); } }
   public long Population { set { Set<long>(Native.ls_options_set_population, value); } }

@@ -201,6 +201,11 @@ LS_API ls_status ls_options_set_search_stall(ls_options* options, int64_t kicks,
 LS_API ls_status ls_options_set_kicks(ls_options* options, int64_t kicks, ls_error** error);
 /** Contour search: independent chains, 1 … 64; the best wins, whatever the thread count (--chains). */
 LS_API ls_status ls_options_set_chains(ls_options* options, int64_t chains, ls_error** error);
+/**
+ * Step 4c: rounds of refining the tour's configurations within their redundancy, connecting them and searching
+ * again, 0 … 64; 0 none (--refine; default 2).
+ */
+LS_API ls_status ls_options_set_refine(ls_options* options, int64_t rounds, ls_error** error);
 /** Memetic solver: generations without improvement before it stops, >= 0; 0 never (--stall). */
 LS_API ls_status ls_options_set_stall(ls_options* options, int64_t generations, ls_error** error);
 /** Memetic solver: generation limit per solve, >= 0; 0 none (--iterations). */

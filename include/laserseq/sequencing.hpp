@@ -20,6 +20,7 @@
 #include "laserseq/sequencing/planner.hpp"
 #include "laserseq/sequencing/program.hpp"
 #include "laserseq/sequencing/program_check.hpp"
+#include "laserseq/sequencing/refinement.hpp"
 #include "laserseq/sequencing/result.hpp"
 #include "laserseq/sequencing/transform.hpp"
 #include "laserseq/sequencing/verify.hpp"

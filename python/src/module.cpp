@@ -256,7 +256,7 @@ Result plan(const py::object& contours, const py::object& cell, std::uint64_t se
             bool skip_unreachable, std::size_t probe_pairs, double interpolation_tolerance, std::size_t verify_rounds,
             std::int64_t stall, int population, std::int64_t iterations, double time_limit,
             const std::string& sequencer, std::int64_t search_stall, std::int64_t kicks, std::size_t chains,
-            const py::object& metric,
+            std::size_t refine, const py::object& metric,
             const py::object& sampler, const std::optional<double>& deadline, const Cancel* cancel,
             const py::object& progress) {
   Inputs in = inputs_of(contours, cell);
@@ -285,6 +285,7 @@ Result plan(const py::object& contours, const py::object& cell, std::uint64_t se
   options.contour_search.stall = search_stall;
   options.contour_search.kicks = kicks;
   options.contour_search.chains = chains;
+  options.refinement.rounds = refine;
   if (deadline && !(*deadline > 0)) throw py::value_error("plan: deadline must be positive (seconds; None for none)");
   // As the tool and the C API: contours with points far closer than the trajectory step are refused.
   io::check_point_spacing(in.contours, options.ladder.resolution, contours.is_none() ? "plateaus38" : "plan: contours",
@@ -735,7 +736,8 @@ void bind(py::module_& m) {
         py::arg("population") = d.population_size, py::arg("iterations") = d.iteration_limit,
         py::arg("time_limit") = d.time_limit, py::arg("sequencer") = "contours",
         py::arg("search_stall") = d.contour_search.stall, py::arg("kicks") = d.contour_search.kicks,
-        py::arg("chains") = d.contour_search.chains, py::arg("metric") = "auto", py::arg("sampler") = py::none(),
+        py::arg("chains") = d.contour_search.chains,
+        py::arg("refine") = d.refinement.rounds, py::arg("metric") = "auto", py::arg("sampler") = py::none(),
         py::arg("deadline") = py::none(), py::arg("cancel") = py::none(), py::arg("progress") = py::none(),
         "Plans contours on a cell (paths, or Contour objects and a Cell; neither: the built-in plateaus38, as "
         "`laserseq plan` does). Keywords mirror the tool's flags. metric: \"auto\", \"per-joint-time\", "

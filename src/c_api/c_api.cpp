@@ -440,6 +440,12 @@ ls_status ls_options_set_chains(ls_options* options, int64_t chains, ls_error** 
   });
 }
 
+ls_status ls_options_set_refine(ls_options* options, int64_t rounds, ls_error** error) {
+  return set_option("ls_options_set_refine", options, error, [&](ls_options& o) {
+    o.plan.refinement.rounds = static_cast<std::size_t>(require_range(rounds, 0, 64, "refinement rounds"));
+  });
+}
+
 ls_status ls_options_set_stall(ls_options* options, int64_t generations, ls_error** error) {
   return set_option("ls_options_set_stall", options, error, [&](ls_options& o) {
     o.plan.stall_limit = require_range(generations, 0, std::numeric_limits<std::int64_t>::max(), "stall");

@@ -175,6 +175,12 @@ void print_summary(const sequencing::PlanResult& r, double wall) {
               r.plan.solver.name.c_str(), static_cast<long long>(r.solver.iterations),
               r.plan.solver.name == "memetic" ? "generations" : "kicks", r.solver.time_to_best, r.solver.time_total,
               gtsp::to_string(r.solver.stop_reason), r.verification.rounds, r.verification.rounds == 1 ? "" : "s");
+  if (r.refinement.rounds > 0)
+    std::printf("  refinement        %zu round%s (%zu kept), %zu of %zu moves shortened, +%zu configurations, "
+                "objective %.4f -> %.4f, %.3f s\n",
+                r.refinement.rounds, r.refinement.rounds == 1 ? "" : "s", r.refinement.kept, r.refinement.shortened,
+                r.refinement.moves, r.refinement.configurations, r.refinement.before, r.refinement.after,
+                r.refinement.seconds);
   std::string rebuilt;
   for (const auto& c : r.contours)
     if (c.checked_while_processing) rebuilt += (rebuilt.empty() ? "" : ", ") + c.id;
@@ -290,7 +296,7 @@ int run_plan(PlanArgs& a) {
   stopped(r.interrupted, r.interrupted_in);
   const bool cancelled = signals.signal() != 0;
   if (!a.write_tour.empty() && !r.tour.empty())
-    gtsp::write_tour(a.write_tour, r.tour, planning::instance_name(prepared.identity()) + ".tour", r.tour_cost);
+    gtsp::write_tour(a.write_tour, r.tour, planning::instance_name(r.identity) + ".tour", r.tour_cost);
   if (!r.ok() && !r.has_plan()) {
     std::fprintf(stderr, "laserseq: plan: %s: %s\n", sequencing::to_string(r.status), r.message.c_str());
     if (cancelled) return 130;
@@ -377,6 +383,15 @@ Command add_plan_command(CLI::App& app) {
                   "Contour search: independent chains, the best wins (run on the threads; the plan does not depend on "
                   "their number)")
       ->check(CLI::Range(std::size_t{1}, std::size_t{64}))
+      ->capture_default_str();
+  sub->add_option("--refine", a.options.refinement.rounds,
+                  "Rounds of refining the tour's configurations within their redundancy, connecting them and "
+                  "searching again (0: none; 0 … 64)")
+      ->check(CLI::Range(std::size_t{0}, std::size_t{64}))
+      ->capture_default_str();
+  sub->add_option("--refine-evaluations", a.options.refinement.evaluations,
+                  "Refinement: metric evaluations per intertask move (10 … 10^6)")
+      ->check(CLI::Range(std::size_t{10}, std::size_t{1000000}))
       ->capture_default_str();
   sub->add_option("--iterations", a.options.iteration_limit, "Memetic solver: generation limit per solve (0: none)")
       ->capture_default_str();

@@ -38,7 +38,10 @@ struct Sheet {
 
 TEST(CellPlanning, PlansExportsAndDecodes) {
   const Sheet s;
-  const CellPlanning planning(s.cell, s.w.contours, small());
+  // Without step 4c: its tour is then one of the prepared E-GTSP, which the export and the decode use.
+  auto options = small();
+  options.refinement.rounds = 0;
+  const CellPlanning planning(s.cell, s.w.contours, options);
   const auto prepared = planning.prepare();
   ASSERT_EQ(prepared.status(), sq::PlanStatus::kOk) << prepared.message();
   EXPECT_GT(prepared.nodes(), 2 * s.w.contours.size());

@@ -158,6 +158,7 @@ TEST(TourBound, ATinyPartsBoundIsBelowItsExactOptimum) {
     o.iteration_limit = 100;
     o.seed = seed;
     o.threads = 1;
+    o.refinement.rounds = 0;  // the plan's instance is then the prepared one, whose bound is checked
     const laserseq::planning::BasicCellPlanning<> planning(cell, three, o);
     const auto prepared = planning.prepare();
     if (prepared.status != laserseq::sequencing::PlanStatus::kOk) continue;

@@ -299,6 +299,7 @@ TEST(PlanControl, AContourWhoseTrajectoriesAlwaysFailIsLeftOutAndTheRestPlanned)
   auto rejecting = [&](sq::PlanOptions o) { return rejecting_planner(s, hard, std::move(o)); };
   sq::PlanOptions o = small(2);
   o.skip_unreachable = true;
+  o.refinement.rounds = 0;  // the rounds counted below are the strikes' (refined pairs that fail take one more)
   const sq::PlanResult r = rejecting(o)->plan(s.world);
   ASSERT_TRUE(r.ok()) << r.message;
   EXPECT_EQ(r.plan.sequence.size(), s.world.size() - 1);

@@ -42,6 +42,9 @@ PlanOptions small_options(std::uint64_t seed = 1, unsigned threads = 1) {
   o.iteration_limit = 40;
   o.seed = seed;
   o.threads = threads;
+  // These tests look inside the prepared E-GTSP (its tour, nodes, export); step 4c, which plans a refined one,
+  // has tests of its own (test_refinement.cpp).
+  o.refinement.rounds = 0;
   return o;
 }
 

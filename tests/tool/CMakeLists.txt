@@ -99,7 +99,7 @@ file(MAKE_DIRECTORY ${plandir})
 set(small_sizes --samples 40 --samples-per-layer 30 --entry-candidates 24 --time-limit inf --iterations 30 -q)
 set(small ${small_sizes} --seed 3)
 laserseq_add_cli_test(cli_plan_sheet 0 "check: plan OK.*wrote .*sheet-plan\\.json and .*sheet-plan\\.svg"
-  plan --contours ${sheet}/contours.json --cell ${sheet}/cell.json ${small} --out ${plandir}/sheet-plan.json
+  plan --contours ${sheet}/contours.json --cell ${sheet}/cell.json ${small} --refine 0 --out ${plandir}/sheet-plan.json
   --svg ${plandir}/sheet-plan.svg --export-gtsp ${plandir}/sheet.gtsp --write-tour ${plandir}/sheet.tour)
 set_tests_properties(cli_plan_sheet PROPERTIES FIXTURES_SETUP plan_files TIMEOUT 300)
 laserseq_add_cli_test(cli_plan_checked_by_check 0 "plan OK"
@@ -107,6 +107,16 @@ laserseq_add_cli_test(cli_plan_checked_by_check 0 "plan OK"
 laserseq_add_cli_test(cli_plan_import_tour 0 "check: plan OK"
   plan --contours ${sheet}/contours.json --cell ${sheet}/cell.json ${small} --import-tour ${plandir}/sheet.tour
   --out ${plandir}/sheet-plan-imported.json --svg ${plandir}/sheet-plan-imported.svg)
+# With the refinement (step 4c, on by default) the tour is one of the refined E-GTSP, which its NAME says:
+# decoding it with the prepared instance is refused, not misread.
+laserseq_add_cli_test(cli_plan_refined_tour 0 "refinement +[12] rounds? \\([12] kept\\).*check: plan OK"
+  plan --contours ${sheet}/contours.json --cell ${sheet}/cell.json ${small_sizes} --seed 3
+  --write-tour ${plandir}/sheet-refined.tour)
+set_tests_properties(cli_plan_refined_tour PROPERTIES FIXTURES_SETUP refined_tour TIMEOUT 300)
+laserseq_add_cli_test(cli_plan_import_refined_tour 1 "sheet-refined\\.tour: the tour is of another E-GTSP"
+  plan --contours ${sheet}/contours.json --cell ${sheet}/cell.json ${small_sizes} --seed 3
+  --import-tour ${plandir}/sheet-refined.tour)
+set_tests_properties(cli_plan_import_refined_tour PROPERTIES FIXTURES_REQUIRED refined_tour TIMEOUT 300)
 # The tour of seed 3 imported into a run of seed 4: its NAME carries the other instance's identity.
 laserseq_add_cli_test(cli_plan_import_tour_other_instance 1 "sheet\\.tour: the tour is of another E-GTSP"
   plan --contours ${sheet}/contours.json --cell ${sheet}/cell.json ${small_sizes} --seed 4

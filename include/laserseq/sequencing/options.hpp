@@ -173,6 +173,32 @@ struct ContourSearchLimits {
   }
 };
 
+/// How the configurations of a solved tour are refined (sequencing/refinement.hpp, step 4c). Plain data; check with
+/// `validate`. Work budgets only (rounds, evaluations): the plan does not depend on the machine.
+struct RefinementOptions {
+  /// Rounds of refine → connectivity of the contours that got configurations → search again from the last
+  /// tour; the rounds stop early when one does not lower the tour's cost. 0: no refinement.
+  std::size_t rounds = 2;
+  /// Metric evaluations per move (each places both configurations: two scanner solutions and limit checks).
+  std::size_t evaluations = 400;
+  /// The margin kept inside the scanner's joint ranges and the incidence limits, as a fraction of each range
+  /// (of the cone's half-angle), in [0, 0.5): a configuration at the very rim of its limits leaves the
+  /// processing trajectory from it no room.
+  double margin = 0.05;
+  /// How far a robot joint may move from its configuration, in seconds at its speed limit, at most (the box
+  /// the optimiser searches: also at most the move's own cost, which bounds what it can gain).
+  double reach = 0.5;
+
+  /// Throws laserseq::Error naming `where` and the field for a value out of range.
+  void validate(std::string_view where = "RefinementOptions") const {
+    auto fail = [&](const std::string& what) { throw Error(std::string(where) + ": " + what); };
+    if (rounds > 64) fail("rounds must lie in [0, 64]");
+    if (evaluations < 10 || evaluations > 1'000'000) fail("evaluations must lie in [10, 1000000]");
+    if (!(margin >= 0 && margin < 0.5)) fail("margin must lie in [0, 0.5)");
+    if (!(reach > 0) || !std::isfinite(reach)) fail("reach must be finite and > 0 s");
+  }
+};
+
 /// Options of the pipeline. Plain data; check with `validate`. Every budget that decides the plan is
 /// counted in work (draws, generations, rounds), never in seconds, so that the same input and seed give the
 /// same plan on any machine and under any load; wall-clock limits are safety nets (`time_limit`, and the
@@ -216,6 +242,9 @@ struct PlanOptions {
   /// iteration_limit, stall_limit and population_size).
   Sequencer sequencer = Sequencer::kContourSearch;
   ContourSearchLimits contour_search;  ///< the contour search's budget
+  /// Step 4c: the tour's configurations refined within their redundancy, the contours that got refined
+  /// ones connected again and the search repeated (sequencing/refinement.hpp).
+  RefinementOptions refinement;
   std::int64_t iteration_limit = 0;  ///< memetic solver: generation limit per solve, 0 for none
   /// Memetic solver: it stops after this many generations without a better tour (0: never; then give an
   /// iteration limit). The default keeps the plan quality of a 3 s search on the reference workpiece.
@@ -265,6 +294,7 @@ struct PlanOptions {
         contour_search.stall == 0)
       fail("with no time limit, give contour_search.kicks or contour_search.stall, or the search never stops");
     contour_search.validate(std::string(where) + ".contour_search");
+    refinement.validate(std::string(where) + ".refinement");
     if (move_samples < 1 || move_samples > 1'000'000) fail("move_samples must lie in [1, 1000000]");
     if (verify_rounds < 1) fail("verify_rounds must be at least 1");
     if (!(interpolation_tolerance >= 0) || !std::isfinite(interpolation_tolerance))

@@ -30,17 +30,20 @@
 
 #include <algorithm>
 #include <chrono>
-#include <limits>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <exception>
+#include <functional>
+#include <limits>
+#include <map>
 #include <memory>
 #include <iomanip>
 #include <optional>
 #include <span>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -63,6 +66,7 @@
 #include "laserseq/sequencing/egtsp.hpp"
 #include "laserseq/sequencing/entry_points.hpp"
 #include "laserseq/sequencing/options.hpp"
+#include "laserseq/sequencing/refinement.hpp"
 #include "laserseq/sequencing/result.hpp"
 #include "laserseq/sequencing/transform.hpp"
 #include "laserseq/sequencing/verify.hpp"
@@ -228,6 +232,8 @@ class Planner {
  private:
   using Clock = std::chrono::steady_clock;
   using Graph = ConfigGraph<Config, GraphMetric>;
+  // Tasks whose trajectory could not be smoothed to the acceleration limits.
+  using UnsmoothedTasks = std::vector<sequencing::Unsmoothed>;
   static constexpr const char* kNothingPlannable = "no contour can be processed (all were skipped as unreachable)";
   static double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
@@ -442,18 +448,26 @@ class Planner {
     return p;
   }
 
-  PlanResult solve_with(const PreparedType& p, const PlanControl& control, const StopCondition& search) const {
-    if (p.status != PlanStatus::kOk) return unplanned(p);
+  PlanResult solve_with(const PreparedType& given, const PlanControl& control, const StopCondition& search) const {
+    if (given.status != PlanStatus::kOk) return unplanned(given);
+    // 4c. The refinement: the instance of its last kept round (then its tour is solved already) or `given`.
+    std::optional<PreparedType> refined;
+    std::optional<gtsp::Solution> first;
+    RefinementSummary refinement;
+    StepTimes refine_times;
+    if (options_.refinement.rounds > 0) {
+      PlanResult failed = base_result(given);
+      if (!refine_rounds(given, control, search, failed, refined, first, refinement)) return failed;
+      refine_times = failed.times;
+      for (std::size_t k = 0; k < refine_times.seconds.size(); ++k) refine_times.seconds[k] -= given.times.seconds[k];
+    }
+    const PreparedType& p = refined ? *refined : given;
     PlanResult r = base_result(p);
+    for (std::size_t k = 0; k < r.times.seconds.size(); ++k) r.times.seconds[k] += refine_times.seconds[k];
+    r.refinement = refinement;
     gtsp::SolverOptions so = config_solver_options(options_, *p.graph, search);
     so.warm_start = ordered_warm_start(*p.graph, p.planned, p.entry_points.order, p.input.size());
-    if (control.progress) {
-      so.progress = [&](const gtsp::Progress& g) {
-        const std::string detail = "best " + std::to_string(g.best_cost);
-        progress(control, Step::kSolve, static_cast<std::size_t>(g.iteration), 0, detail);
-        return true;
-      };
-    }
+    so.progress = solve_progress(control);
     ContourSearchLimits search_limits = options_.contour_search;
     std::shared_ptr<const Graph> graph = p.graph;
     // The connectivity of this run: the prepared one until a contour is rebuilt with every filter (then a
@@ -475,9 +489,15 @@ class Planner {
       // 4b. Solve.
       auto t0 = Clock::now();
       gtsp::Solution sol;
-      if (!guarded(r, Step::kSolve, [&] { sol = solve_sequence(graph, options_.sequencer, so, search_limits, options_.threads); })) return r;
-      const double took = seconds_since(t0);
-      r.times.at(Step::kSolve) += took;
+      if (round == 0 && first) {
+        sol = std::move(*first);  // the refinement's last search
+      } else if (!guarded(r, Step::kSolve, [&] { sol = solve_sequence(graph, options_.sequencer, so, search_limits, options_.threads); })) {
+        return r;
+      }
+      // The refinement's last search ran before the loop: its time, counted in the step's already.
+      const bool searched = round == 0 && refinement.rounds > 0;
+      const double took = searched ? refinement.search_seconds : seconds_since(t0);
+      if (!searched) r.times.at(Step::kSolve) += took;
       r.solver.iterations += sol.stats.iterations;
       r.solver.local_searches += sol.stats.local_searches;
       r.solver.restarts += sol.stats.restarts;
@@ -531,6 +551,16 @@ class Planner {
       // and one more round is solved without them (a part with a few hard contours still gets a plan of the
       // rest); a plan that fails in that one too is cut before its first failure.
       const bool last = round + 1 >= options_.verify_rounds;
+      // A trajectory from or to a refined configuration (step 4c) that fails: the contour's refined
+      // configurations go — every pair that uses one — instead of a strike against the contour, whose sampled
+      // configurations stay.
+      if (refined && !last && !extra_round) {
+        graph = without_refined(given, *graph, attempt.tour, failures, unsmoothed, r.verification.pairs_removed);
+        if (failures.pairs.empty() && unsmoothed.empty() && failures.moves.empty()) {
+          so.warm_start = sol.tour;
+          continue;
+        }
+      }
       if (extra_round) {
         cut_before_failure(attempt, *graph, failures, "the verification rounds ran out");
         if (!attempt.plan.sequence.empty()) {
@@ -616,6 +646,223 @@ class Planner {
         so.population_size = 2;  // the smallest population: the warm start and one more
         search_limits.kicks = 1;  // the descent from the last tour and one kick
       }
+    }
+  }
+
+  // The solver's progress as the run's (nothing without a callback).
+  std::function<bool(const gtsp::Progress&)> solve_progress(const PlanControl& control) const {
+    if (!control.progress) return {};
+    return [this, &control](const gtsp::Progress& g) {
+      const std::string detail = "best " + std::to_string(g.best_cost);
+      progress(control, Step::kSolve, static_cast<std::size_t>(g.iteration), 0, detail);
+      return true;
+    };
+  }
+
+  // Step 4c (PlanOptions::refinement): solves `given`'s E-GTSP, then per round refines the tour's
+  // configurations (refine_moves), adds them to the configuration sets, builds the connectivity of the
+  // contours that got some again (with the filters they were built with) and the E-GTSP and its bound, and
+  // searches it from the last tour; a round whose search does not lower the cost ends the rounds, and its
+  // instance is dropped. `refined` gets the instance of the last kept round (none kept: empty), `first` the
+  // last kept search's solution (of `refined`, or of `given`). False when the run ends (`r` says why).
+  bool refine_rounds(const PreparedType& given, const PlanControl& control, const StopCondition& search,
+                     PlanResult& r, std::optional<PreparedType>& refined, std::optional<gtsp::Solution>& first,
+                     RefinementSummary& summary) const {
+    gtsp::SolverOptions so = config_solver_options(options_, *given.graph, search);
+    so.warm_start = ordered_warm_start(*given.graph, given.planned, given.entry_points.order, given.input.size());
+    so.progress = solve_progress(control);
+    auto t0 = Clock::now();
+    gtsp::Solution best;
+    if (!guarded(r, Step::kSolve, [&] {
+          best = solve_sequence(given.graph, options_.sequencer, so, options_.contour_search, options_.threads);
+        }))
+      return false;
+    summary.search_seconds = seconds_since(t0);
+    r.times.at(Step::kSolve) += summary.search_seconds;
+    double search_seconds = 0;
+    const auto rounds_start = Clock::now();
+    summary.before = summary.after = best.cost;
+    const std::size_t m = given.input.size();
+    const PreparedType* cur = &given;
+    for (std::size_t round = 0; round < options_.refinement.rounds; ++round) {
+      if (search.check() != Interruption::kNone || !(best.cost < cur->graph->penalty)) break;
+      t0 = Clock::now();
+      RefinedMoves<Config> more;
+      if (!guarded(r, Step::kSolve, [&] {
+            more = refine_moves(*system_, filters_, cur->input, cur->processed, *cur->graph, best.tour,
+                                options_.refinement, options_.threads, search);
+          }))
+        return false;
+      ++summary.rounds;
+      summary.moves = more.moves;
+      summary.shortened = more.shortened;
+      r.times.at(Step::kSolve) += seconds_since(t0);
+      if (more.added() == 0 || search.check() != Interruption::kNone) break;
+
+      // The configurations added, the contours that got some connected again.
+      t0 = Clock::now();
+      PreparedType next = *cur;
+      std::vector<char> plain(m, 0), checked(m, 0);
+      for (const int ci : next.planned) {
+        const auto c = static_cast<std::size_t>(ci);
+        if (more.a[c].empty() && more.b[c].empty()) continue;
+        auto& a = next.configurations.a[c];
+        auto& b = next.configurations.b[c];
+        a.insert(a.end(), more.a[c].begin(), more.a[c].end());
+        b.insert(b.end(), more.b[c].begin(), more.b[c].end());
+        (next.contours[c].checked_while_processing ? checked : plain)[c] = 1;
+      }
+      if (!guarded(r, Step::kConnectivity, [&] {
+            auto connect = [&](const auto& builder, const std::vector<char>& mask) {
+              if (std::none_of(mask.begin(), mask.end(), [](char v) { return v != 0; })) return;
+              ConnectivitySet<System> fresh = build_connectivity(builder, next.input, next.processed,
+                                                                 next.configurations, options_.seed,
+                                                                 options_.threads, search, {}, mask);
+              for (std::size_t c = 0; c < m; ++c) {
+                if (!mask[c]) continue;
+                next.connectivity.forward[c] = std::move(fresh.forward[c]);
+                next.connectivity.backward[c] = std::move(fresh.backward[c]);
+                next.connectivity.finished[c] = fresh.finished[c];
+                next.connectivity.reasons[c] = std::move(fresh.reasons[c]);
+              }
+              drop_too_fast(next.connectivity, next.configurations, next.processed, &mask);
+            };
+            connect(*builder_, plain);
+            connect(*checked_builder_, checked);
+          }))
+        return false;
+      // A contour whose new connectivity was stopped or lost every pair keeps what it had.
+      for (std::size_t c = 0; c < m; ++c) {
+        if (!plain[c] && !checked[c]) continue;
+        if (next.connectivity.finished[c] && next.connectivity.reasons[c].empty()) {
+          summarise_connectivity(next, c);
+          continue;
+        }
+        next.configurations.a[c] = cur->configurations.a[c];
+        next.configurations.b[c] = cur->configurations.b[c];
+        next.connectivity.forward[c] = cur->connectivity.forward[c];
+        next.connectivity.backward[c] = cur->connectivity.backward[c];
+        next.connectivity.finished[c] = cur->connectivity.finished[c];
+        next.connectivity.reasons[c] = cur->connectivity.reasons[c];
+      }
+      r.times.at(Step::kConnectivity) += seconds_since(t0);
+      if (search.check() != Interruption::kNone) break;
+
+      // Its E-GTSP, bound and search from the last tour.
+      t0 = Clock::now();
+      gtsp::Solution sol;
+      if (!guarded(r, Step::kSolve, [&] {
+            next.graph = build_config_graph(metric_, next.input, next.planned, next.configurations,
+                                            next.connectivity, options_.threads, control.stop);
+            if (!next.graph) return;
+            next.identity = instance_identity(*next.graph, metric_.name());
+            next.bound = bound_of(*next.graph, search);
+            gtsp::SolverOptions again = config_solver_options(options_, *next.graph, search);
+            again.warm_start = same_nodes(*cur->graph, *next.graph, best.tour);
+            again.progress = solve_progress(control);
+            const auto s0 = Clock::now();
+            sol = solve_sequence(next.graph, options_.sequencer, again, options_.contour_search, options_.threads);
+            search_seconds = seconds_since(s0);
+          }))
+        return false;
+      r.times.at(Step::kSolve) += seconds_since(t0);
+      if (!next.graph || !(sol.cost < best.cost * (1 - 1e-9))) break;
+      summary.search_seconds = search_seconds;
+      best = std::move(sol);
+      summary.after = best.cost;
+      ++summary.kept;
+      summary.configurations += more.added();
+      refined = std::move(next);
+      cur = &*refined;
+    }
+    summary.seconds = seconds_since(rounds_start);
+    first = std::move(best);
+    return true;
+  }
+
+  // The E-GTSP `g` without the pairs of the contours whose failing pairs (in `failures` or `unsmoothed`, of
+  // `tour`) use a configuration that step 4c added to `given`'s sets: all the pairs of such a contour that
+  // use a refined configuration go (counted in `removed`); those failures are taken out of `failures` and
+  // `unsmoothed`, the others stay.
+  static std::shared_ptr<const Graph> without_refined(const PreparedType& given, const Graph& g, std::span<const int> tour,
+                                                      Failures& failures, UnsmoothedTasks& unsmoothed,
+                                                      std::size_t& removed) {
+    auto sampled = [&](int v) {
+      const auto s = static_cast<std::size_t>(v);
+      const auto c = static_cast<std::size_t>(g.contour[s]);
+      const auto& set = g.end[s] == End::kA ? given.configurations.a[c] : given.configurations.b[c];
+      return static_cast<std::size_t>(g.local[s]) < set.size();
+    };
+    std::vector<char> drop(g.open.size(), 0);
+    auto refined_pair = [&](int e, int x) {
+      if (sampled(e) && sampled(x)) return false;
+      drop[static_cast<std::size_t>(g.contour[static_cast<std::size_t>(e)])] = 1;
+      return true;
+    };
+    std::erase_if(failures.pairs, [&](const auto& f) { return refined_pair(f.first.first, f.first.second); });
+    std::erase_if(unsmoothed, [&](const Unsmoothed& u) {
+      const std::size_t k = 1 + 2 * u.task;
+      return k + 1 < tour.size() && refined_pair(tour[k], tour[k + 1]);
+    });
+    if (std::none_of(drop.begin(), drop.end(), [](char d) { return d != 0; })) return std::make_shared<Graph>(g);
+    // The failures left that belong to a dropped contour's refined pairs went with them.
+    std::erase_if(failures.pairs, [&](const auto& f) {
+      return drop[static_cast<std::size_t>(g.contour[static_cast<std::size_t>(f.first.first)])] &&
+             !(sampled(f.first.first) && sampled(f.first.second));
+    });
+    auto copy = std::make_shared<Graph>(g);
+    for (std::size_t c = 0; c < drop.size(); ++c) {
+      if (!drop[c]) continue;
+      const std::size_t na = given.configurations.a[c].size(), nb = given.configurations.b[c].size();
+      auto clear = [&](ReachBits& rb, std::size_t entries, std::size_t exits) {
+        for (std::size_t e = 0; e < rb.entries; ++e)
+          for (std::size_t x = 0; x < rb.exits; ++x)
+            if ((e >= entries || x >= exits) && rb.bits[e * rb.exits + x]) {
+              rb.bits[e * rb.exits + x] = 0;
+              ++removed;
+            }
+      };
+      clear(copy->from_a[c], na, nb);
+      if (copy->open[c]) clear(copy->from_b[c], nb, na);
+    }
+    return copy;
+  }
+
+  // `tour` of `from` as the same nodes of `to` (whose configuration sets extend those of `from`: a node is
+  // known by its contour, role, end and index in its set).
+  static std::vector<int> same_nodes(const Graph& from, const Graph& to, std::span<const int> tour) {
+    std::map<std::tuple<int, int, int, int>, int> index;
+    auto key = [](const Graph& g, int v) {
+      const auto s = static_cast<std::size_t>(v);
+      return std::tuple<int, int, int, int>{g.contour[s], static_cast<int>(g.role[s]), static_cast<int>(g.end[s]),
+                                            g.local[s]};
+    };
+    for (int v = 0; v < to.node_count(); ++v) index.emplace(key(to, v), v);
+    std::vector<int> out;
+    out.reserve(tour.size());
+    for (const int v : tour) {
+      const auto it = index.find(key(from, v));
+      if (it == index.end()) return {};  // not the same sets: no warm start
+      out.push_back(it->second);
+    }
+    return out;
+  }
+
+  // Contour c's summary brought up to date with p's configurations and connectivity.
+  static void summarise_connectivity(PreparedType& p, std::size_t c) {
+    ContourSummary& s = p.contours[c];
+    s.configs_a = p.configurations.a[c].size();
+    s.configs_b = p.configurations.b[c].size();
+    s.finite_pairs = s.pairs = 0;
+    if (const auto& f = p.connectivity.forward[c]) {
+      s.forward = f->report();
+      s.finite_pairs += s.forward.finite_pairs;
+      s.pairs += f->matrix().entries() * f->matrix().exits();
+    }
+    if (const auto& b = p.connectivity.backward[c]) {
+      s.backward = b->report();
+      s.finite_pairs += s.backward.finite_pairs;
+      s.pairs += b->matrix().entries() * b->matrix().exits();
     }
   }
 
@@ -772,6 +1019,7 @@ class Planner {
     }
     graph = std::move(fresh);
     record_graph(*graph, r.graph);
+    r.identity = instance_identity(*graph, metric_.name());  // the tour's nodes are this instance's
     // Another instance (fewer contours): the bound of the first does not hold for it.
     if (!guarded(r, Step::kSolve, [&] { r.bound = bound_of(*graph, control.stop); })) return Rebuilt::kStop;
     return Rebuilt::kResolve;
@@ -928,6 +1176,13 @@ class Planner {
     st["verification_rounds"] = static_cast<double>(r.verification.rounds);
     st["pairs_removed_by_verification"] = static_cast<double>(r.verification.pairs_removed);
     st["moves_forbidden_by_verification"] = static_cast<double>(r.verification.moves_forbidden);
+    if (r.refinement.rounds > 0) {
+      st["refinement_rounds"] = static_cast<double>(r.refinement.rounds);
+      st["refinement_rounds_kept"] = static_cast<double>(r.refinement.kept);
+      st["refinement_configurations"] = static_cast<double>(r.refinement.configurations);
+      st["refinement_before"] = r.refinement.before;
+      st["refinement_after"] = r.refinement.after;
+    }
   }
 
   // The result of a verified (or imported) plan: the status says how the run ended.
@@ -945,8 +1200,6 @@ class Planner {
 
   // Decodes `tour` of `g` into r (status kInfeasible for a tour that uses a forbidden transition), with the
   // trajectories of `conn`.
-  // Tasks whose trajectory could not be smoothed to the acceleration limits.
-  using UnsmoothedTasks = std::vector<sequencing::Unsmoothed>;
 
   // The tasks of `unsmoothed` as failing pairs of `failures`, so that their pairs are removed and the tour
   // solved again; the reason is the smoothing's (the cause of what the checks then find). A path that left
@@ -1037,6 +1290,7 @@ class Planner {
     if (p.graph) record_graph(*p.graph, r.graph);
     r.graph.metric = metric_.name();
     r.bound = p.bound;
+    r.identity = p.identity;
     r.plan.joints = kinematics::joint_info(*system_);
     r.plan.solver.name = to_string(options_.sequencer);
     r.plan.solver.seed = p.seed;

@@ -135,6 +135,22 @@ struct VerificationSummary {
   std::size_t moves_forbidden = 0;  ///< exit → entry moves that failed the move check, forbidden
 };
 
+/// Step 4c, the refinement of the tour's configurations (PlanOptions::refinement).
+struct RefinementSummary {
+  std::size_t rounds = 0;          ///< rounds run (refine the tour's moves, connect, search again)
+  std::size_t kept = 0;            ///< rounds whose search lowered the tour's cost (their instance is planned)
+  std::size_t configurations = 0;  ///< configurations the kept rounds added
+  std::size_t moves = 0;           ///< intertask moves refined in the last round
+  std::size_t shortened = 0;       ///< of them, the moves a refined pair shortened
+  /// The tour's cost before the first round; NaN when no round ran.
+  double before = std::numeric_limits<double>::quiet_NaN();
+  /// The tour's cost after the last kept round's search; NaN when no round ran.
+  double after = std::numeric_limits<double>::quiet_NaN();
+  double seconds = 0;              ///< wall time of the rounds (the first search not included)
+  /// Wall time of the search whose tour the plan starts from (the last kept round's, or the first).
+  double search_seconds = 0;
+};
+
 /// The result of a planning run. Plain data.
 struct PlanResult {
   PlanStatus status = PlanStatus::kOk;  ///< how it ended
@@ -148,12 +164,18 @@ struct PlanResult {
   GraphSummary graph;                    ///< the E-GTSP
   /// The objective: the decoded tour's cost under the metric (Σ metric over the intertask moves).
   double tour_cost = 0;
-  std::vector<int> tour;                 ///< the E-GTSP tour (from the free node)
+  /// The E-GTSP tour (from the free node): a tour of the prepared E-GTSP (Prepared::graph), or, when step 4c
+  /// kept a round (refinement.kept > 0), of the refined one, which extends its configuration sets — then
+  /// `identity` names that instance, and the tour cannot be decoded with the prepared one.
+  std::vector<int> tour;
+  /// The identity of the E-GTSP `tour` belongs to (sequencing::instance_identity), empty when none was built.
+  std::string identity;
   /// A lower bound on tour_cost's instance (every feasible tour costs at least its value): computed when the
   /// E-GTSP is built (PlanOptions::bound_iterations), again when verification left contours out.
   TourBound bound;
   gtsp::SolverStats solver;              ///< the solver's runs, summed over the verification rounds
   VerificationSummary verification;      ///< the verify → re-solve loop
+  RefinementSummary refinement;          ///< step 4c
   sampling::SamplingStats sampling;      ///< step 2 in all
   EntryPoints entry_points;              ///< step 1
   Interruption interrupted = Interruption::kNone;  ///< what stopped the run early, if anything

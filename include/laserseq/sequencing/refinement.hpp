@@ -1,0 +1,280 @@
+#pragma once
+/// @file
+/// Step 4c of the pipeline: the configurations of a solved tour refined within their redundancy
+/// (docs/design.md, "Step 4c"). With the order and the entry/exit pairs fixed, every intertask move — the
+/// exit configuration x of one task to the entry configuration e of the next — is shortened on its own:
+/// the robot joints of x and e move continuously (NLopt's Sbplx, derivative-free, so any metric will do)
+/// while the scanner keeps the focus on the contour's point (its joints solved for the robot's), inside the
+/// joint limits and the incidence and Z_R limits at that point (and, where the point serves another
+/// direction or lies at a corner, at its other frames) with a margin kept from the scanner's ranges and
+/// the incidence limits. The moves are independent: an exit takes part in one move, an entry in one.
+///
+/// What comes out is not a plan but more configurations: per move the optimum and the point halfway to it
+/// (in robot joints), each kept where the filters accept it. The pipeline adds them to the configuration
+/// sets, builds the connectivity of the contours that got some again — so every trajectory a plan uses is
+/// still one the ladder found and checked, with the processing speed and every limit — and searches again
+/// from the last tour (PlanOptions::refinement). A refined configuration the ladder cannot connect is
+/// simply not used.
+///
+/// Example (the planner does this; `tour` is a solved tour of the prepared E-GTSP):
+/// @code
+/// const auto more = laserseq::sequencing::refine_moves(system, filters, p.input, p.processed, *p.graph, tour,
+///                                                      laserseq::sequencing::RefinementOptions{}, /*threads=*/2);
+/// // more.a[c], more.b[c]: configurations to add at contour c's ends
+/// @endcode
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <exception>
+#include <functional>
+#include <limits>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <nlopt.hpp>
+
+#include "laserseq/core/detail/parallel.hpp"
+#include "laserseq/core/error.hpp"
+#include "laserseq/core/stop.hpp"
+#include "laserseq/geometry/contour.hpp"
+#include "laserseq/sampling/redundancy.hpp"
+#include "laserseq/sequencing/concepts.hpp"
+#include "laserseq/sequencing/detail/focus.hpp"
+#include "laserseq/sequencing/entry_points.hpp"
+#include "laserseq/sequencing/options.hpp"
+#include "laserseq/sequencing/transform.hpp"
+
+namespace laserseq::sequencing {
+
+/// What `refine_moves` found: per contour, the configurations to add at each end, and its figures.
+template <class Config>
+struct RefinedMoves {
+  std::vector<std::vector<Config>> a;  ///< per contour: to add at end A (closed: to the entry set)
+  std::vector<std::vector<Config>> b;  ///< per contour: to add at end B (closed: to the exit set)
+  std::size_t moves = 0;               ///< intertask moves of the tour refined
+  std::size_t shortened = 0;           ///< moves whose refined pair costs less than the tour's
+  double before = 0;                   ///< the refined moves' metric in the tour
+  double after = 0;                    ///< the same moves with the refined pairs (where shortened)
+  /// Configurations found, in all.
+  [[nodiscard]] std::size_t added() const noexcept {
+    std::size_t n = 0;
+    for (const auto& v : a) n += v.size();
+    for (const auto& v : b) n += v.size();
+    return n;
+  }
+};
+
+namespace detail {
+
+// Where a node's configuration must hold: the kerf frame its focus is on, and the frames whose incidence
+// limits it must meet too (an open contour's end serves the other direction; a closed contour's point the
+// paths arriving and leaving), with the limits there — as step 2 sampled it.
+struct RefinePoint {
+  Pose kerf;
+  std::vector<Pose> also;
+  sampling::RedundancyLimits limits;
+};
+
+template <class System>
+RefinePoint refine_point(const System& system, std::span<const geometry::Contour> input,
+                         const ProcessedContours& processed, std::size_t c, End end) {
+  RefinePoint p;
+  const bool closed = input[c].closed();
+  const geometry::Contour& k = closed || end == End::kA ? processed.forward[c] : processed.backward[c];
+  p.kerf = k.frame(0);
+  p.limits = sampling::RedundancyLimits::from(k.process(), system.scanner().limits());
+  if (closed) {
+    p.also = {k.side_frame(0, true), k.side_frame(0, false)};
+  } else {
+    const geometry::Contour& other = end == End::kA ? processed.backward[c] : processed.forward[c];
+    p.also = {other.frame(other.size() - 1)};
+  }
+  return p;
+}
+
+}  // namespace detail
+
+/// Refines the intertask moves of `tour` (a feasible tour of `g`, any rotation) over `input` as processed
+/// (`processed`, as step 1 made it): see the file comment. The configurations returned pass `filters` and
+/// every limit at their point; a move whose pair cannot be shortened adds none. Runs the moves on `threads`
+/// workers with the same result for any count; `stop` is asked between moves (the moves not refined add
+/// nothing). Throws laserseq::Error for invalid options; rethrows a filter's or the metric's exception.
+template <PlanningSystem System, class Metric, class Filters>
+RefinedMoves<typename System::Config> refine_moves(const System& system, const Filters& filters,
+                                                   std::span<const geometry::Contour> input,
+                                                   const ProcessedContours& processed,
+                                                   const ConfigGraph<typename System::Config, Metric>& g,
+                                                   std::span<const int> tour, const RefinementOptions& options,
+                                                   unsigned threads, const StopCondition& stop = {}) {
+  using Config = typename System::Config;
+  constexpr int kRobot = System::kRobotDof;
+  constexpr int kDof = System::kDof;
+  options.validate("refine_moves");
+  const std::size_t m = input.size();
+  RefinedMoves<Config> out;
+  out.a.assign(m, {});
+  out.b.assign(m, {});
+
+  // The moves: exit node → the next entry node (the free node's edges cost nothing).
+  std::vector<int> order;
+  {
+    std::size_t start = 0;
+    for (std::size_t k = 0; k < tour.size(); ++k)
+      if (g.role[static_cast<std::size_t>(tour[k])] == NodeRole::kFree) start = k;
+    for (std::size_t k = 0; k < tour.size(); ++k) order.push_back(tour[(start + k) % tour.size()]);
+  }
+  std::vector<std::pair<int, int>> moves;
+  for (std::size_t k = 0; k + 1 < order.size(); ++k) {
+    const auto x = static_cast<std::size_t>(order[k]), e = static_cast<std::size_t>(order[k + 1]);
+    if (g.role[x] == NodeRole::kExit && g.role[e] == NodeRole::kEntry) moves.emplace_back(order[k], order[k + 1]);
+  }
+  out.moves = moves.size();
+
+  const auto& jl = system.limits();
+  struct Found {
+    std::vector<Config> x, e;  // configurations for the exit's end and the entry's end
+    double before = 0, after = 0;
+  };
+  std::vector<Found> found(moves.size());
+
+  // The configuration with robot joints r at point p (scanner solved) when it meets every limit with the
+  // margin; false otherwise.
+  auto place = [&](const detail::RefinePoint& p, const Eigen::Matrix<double, kRobot, 1>& r, Config& q) {
+    q.template head<kRobot>() = r;
+    for (int j = 0; j < kRobot; ++j)
+      if (!(r[j] >= jl.lower[j] && r[j] <= jl.upper[j])) return false;
+    if (!detail::focus_on(system, q, p.kerf.translation())) return false;
+    for (int j = kRobot; j < kDof; ++j) {
+      const double lo = jl.lower[j], hi = jl.upper[j], pad = options.margin * (hi - lo);
+      if (!(q[j] >= lo + pad && q[j] <= hi - pad)) return false;
+    }
+    if ((system.forward(q).translation() - p.kerf.translation()).norm() > 1e-9) return false;
+    const auto& inc = p.limits.incidence;
+    const double pad = options.margin * (inc.shape == geometry::IncidenceLimits::Shape::kCone
+                                             ? inc.cone
+                                             : 0.5 * std::min(inc.travel_max - inc.travel_min, inc.work_max - inc.work_min));
+    auto admits = [&](const Pose& kerf) {
+      const kinematics::Incidence a = system.incidence(q, kerf);
+      return p.limits.admits_incidence(a.travel, a.work, -pad) && p.limits.admits_rotation(a.rotation, 0.0);
+    };
+    if (!admits(p.kerf)) return false;
+    for (const Pose& f : p.also)
+      if (!admits(f)) return false;
+    return true;
+  };
+
+  auto refine = [&](std::size_t i) {
+    const auto [xn, en] = moves[i];
+    const auto xs = static_cast<std::size_t>(xn), es = static_cast<std::size_t>(en);
+    const detail::RefinePoint px = detail::refine_point(system, input, processed,
+                                                        static_cast<std::size_t>(g.contour[xs]), g.end[xs]);
+    const detail::RefinePoint pe = detail::refine_point(system, input, processed,
+                                                        static_cast<std::size_t>(g.contour[es]), g.end[es]);
+    const Config& x0 = g.q[xs];
+    const Config& e0 = g.q[es];
+    const double c0 = static_cast<double>(g.metric(x0, e0));
+    Found& f = found[i];
+    f.before = f.after = c0;
+    if (!(c0 > 0) || !std::isfinite(c0)) return;
+    // Variables: the robot joints of x then e, in seconds at their speed limits, within the box.
+    constexpr int n = 2 * kRobot;
+    std::vector<double> v0(n), lo(n), hi(n);
+    const double box = std::min(options.reach, c0);
+    for (int j = 0; j < kRobot; ++j) {
+      const double s = jl.max_velocity[j];
+      const std::size_t jx = static_cast<std::size_t>(j), je = static_cast<std::size_t>(kRobot + j);
+      v0[jx] = x0[j] / s;
+      v0[je] = e0[j] / s;
+      lo[jx] = std::max(v0[jx] - box, jl.lower[j] / s);
+      hi[jx] = std::min(v0[jx] + box, jl.upper[j] / s);
+      lo[je] = std::max(v0[je] - box, jl.lower[j] / s);
+      hi[je] = std::min(v0[je] + box, jl.upper[j] / s);
+    }
+    auto robot_of = [&](const std::vector<double>& v, int offset) {
+      Eigen::Matrix<double, kRobot, 1> r;
+      for (int j = 0; j < kRobot; ++j) r[j] = v[static_cast<std::size_t>(offset + j)] * jl.max_velocity[j];
+      return r;
+    };
+    // The objective: the metric between the placed pair; outside the limits worse than the start (the
+    // simplex turns back). The metric's exception is kept and rethrown once the optimiser returns.
+    struct Objective {
+      std::function<double(const double*)> f;
+      std::exception_ptr error;
+    } data{[&](const double* p) {
+             const std::vector<double> w(p, p + n);
+             Config qx = x0, qe = e0;
+             if (!place(px, robot_of(w, 0), qx) || !place(pe, robot_of(w, kRobot), qe)) return 2.0 * c0 + 1.0;
+             const double c = static_cast<double>(g.metric(qx, qe));
+             return std::isfinite(c) ? c : 2.0 * c0 + 1.0;
+           },
+           nullptr};
+    auto objective = [](unsigned, const double* p, double*, void* raw) -> double {
+      auto& d = *static_cast<Objective*>(raw);
+      try {
+        return d.f(p);
+      } catch (...) {
+        d.error = std::current_exception();
+        throw nlopt::forced_stop();
+      }
+    };
+    nlopt::opt opt(nlopt::LN_SBPLX, static_cast<unsigned>(n));
+    opt.set_lower_bounds(lo);
+    opt.set_upper_bounds(hi);
+    opt.set_min_objective(objective, &data);
+    opt.set_maxeval(static_cast<int>(options.evaluations));
+    opt.set_xtol_abs(1e-6);
+    std::vector<double> step(n);
+    for (std::size_t j = 0; j < step.size(); ++j) step[j] = std::max(1e-4, 0.25 * (hi[j] - lo[j]));
+    opt.set_initial_step(step);
+    std::vector<double> v = v0;
+    double best = c0;
+    try {
+      (void)opt.optimize(v, best);
+    } catch (const nlopt::roundoff_limited&) {
+      // v holds the best point found
+    } catch (const std::invalid_argument&) {
+      return;  // a degenerate box (a joint at its limit with no room): nothing to refine
+    } catch (const nlopt::forced_stop&) {
+      if (data.error) std::rethrow_exception(data.error);
+      return;
+    } catch (const std::runtime_error&) {
+      if (data.error) std::rethrow_exception(data.error);  // NLopt reports a stopped callback as a failure
+      return;
+    }
+    if (!(best < c0 * (1 - 1e-6))) return;
+    // The optimum, and the point halfway to it: each end kept where it passes the filters.
+    for (const double t : {1.0, 0.5}) {
+      std::vector<double> w(n);
+      for (std::size_t j = 0; j < w.size(); ++j) w[j] = v0[j] + t * (v[j] - v0[j]);
+      Config qx = x0, qe = e0;
+      const bool okx = place(px, robot_of(w, 0), qx) && filters(qx);
+      const bool oke = place(pe, robot_of(w, kRobot), qe) && filters(qe);
+      if (okx) f.x.push_back(qx);
+      if (oke) f.e.push_back(qe);
+      if (okx && oke && t == 1.0) f.after = std::min(f.after, static_cast<double>(g.metric(qx, qe)));
+    }
+  };
+
+  const laserseq::detail::ParallelRun run = laserseq::detail::parallel_for(
+      moves.size(), laserseq::detail::worker_count(threads, moves.size()), stop,
+      [&](std::size_t i, unsigned) { refine(i); }, [](std::size_t) {});
+  (void)run;
+  for (std::size_t i = 0; i < moves.size(); ++i) {
+    const auto xs = static_cast<std::size_t>(moves[i].first), es = static_cast<std::size_t>(moves[i].second);
+    const Found& f = found[i];
+    out.before += f.before;
+    out.after += f.after;
+    if (f.after < f.before) ++out.shortened;
+    auto& xset = g.end[xs] == End::kA ? out.a : out.b;
+    auto& eset = g.end[es] == End::kA ? out.a : out.b;
+    for (const Config& q : f.x) xset[static_cast<std::size_t>(g.contour[xs])].push_back(q);
+    for (const Config& q : f.e) eset[static_cast<std::size_t>(g.contour[es])].push_back(q);
+  }
+  return out;
+}
+
+}  // namespace laserseq::sequencing

@@ -1,0 +1,175 @@
+// Step 4c, the refinement of a tour's configurations (sequencing/refinement.hpp): every configuration it
+// returns puts the focus on its contour's point inside every limit (the oracle: forward kinematics and the
+// incidence recomputed), the refined pairs cost less than the tour's, the result does not depend on the
+// thread count; through the pipeline the refined plan passes the independent checker, costs no more than
+// the plan without refinement, and reproduces for any thread count; bad options are named.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <laserseq/geometry.hpp>
+#include <laserseq/io.hpp>
+#include <laserseq/planning/basic_cell_planning.hpp>
+#include <laserseq/sequencing.hpp>
+#include <laserseq/sequencing/refinement.hpp>
+#include <string>
+#include <vector>
+
+#include "sequencing/plan_compare.hpp"
+
+namespace {
+
+namespace ls = laserseq::sequencing;
+using CellPlanning = laserseq::planning::BasicCellPlanning<>;
+
+ls::PlanOptions small_options(unsigned threads = 1) {
+  ls::PlanOptions o;
+  o.entry_candidates = 12;
+  o.samples_per_point = 30;
+  o.max_draws_per_point = 20'000;
+  o.ladder.samples_per_layer = 30;
+  o.ladder.layer_spacing = 0.02;
+  o.contour_search.stall = 50;
+  o.seed = 3;
+  o.threads = threads;
+  return o;
+}
+
+struct Sheet {
+  laserseq::geometry::Workpiece w = laserseq::geometry::make_sheet_workpiece();
+  laserseq::io::CellDescription cell;
+  Sheet() {
+    w.name = "sheet";
+    cell = laserseq::io::example_cell(w);
+  }
+};
+
+const Sheet& sheet() {
+  static const Sheet s;
+  return s;
+}
+
+TEST(Refinement, ConfigurationsKeepTheFocusOnTheirPointWithinTheLimits) {
+  const Sheet& s = sheet();
+  auto base = small_options();
+  base.refinement.rounds = 0;  // the tour of the prepared E-GTSP, whose moves are refined below
+  CellPlanning planning(s.cell, s.w.contours, base);
+  const auto p = planning.prepare();
+  ASSERT_EQ(p.status, ls::PlanStatus::kOk) << p.message;
+  const ls::PlanResult r = planning.solve(p);
+  ASSERT_TRUE(r.ok()) << r.message;
+  const auto& sys = planning.system();
+  const laserseq::sampling::FilterChain<> accept_all;
+  ls::RefinementOptions o;
+  o.rounds = 1;
+  const auto more = ls::refine_moves(sys, accept_all, p.input, p.processed, *p.graph, r.tour, o, 1);
+  ASSERT_EQ(more.moves, s.w.contours.size() - 1);
+  EXPECT_GT(more.shortened, 0u);
+  EXPECT_GT(more.added(), 0u);
+  EXPECT_LT(more.after, more.before);
+  EXPECT_NEAR(more.before, r.tour_cost, 1e-9);  // every move of the tour, as the tour has them
+
+  const auto& jl = sys.limits();
+  for (std::size_t c = 0; c < p.input.size(); ++c) {
+    for (const auto* set : {&more.a[c], &more.b[c]}) {
+      const bool at_a = set == &more.a[c];
+      const bool closed = p.input[c].closed();
+      const auto& k = closed || at_a ? p.processed.forward[c] : p.processed.backward[c];
+      const auto limits = laserseq::sampling::RedundancyLimits::from(k.process(), sys.scanner().limits());
+      std::vector<laserseq::Pose> frames{k.frame(0)};
+      if (closed) {
+        frames.push_back(k.side_frame(0, true));
+        frames.push_back(k.side_frame(0, false));
+      }
+      for (const auto& q : *set) {
+        EXPECT_LT((sys.forward(q).translation() - k.frame(0).translation()).norm(), 1e-8) << "contour " << c;
+        for (int j = 0; j < q.size(); ++j) {
+          EXPECT_GE(q[j], jl.lower[j]);
+          EXPECT_LE(q[j], jl.upper[j]);
+        }
+        for (const auto& f : frames) {
+          const auto a = sys.incidence(q, f);
+          EXPECT_TRUE(limits.admits_incidence(a.travel, a.work, 1e-9)) << "contour " << c;
+          EXPECT_TRUE(limits.admits_rotation(a.rotation, 1e-9)) << "contour " << c;
+        }
+      }
+    }
+  }
+
+  // The same on two threads.
+  const auto two = ls::refine_moves(sys, accept_all, p.input, p.processed, *p.graph, r.tour, o, 2);
+  ASSERT_EQ(two.added(), more.added());
+  EXPECT_EQ(two.after, more.after);
+  for (std::size_t c = 0; c < p.input.size(); ++c) {
+    ASSERT_EQ(two.a[c].size(), more.a[c].size());
+    for (std::size_t i = 0; i < two.a[c].size(); ++i) EXPECT_EQ(two.a[c][i], more.a[c][i]);
+  }
+
+  // A filter that rejects everything: nothing comes out, though the moves could be shortened.
+  auto never = [](const auto&) { return false; };
+  const auto none = ls::refine_moves(sys, never, p.input, p.processed, *p.graph, r.tour, o, 1);
+  EXPECT_EQ(none.added(), 0u);
+}
+
+TEST(Refinement, PipelinePlanIsCheckedNoWorseAndReproducible) {
+  const Sheet& s = sheet();
+  auto none = small_options();
+  none.refinement.rounds = 0;
+  CellPlanning plain(s.cell, s.w.contours, none);
+  const ls::PlanResult base = plain.plan();
+  ASSERT_TRUE(base.ok()) << base.message;
+  EXPECT_EQ(base.refinement.rounds, 0u);
+
+  auto o = small_options();
+  o.refinement.rounds = 2;
+  CellPlanning refined(s.cell, s.w.contours, o);
+  const ls::PlanResult r = refined.plan();
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_GE(r.refinement.rounds, 1u);
+  EXPECT_LE(r.refinement.kept, r.refinement.rounds);
+  EXPECT_LE(r.tour_cost, base.tour_cost + 1e-12);
+  // Its first search is the plain run's (the same instance, seed and budget).
+  if (base.verification.rounds == 1) {
+    EXPECT_NEAR(r.refinement.before, base.tour_cost, 1e-12);
+  }
+  if (r.refinement.kept > 0) {
+    EXPECT_LT(r.refinement.after, r.refinement.before);
+    EXPECT_GT(r.refinement.configurations, 0u);
+    // The plan uses the refined instance: more nodes than the prepared one.
+    EXPECT_GT(r.graph.nodes, base.graph.nodes);
+  }
+  const auto check = ls::check_plan(r.plan, s.w.contours, s.cell);
+  EXPECT_TRUE(check.ok()) << check.summary();
+  // The bound is the refined instance's, below its tour.
+  ASSERT_TRUE(r.bound.computed());
+  EXPECT_LE(r.bound.value, r.tour_cost + 1e-9);
+
+  // Two threads: the same plan.
+  auto o2 = o;
+  o2.threads = 2;
+  const ls::PlanResult r2 = CellPlanning(s.cell, s.w.contours, o2).plan();
+  ASSERT_TRUE(r2.ok()) << r2.message;
+  laserseq::testing::expect_same_plan(r.plan, r2.plan);
+  EXPECT_EQ(r.refinement.after, r2.refinement.after);
+}
+
+TEST(Refinement, BadOptionsAreNamed) {
+  ls::PlanOptions o;
+  o.refinement.evaluations = 1;
+  try {
+    o.validate();
+    FAIL() << "no error";
+  } catch (const laserseq::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("refinement: evaluations"), std::string::npos) << e.what();
+  }
+  o = {};
+  o.refinement.margin = 0.7;
+  EXPECT_THROW(o.validate(), laserseq::Error);
+  o = {};
+  o.refinement.reach = std::nan("");
+  EXPECT_THROW(o.validate(), laserseq::Error);
+  o = {};
+  o.refinement.rounds = 65;
+  EXPECT_THROW(o.validate(), laserseq::Error);
+}
+
+}  // namespace
