@@ -4,12 +4,14 @@
 // peak memory, the E-GTSP size and the Table 2 metrics next to the paper's; with several seeds, one row per
 // seed (steps, end to end, intertask time). Run in Release:
 //   bench_plan [--threads 2] [--seeds 1,2,3] [--stall N] [--entry-stall N] [--population N] [--time-limit S] [--dense] [--dense-samples K] [--baselines] [--accelerations]
-//              [--sequencer contours|memetic] [--sequencers]
+//              [--sequencer contours|memetic] [--sequencers] [--refine N] [--refinements 0,1,2 [--samples 100,200]]
 // With --baselines: the table of baseline_table (below) on plateaus38, sheet and walls instead. With
 // --accelerations: every cell with the default acceleration limits (io::with_default_accelerations). With
-// --sequencers: the table of sequencer_table (below), step 4's two searches side by side.
+// --sequencers: the table of sequencer_table (below), step 4's two searches side by side. With --refinements:
+// the table of refinement_table (step 4c's rounds against more samples, per seed).
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -42,6 +44,9 @@ struct Args {
   laserseq::sequencing::Sequencer sequencer = laserseq::sequencing::Sequencer::kContourSearch;
   std::vector<std::uint64_t> seeds{1};
   std::size_t dense_samples = 100;
+  long long refine = -1;             // refinement rounds; -1: the default options'
+  std::vector<std::size_t> refinements;  // --refinements: the table of refinement_table over these rounds
+  std::vector<std::size_t> samples{100};  // --samples: configurations per point of refinement_table's rows
 };
 
 // The example cell of `w`, with the default acceleration limits under --accelerations.
@@ -61,6 +66,7 @@ laserseq::sequencing::PlanOptions options_of(const Args& a, std::uint64_t seed, 
   if (a.stall >= 0) o.stall_limit = a.stall;
   if (a.entry_stall >= 0) o.entry_stall = a.entry_stall;
   if (a.population >= 0) o.population_size = a.population;
+  if (a.refine >= 0) o.refinement.rounds = static_cast<std::size_t>(a.refine);
   return o;
 }
 
@@ -207,6 +213,56 @@ void sequencer_table(const Args& a) {
   if (a.dense) rows("dense", dense_workpiece(), a.seeds.front(), a.dense_samples);
 }
 
+// Step 4c's refinement against more samples on plateaus38: per configurations per point (--samples) and
+// refinement rounds (--refinements), one row per seed — the intertask and cycle time, the bound of the
+// instance planned, the rounds kept and configurations added, the solve step and end-to-end wall time, the
+// plan checker — then per setting the mean, the spread (max - min) and the worst seed.
+void refinement_table(const Args& a) {
+  laserseq::geometry::Workpiece w = laserseq::geometry::make_plateaus_workpiece();
+  w.name = "plateaus38";
+  const laserseq::io::CellDescription cell = cell_of(w, a);
+  std::printf("\n== plateaus38: refinement rounds against samples per point, %u threads ==\n", a.threads);
+  std::printf("%7s %6s %4s %10s %9s %8s %5s %7s %8s %9s %6s\n", "samples", "rounds", "seed", "intertask", "cycle",
+              "bound", "kept", "added", "solve s", "end2end", "check");
+  struct Summary {
+    std::size_t samples, rounds;
+    double sum = 0, lo = 1e300, hi = 0, wall = 0;
+  };
+  std::vector<Summary> sums;
+  for (const std::size_t k : a.samples)
+    for (const std::size_t rounds : a.refinements) {
+      Summary sm{k, rounds};
+      for (const std::uint64_t seed : a.seeds) {
+        Args b = a;
+        b.refine = static_cast<long long>(rounds);
+        laserseq::sequencing::PlanOptions o = options_of(b, seed, k);
+        o.max_draws_per_point = std::max<std::uint64_t>(o.max_draws_per_point, 2000 * k);
+        const auto t0 = std::chrono::steady_clock::now();
+        const laserseq::planning::CellPlanning planning(cell, w.contours, o);
+        const laserseq::sequencing::PlanResult r = planning.plan();
+        const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        const bool checked = r.has_plan() && laserseq::sequencing::check_plan(r.plan, w.contours, cell).ok();
+        const double it = r.plan.metrics.intertask_time;
+        std::printf("%7zu %6zu %4llu %10.4f %9.3f %8.4f %5zu %7zu %8.3f %9.3f %6s\n", k, rounds,
+                    static_cast<unsigned long long>(seed), it, r.plan.metrics.cycle_time, r.bound.value,
+                    r.refinement.kept, r.refinement.configurations, r.times[laserseq::sequencing::Step::kSolve], wall,
+                    checked ? "ok" : "FAIL");
+        if (!r.ok()) std::printf("    %s: %s\n", laserseq::sequencing::to_string(r.status), r.message.c_str());
+        std::fflush(stdout);
+        sm.sum += it;
+        sm.lo = std::min(sm.lo, it);
+        sm.hi = std::max(sm.hi, it);
+        sm.wall += wall;
+      }
+      sums.push_back(sm);
+    }
+  std::printf("\n%7s %6s %10s %10s %10s %12s\n", "samples", "rounds", "mean", "spread", "worst", "mean wall s");
+  const double n = static_cast<double>(a.seeds.size());
+  for (const Summary& sm : sums)
+    std::printf("%7zu %6zu %10.4f %10.4f %10.4f %12.3f\n", sm.samples, sm.rounds, sm.sum / n, sm.hi - sm.lo, sm.hi,
+                sm.wall / n);
+}
+
 // The baselines on the example workpieces, per seed: (a) what CAM tools do today — Cartesian
 // nearest-neighbour order, per contour one entry and one exit configuration, the sampled ones nearest to the
 // nominal pose (sequencing/baseline.hpp), decoded and verified without a re-solve; (b) the reference paper's
@@ -219,13 +275,16 @@ void baseline_table(const Args& a) {
               a.threads);
   std::printf("%-11s %4s %-24s %-6s %11s %9s %10s %8s %7s %8s %6s\n", "workpiece", "seed", "method", "status",
               "intertask", "cycle", "objective", "bound", "gap", "bound s", "check");
-  std::printf("(b) the paper's method and (c) laserseq's defaults are one run today: the defaults are the paper's "
-              "sizes, and the checks and re-solves laserseq adds are what make its plan valid for the cell\n");
+  std::printf("(b) the paper's method: step 1's entry points, the configuration E-GTSP at the paper's sizes, no "
+              "refinement; (c) laserseq's defaults: (b) then step 4c's refinement rounds (the bound of (c) is its "
+              "refined E-GTSP's)\n");
   for (const char* name : {"plateaus38", "sheet", "walls"}) {
     laserseq::geometry::Workpiece w = laserseq::geometry::make_example_workpiece(name);
     const laserseq::io::CellDescription cell = cell_of(w, a);
     for (const std::uint64_t seed : a.seeds) {
-      const laserseq::planning::CellPlanning planning(cell, w.contours, options_of(a, seed, 100));
+      Args paper = a;
+      paper.refine = 0;
+      const laserseq::planning::CellPlanning planning(cell, w.contours, options_of(paper, seed, 100));
       const auto prepared = planning.prepare();
       auto row = [&](const char* method, const laserseq::sequencing::PlanResult& r) {
         const bool checked = r.has_plan() && laserseq::sequencing::check_plan(r.plan, w.contours, cell).ok();
@@ -242,7 +301,12 @@ void baseline_table(const Args& a) {
         continue;
       }
       row("(a) CAM nearest-nbr", planning.decode(prepared, planning.nearest_neighbour_tour(prepared)));
-      row("(b)=(c) paper = laserseq", planning.solve(prepared));
+      row("(b) paper's method", planning.solve(prepared));
+      // (c): the same steps 1-3, then step 4c's refinement (its bound is the refined instance's).
+      Args full = a;
+      if (full.refine < 0) full.refine = static_cast<long long>(laserseq::sequencing::RefinementOptions{}.rounds);
+      const laserseq::planning::CellPlanning laserseq_planning(cell, w.contours, options_of(full, seed, 100));
+      row("(c) laserseq, refined", laserseq_planning.plan());
     }
   }
 }
@@ -279,6 +343,17 @@ int main(int argc, char** argv) {
         p = q + 1;
       }
       if (a.seeds.empty()) a.seeds.push_back(1);
+    } else if (s == "--refine") {
+      a.refine = std::atoll(value());
+    } else if (s == "--refinements" || s == "--samples") {
+      std::vector<std::size_t>& list = s == "--samples" ? a.samples : a.refinements;
+      list.clear();
+      const std::string v = value();
+      for (std::size_t p = 0; p <= v.size();) {
+        const std::size_t q = std::min(v.find(',', p), v.size());
+        if (q > p) list.push_back(std::strtoull(v.substr(p, q - p).c_str(), nullptr, 10));
+        p = q + 1;
+      }
     } else if (s == "--sequencers") {
       a.sequencers = true;
     } else if (s == "--sequencer") {
@@ -304,7 +379,7 @@ int main(int argc, char** argv) {
       std::fprintf(stderr,
                    "usage: bench_plan [--threads N] [--seeds 1,2,…] [--stall N] [--entry-stall N] [--population N] [--time-limit S] "
                    "[--dense | --dense-only] [--dense-samples K] [--baselines] [--accelerations] [--sequencer contours|memetic] "
-                   "[--sequencers]\n");
+                   "[--sequencers] [--refine N] [--refinements 0,1,2 [--samples 100,200]]\n");
       return 2;
     }
   }
@@ -314,6 +389,10 @@ int main(int argc, char** argv) {
   }
   if (a.sequencers) {
     sequencer_table(a);
+    return 0;
+  }
+  if (!a.refinements.empty()) {
+    refinement_table(a);
     return 0;
   }
   if (a.reference) {
