@@ -5,7 +5,10 @@
 // the plan without refinement, and reproduces for any thread count; bad options are named.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
+#include <memory>
+#include <stdexcept>
 #include <laserseq/geometry.hpp>
 #include <laserseq/io.hpp>
 #include <laserseq/planning/basic_cell_planning.hpp>
@@ -150,6 +153,46 @@ TEST(Refinement, PipelinePlanIsCheckedNoWorseAndReproducible) {
   ASSERT_TRUE(r2.ok()) << r2.message;
   laserseq::testing::expect_same_plan(r.plan, r2.plan);
   EXPECT_EQ(r.refinement.after, r2.refinement.after);
+}
+
+// A metric that throws once armed (a shared flag): the graph is built and solved unarmed, then the
+// refinement's evaluations (inside NLopt's callback, on the worker threads) throw.
+struct ArmedMetric {
+  std::shared_ptr<std::atomic<bool>> armed = std::make_shared<std::atomic<bool>>(false);
+  laserseq::cost::PerJointTime<9> inner;
+  double operator()(const Eigen::Matrix<double, 9, 1>& a, const Eigen::Matrix<double, 9, 1>& b) const {
+    if (armed->load()) throw std::runtime_error("the test's metric refuses");
+    return inner(a, b);
+  }
+};
+
+TEST(Refinement, AMetricsExceptionCrossesTheThreads) {
+  const Sheet& s = sheet();
+  auto base = small_options();
+  base.refinement.rounds = 0;
+  CellPlanning planning(s.cell, s.w.contours, base);
+  const auto p = planning.prepare();
+  ASSERT_EQ(p.status, ls::PlanStatus::kOk) << p.message;
+  ArmedMetric metric{std::make_shared<std::atomic<bool>>(false),
+                     laserseq::cost::PerJointTime<9>(planning.system().limits())};
+  const auto g = ls::build_config_graph(metric, p.input, p.planned, p.configurations, p.connectivity, 2);
+  ASSERT_TRUE(g);
+  ls::ContourSearchOptions co;
+  co.limits.stall = 20;
+  const auto sol = ls::contour_search(*g, co);
+  ASSERT_LT(sol.cost, g->penalty);
+  metric.armed->store(true);
+  const laserseq::sampling::FilterChain<> accept_all;
+  ls::RefinementOptions o;
+  o.rounds = 1;
+  for (const unsigned threads : {1u, 2u}) {
+    try {
+      (void)ls::refine_moves(planning.system(), accept_all, p.input, p.processed, *g, sol.tour, o, threads);
+      FAIL() << "no exception on " << threads << " threads";
+    } catch (const std::runtime_error& e) {
+      EXPECT_EQ(std::string(e.what()), "the test's metric refuses") << threads << " threads";
+    }
+  }
 }
 
 TEST(Refinement, BadOptionsAreNamed) {
