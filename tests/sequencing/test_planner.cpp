@@ -20,6 +20,7 @@
 
 #include "gtsp/gtsp_oracle.hpp"
 #include "sequencing/plan_compare.hpp"
+#include "sequencing/sheet_part.hpp"
 
 namespace {
 
@@ -48,19 +49,8 @@ PlanOptions small_options(std::uint64_t seed = 1, unsigned threads = 1) {
   return o;
 }
 
-struct Sheet {
-  laserseq::geometry::Workpiece w = laserseq::geometry::make_sheet_workpiece();
-  laserseq::io::CellDescription cell;
-  Sheet() {
-    w.name = "sheet";
-    cell = laserseq::io::example_cell(w);
-  }
-};
-
-const Sheet& sheet() {
-  static const Sheet s;
-  return s;
-}
+using Sheet = laserseq::testing::SheetPart;
+inline const Sheet& sheet() { return laserseq::testing::sheet_part(); }
 
 using laserseq::testing::expect_same_plan;
 

@@ -18,14 +18,17 @@
 #include <vector>
 
 #include "sequencing/plan_compare.hpp"
+#include "sequencing/sheet_part.hpp"
 
 namespace {
 
 namespace ls = laserseq::sequencing;
 using CellPlanning = laserseq::planning::BasicCellPlanning<>;
 
-ls::PlanOptions small_options(unsigned threads = 1) {
+// Small sizes, `rounds` of refinement.
+ls::PlanOptions small_options(std::size_t rounds, unsigned threads = 1) {
   ls::PlanOptions o;
+  o.refinement.rounds = rounds;
   o.entry_candidates = 12;
   o.samples_per_point = 30;
   o.max_draws_per_point = 20'000;
@@ -37,25 +40,13 @@ ls::PlanOptions small_options(unsigned threads = 1) {
   return o;
 }
 
-struct Sheet {
-  laserseq::geometry::Workpiece w = laserseq::geometry::make_sheet_workpiece();
-  laserseq::io::CellDescription cell;
-  Sheet() {
-    w.name = "sheet";
-    cell = laserseq::io::example_cell(w);
-  }
-};
-
-const Sheet& sheet() {
-  static const Sheet s;
-  return s;
-}
+using Sheet = laserseq::testing::SheetPart;
+inline const Sheet& sheet() { return laserseq::testing::sheet_part(); }
 
 TEST(Refinement, ConfigurationsKeepTheFocusOnTheirPointWithinTheLimits) {
   const Sheet& s = sheet();
-  auto base = small_options();
-  base.refinement.rounds = 0;  // the tour of the prepared E-GTSP, whose moves are refined below
-  CellPlanning planning(s.cell, s.w.contours, base);
+  // The tour of the prepared E-GTSP (no refinement in the pipeline), whose moves are refined below.
+  CellPlanning planning(s.cell, s.w.contours, small_options(0));
   const auto p = planning.prepare();
   ASSERT_EQ(p.status, ls::PlanStatus::kOk) << p.message;
   const ls::PlanResult r = planning.solve(p);
@@ -115,17 +106,12 @@ TEST(Refinement, ConfigurationsKeepTheFocusOnTheirPointWithinTheLimits) {
 
 TEST(Refinement, PipelinePlanIsCheckedNoWorseAndReproducible) {
   const Sheet& s = sheet();
-  auto none = small_options();
-  none.refinement.rounds = 0;
-  CellPlanning plain(s.cell, s.w.contours, none);
-  const ls::PlanResult base = plain.plan();
+  const ls::PlanResult base = CellPlanning(s.cell, s.w.contours, small_options(0)).plan();
   ASSERT_TRUE(base.ok()) << base.message;
   EXPECT_EQ(base.refinement.rounds, 0u);
 
-  auto o = small_options();
-  o.refinement.rounds = 2;
-  CellPlanning refined(s.cell, s.w.contours, o);
-  const ls::PlanResult r = refined.plan();
+  const auto o = small_options(2);
+  const ls::PlanResult r = CellPlanning(s.cell, s.w.contours, o).plan();
   ASSERT_TRUE(r.ok()) << r.message;
   EXPECT_GE(r.refinement.rounds, 1u);
   EXPECT_LE(r.refinement.kept, r.refinement.rounds);
@@ -168,9 +154,7 @@ struct ArmedMetric {
 
 TEST(Refinement, AMetricsExceptionCrossesTheThreads) {
   const Sheet& s = sheet();
-  auto base = small_options();
-  base.refinement.rounds = 0;
-  CellPlanning planning(s.cell, s.w.contours, base);
+  CellPlanning planning(s.cell, s.w.contours, small_options(0));
   const auto p = planning.prepare();
   ASSERT_EQ(p.status, ls::PlanStatus::kOk) << p.message;
   ArmedMetric metric{std::make_shared<std::atomic<bool>>(false),
