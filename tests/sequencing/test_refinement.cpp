@@ -104,6 +104,53 @@ TEST(Refinement, ConfigurationsKeepTheFocusOnTheirPointWithinTheLimits) {
   EXPECT_EQ(none.added(), 0u);
 }
 
+// With acceleration limits every refined configuration can be reached, rest to rest, from its task's other
+// end in the tour within the task's processing time at kRefinedPaceShare of the accelerations.
+TEST(Refinement, WithAccelerationsTheTasksStayPaced) {
+  const Sheet& s = sheet();
+  const auto cell = laserseq::io::with_default_accelerations(s.cell);
+  CellPlanning planning(cell, s.w.contours, small_options(0));
+  const auto p = planning.prepare();
+  ASSERT_EQ(p.status, ls::PlanStatus::kOk) << p.message;
+  const ls::PlanResult r = planning.solve(p);
+  ASSERT_TRUE(r.ok()) << r.message;
+  const auto& sys = planning.system();
+  const auto& jl = sys.limits();
+  ASSERT_TRUE(jl.has_acceleration());
+  const laserseq::sampling::FilterChain<> accept_all;
+  ls::RefinementOptions o;
+  o.rounds = 1;
+  const auto more = ls::refine_moves(sys, accept_all, p.input, p.processed, *p.graph, r.tour, o, 2);
+  EXPECT_GT(more.added(), 0u);
+  const auto& g = *p.graph;
+  std::size_t checked = 0;
+  for (std::size_t k = 1; k + 1 < r.tour.size(); k += 2) {
+    const auto e = static_cast<std::size_t>(r.tour[k]), x = static_cast<std::size_t>(r.tour[k + 1]);
+    const auto c = static_cast<std::size_t>(g.contour[e]);
+    if (!p.input[c].closed()) continue;  // an open end's set serves both directions: its partner is ambiguous
+    const auto& k0 = p.processed.forward[c];
+    const double duration = k0.length() / k0.process().speed;
+    auto paced = [&](const Eigen::Matrix<double, 9, 1>& a, const Eigen::Matrix<double, 9, 1>& b) {
+      double tv = 0, ta = 0;
+      for (int j = 0; j < 6; ++j) {
+        const double d = std::abs(a[j] - b[j]);
+        tv = std::max(tv, d / jl.max_velocity[j]);
+        ta = std::max(ta, d / (ls::kRefinedPaceShare * jl.max_acceleration[j]));
+      }
+      return laserseq::cost::synchronized_move_time(tv, ta) <= duration * (1 + 1e-12);
+    };
+    for (const auto& q : more.b[c]) {  // refined exits: from the tour's entry
+      EXPECT_TRUE(paced(g.q[e], q)) << "exit of contour " << c;
+      ++checked;
+    }
+    for (const auto& q : more.a[c]) {  // refined entries: to the tour's exit
+      EXPECT_TRUE(paced(q, g.q[x])) << "entry of contour " << c;
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 0u);
+}
+
 TEST(Refinement, PipelinePlanIsCheckedNoWorseAndReproducible) {
   const Sheet& s = sheet();
   const ls::PlanResult base = CellPlanning(s.cell, s.w.contours, small_options(0)).plan();

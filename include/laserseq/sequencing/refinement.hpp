@@ -40,6 +40,7 @@
 #include "laserseq/core/detail/parallel.hpp"
 #include "laserseq/core/error.hpp"
 #include "laserseq/core/stop.hpp"
+#include "laserseq/cost/metrics.hpp"
 #include "laserseq/geometry/contour.hpp"
 #include "laserseq/sampling/redundancy.hpp"
 #include "laserseq/sequencing/concepts.hpp"
@@ -67,6 +68,13 @@ struct RefinedMoves {
     return n;
   }
 };
+
+/// With acceleration limits, the share of them at which a refined configuration must be reachable, rest to
+/// rest, from the other end of its task within the task's processing time (refine_moves): the share the
+/// planner's drop_too_fast holds every reachable pair to (0.6 · kSmoothingMargin). Measured on plateaus38
+/// with `--accelerations`, seeds 1–3, intertask time: 0.3 → 7.45 / 7.09 / 6.36 s, 0.42 → 7.00 / 6.26 / 5.90 s,
+/// 0.6 → 7.13 / 6.37 / 5.76 s; unconstrained (seed 1) 7.38 s, unrefined 8.52 / 8.41 / 8.54 s.
+inline constexpr double kRefinedPaceShare = 0.42;
 
 namespace detail {
 
@@ -128,9 +136,12 @@ RefinedMoves<typename System::Config> refine_moves(const System& system, const F
     for (std::size_t k = 0; k < tour.size(); ++k) order.push_back(tour[(start + k) % tour.size()]);
   }
   std::vector<std::pair<int, int>> moves;
+  std::vector<std::pair<int, int>> partners;  // per move: the entry of the exit's task, the exit of the entry's
   for (std::size_t k = 0; k + 1 < order.size(); ++k) {
     const auto x = static_cast<std::size_t>(order[k]), e = static_cast<std::size_t>(order[k + 1]);
-    if (g.role[x] == NodeRole::kExit && g.role[e] == NodeRole::kEntry) moves.emplace_back(order[k], order[k + 1]);
+    if (g.role[x] != NodeRole::kExit || g.role[e] != NodeRole::kEntry) continue;
+    moves.emplace_back(order[k], order[k + 1]);
+    partners.emplace_back(k > 0 ? order[k - 1] : -1, k + 2 < order.size() ? order[k + 2] : -1);
   }
   out.moves = moves.size();
 
@@ -167,8 +178,28 @@ RefinedMoves<typename System::Config> refine_moves(const System& system, const F
     return true;
   };
 
+  // With acceleration limits: true when the robot joints can go from the task's other end `partner` (in the
+  // tour) to q, rest to rest, within the task's processing time at kRefinedPaceShare of their accelerations:
+  // a refined pair the smoothing cannot follow is lost in verification.
+  const bool paced_moves = jl.has_acceleration();
+  auto paced = [&](int partner, const Config& q) {
+    if (!paced_moves || partner < 0) return true;
+    const auto c = static_cast<std::size_t>(g.contour[static_cast<std::size_t>(partner)]);
+    const geometry::Contour& k = processed.forward[c];
+    const double duration = k.length() / k.process().speed;
+    const Config& o = g.q[static_cast<std::size_t>(partner)];
+    double tv = 0, ta = 0;
+    for (int j = 0; j < kRobot; ++j) {
+      const double d = std::abs(q[j] - o[j]);
+      tv = std::max(tv, d / jl.max_velocity[j]);
+      ta = std::max(ta, d / (kRefinedPaceShare * jl.max_acceleration[j]));
+    }
+    return cost::synchronized_move_time(tv, ta) <= duration;
+  };
+
   auto refine = [&](std::size_t i) {
     const auto [xn, en] = moves[i];
+    const auto [xp, ep] = partners[i];
     const auto xs = static_cast<std::size_t>(xn), es = static_cast<std::size_t>(en);
     const detail::RefinePoint px = detail::refine_point(system, input, processed,
                                                         static_cast<std::size_t>(g.contour[xs]), g.end[xs]);
@@ -207,7 +238,9 @@ RefinedMoves<typename System::Config> refine_moves(const System& system, const F
     } data{[&](const double* p) {
              const std::vector<double> w(p, p + n);
              Config qx = x0, qe = e0;
-             if (!place(px, robot_of(w, 0), qx) || !place(pe, robot_of(w, kRobot), qe)) return 2.0 * c0 + 1.0;
+             if (!place(px, robot_of(w, 0), qx) || !place(pe, robot_of(w, kRobot), qe) || !paced(xp, qx) ||
+                 !paced(ep, qe))
+               return 2.0 * c0 + 1.0;
              const double c = static_cast<double>(g.metric(qx, qe));
              return std::isfinite(c) ? c : 2.0 * c0 + 1.0;
            },
@@ -251,8 +284,8 @@ RefinedMoves<typename System::Config> refine_moves(const System& system, const F
       std::vector<double> w(n);
       for (std::size_t j = 0; j < w.size(); ++j) w[j] = v0[j] + t * (v[j] - v0[j]);
       Config qx = x0, qe = e0;
-      const bool okx = place(px, robot_of(w, 0), qx) && filters(qx);
-      const bool oke = place(pe, robot_of(w, kRobot), qe) && filters(qe);
+      const bool okx = place(px, robot_of(w, 0), qx) && paced(xp, qx) && filters(qx);
+      const bool oke = place(pe, robot_of(w, kRobot), qe) && paced(ep, qe) && filters(qe);
       if (okx) f.x.push_back(qx);
       if (oke) f.e.push_back(qe);
       if (okx && oke && t == 1.0) f.after = std::min(f.after, static_cast<double>(g.metric(qx, qe)));
