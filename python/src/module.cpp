@@ -701,6 +701,23 @@ void bind(py::module_& m) {
         return d;
       })
       .def_property_readonly("verification_rounds", [](const Result& r) { return r.result.verification.rounds; })
+      .def_property_readonly(
+          "refinement",
+          [](const Result& r) {
+            const auto& f = r.result.refinement;
+            py::dict d;
+            d["rounds"] = f.rounds;
+            d["kept"] = f.kept;
+            d["configurations"] = f.configurations;
+            d["moves"] = f.moves;
+            d["shortened"] = f.shortened;
+            d["before"] = f.before;
+            d["after"] = f.after;
+            d["seconds"] = f.seconds;
+            return d;
+          },
+          "Step 4c (refine=): rounds run and kept, configurations added, moves shortened in the last round, the "
+          "tour's cost before and after (NaN when no round ran), seconds")
       .def_property_readonly("draws", [](const Result& r) { return r.result.sampling.draws; }, "Draws of step 2")
       .def_property_readonly("cell", [](const Result& r) { return r.cell; })
       .def_property_readonly("contours", [](const Result& r) { return r.contours; }, "The planned contours (workpiece frame)")

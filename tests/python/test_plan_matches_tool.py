@@ -37,6 +37,9 @@ def test_plan_equals_the_tools(tmp_path):
         assert r.metrics[key] == pytest.approx(expected.metrics[key], rel=1e-12), key
     assert r.objective_metric == expected.objective_metric
     assert r.skipped == [] and r.complete
+    # Step 4c ran (2 rounds by default, as the tool's) and did not make the search's tour worse.
+    assert r.refinement["rounds"] >= 1
+    assert r.refinement["after"] <= r.refinement["before"]
 
     # Its plan file reads back as the same plan, and the checker passes it.
     mine = tmp_path / "mine.json"

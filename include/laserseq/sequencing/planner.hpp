@@ -715,9 +715,14 @@ class Planner {
       if (!guarded(r, Step::kConnectivity, [&] {
             auto connect = [&](const auto& builder, const std::vector<char>& mask) {
               if (std::none_of(mask.begin(), mask.end(), [](char v) { return v != 0; })) return;
-              ConnectivitySet<System> fresh = build_connectivity(builder, next.input, next.processed,
-                                                                 next.configurations, options_.seed,
-                                                                 options_.threads, search, {}, mask);
+              ConnectivitySet<System> fresh = build_connectivity(
+                  builder, next.input, next.processed, next.configurations, options_.seed, options_.threads, search,
+                  // Within step 4 (a callback sees the steps in order): the ladders built again, counted.
+                  [&](std::size_t done, std::size_t total) {
+                    progress(control, Step::kSolve, done, total, "refinement: connectivity " +
+                                                                     std::to_string(done) + "/" + std::to_string(total));
+                  },
+                  mask);
               for (std::size_t c = 0; c < m; ++c) {
                 if (!mask[c]) continue;
                 next.connectivity.forward[c] = std::move(fresh.forward[c]);
