@@ -393,6 +393,15 @@ Command add_plan_command(CLI::App& app) {
                   "Refinement: metric evaluations per intertask move (10 … 10^6)")
       ->check(CLI::Range(std::size_t{10}, std::size_t{1000000}))
       ->capture_default_str();
+  sub->add_option("--refine-margin", a.options.refinement.margin,
+                  "Refinement: margin kept inside the scanner ranges and the incidence limits, a fraction of each "
+                  "range [0, 0.5)")
+      ->check(CLI::Range(0.0, 0.499))
+      ->capture_default_str();
+  sub->add_option("--refine-reach", a.options.refinement.reach,
+                  "Refinement: how far a robot joint may move from its configuration, s at its speed limit (> 0)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   sub->add_option("--iterations", a.options.iteration_limit, "Memetic solver: generation limit per solve (0: none)")
       ->capture_default_str();
   sub->add_option("--stall", a.options.stall_limit,

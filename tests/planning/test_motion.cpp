@@ -244,7 +244,10 @@ TEST(MotionPlan, AContourTooFastForTheAccelerationsIsNamedAndTheRestPlanned) {
   slower.speed = 0.3;
   s.w.contours.back() = laserseq::geometry::Contour("dash", {start, start + 0.03 * along}, {n},
                                                     laserseq::geometry::Closure::kOpen, slower);
-  const sq::PlanResult held = CellPlanning(s.cell, s.w.contours, options).plan();
+  // (Without step 4c, which may give it a refined pair with a small robot motion that the checks pass.)
+  auto unrefined = options;
+  unrefined.refinement.rounds = 0;
+  const sq::PlanResult held = CellPlanning(s.cell, s.w.contours, unrefined).plan();
   ASSERT_TRUE(held.ok()) << held.message;
   const auto dash = std::find_if(held.plan.sequence.begin(), held.plan.sequence.end(),
                                  [](const auto& t) { return t.contour == "dash"; });

@@ -293,10 +293,16 @@ TEST(ProgramOptions, CycleAndSizeAreValidated) {
 struct Corrupted : ::testing::Test {
   const Planned& s = planned();
   Program p = laserseq::sequencing::make_program(s.plan, s.cell, s.w.contours, at_cycle(0.004)).program;
-  // A cycle in the middle of the first intertask move, and one in the middle of the second task.
+  // A cycle in the middle of the longest intertask move (a refined plan's moves can be a few cycles, their
+  // middle near a contour), and one in the middle of the second task.
   std::size_t in_move() const {
-    const auto& g = p.segments[2];
-    return static_cast<std::size_t>(std::llround(0.5 * (g.t0 + g.t1) / p.cycle));
+    const laserseq::io::ProgramSegment* longest = nullptr;
+    for (std::size_t i = 1; i + 1 < p.segments.size(); ++i) {
+      const auto& g = p.segments[i];
+      if (g.kind == laserseq::io::ProgramSegment::Kind::kMove && (!longest || g.t1 - g.t0 > longest->t1 - longest->t0))
+        longest = &g;
+    }
+    return static_cast<std::size_t>(std::llround(0.5 * (longest->t0 + longest->t1) / p.cycle));
   }
   std::size_t in_task() const {
     const auto& g = p.segments[3];
@@ -309,7 +315,8 @@ struct Corrupted : ::testing::Test {
     for (const auto& v : r.violations) {
       if (v.kind != kind) continue;
       found = true;
-      EXPECT_TRUE(v.cycle == cycle || v.cycle + 1 == cycle) << v.what;
+      // The checker names the worse cycle of the step it found the fault in: the one changed or a neighbour.
+      EXPECT_TRUE(v.cycle + 1 >= cycle && v.cycle <= cycle + 1) << v.what;
       EXPECT_NE(v.what.find("cycle " + std::to_string(v.cycle) + " (t = "), std::string::npos) << v.what;
     }
     EXPECT_TRUE(found) << r.summary();

@@ -182,9 +182,11 @@ struct RefinementOptions {
   /// Metric evaluations per move (each places both configurations: two scanner solutions and limit checks).
   std::size_t evaluations = 400;
   /// The margin kept inside the scanner's joint ranges and the incidence limits, as a fraction of each range
-  /// (of the cone's half-angle), in [0, 0.5): a configuration at the very rim of its limits leaves the
-  /// processing trajectory from it no room.
-  double margin = 0.05;
+  /// (of the cone's half-angle), in [0, 0.5). Whether processing can start from a refined configuration is
+  /// the ladder's to decide (one it cannot connect is not used); the margin only keeps the optimum off the
+  /// rim. Measured on plateaus38 seeds 1–5, mean intertask time (2 rounds): 0.05 → 0.315 s, 0.02 → 0.243 s,
+  /// 0.01 → 0.216 s, 0 → 0.207 s; with acceleration limits (seeds 1–3) 6.39, 6.32 (0.01) and 6.47 s (0).
+  double margin = 0.01;
   /// How far a robot joint may move from its configuration, in seconds at its speed limit, at most (the box
   /// the optimiser searches: also at most the move's own cost, which bounds what it can gain).
   double reach = 0.5;
