@@ -1,4 +1,4 @@
-laserseq_add_test(test_planning_cell test_cell_planning.cpp)
+laserseq_add_test(test_planning_cell test_cell_planning.cpp RUN_SERIAL)  # its deadline test times the run
 target_link_libraries(test_planning_cell PRIVATE laserseq::planning)
 laserseq_add_test(test_planning_tracked_robot test_tracked_robot.cpp)
 target_link_libraries(test_planning_tracked_robot PRIVATE laserseq::planning)
