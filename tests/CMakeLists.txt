@@ -38,17 +38,13 @@ endif()
 # sources: its cases run alone (timing tests: a deadline kept within 10 % does not hold beside another test
 # planning on both cores).
 function(laserseq_add_test name)
-  cmake_parse_arguments(ARG "RUN_SERIAL" "" "" ${ARGN})
-  set(serial FALSE)
-  if(ARG_RUN_SERIAL)
-    set(serial TRUE)
-  endif()
+  cmake_parse_arguments(ARG "RUN_SERIAL" "" "" ${ARGN})  # ARG_RUN_SERIAL: TRUE or FALSE
   add_executable(${name} ${ARG_UNPARSED_ARGUMENTS})
   laserseq_set_test_options(${name})
   if(LASERSEQ_TEST_PCH)
     target_precompile_headers(${name} REUSE_FROM laserseq_test_pch)
   endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600 RUN_SERIAL ${serial})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600 RUN_SERIAL ${ARG_RUN_SERIAL})
 endfunction()
 
 laserseq_add_test(test_core core/test_random.cpp core/test_parallel.cpp)

@@ -49,6 +49,18 @@ struct Args {
   std::vector<std::size_t> samples{100};  // --samples: configurations per point of refinement_table's rows
 };
 
+// The comma-separated numbers of `list` ("1,2,3").
+template <class T>
+std::vector<T> numbers(const std::string& list) {
+  std::vector<T> out;
+  for (std::size_t p = 0; p <= list.size();) {
+    const std::size_t q = std::min(list.find(',', p), list.size());
+    if (q > p) out.push_back(static_cast<T>(std::strtoull(list.substr(p, q - p).c_str(), nullptr, 10)));
+    p = q + 1;
+  }
+  return out;
+}
+
 // The example cell of `w`, with the default acceleration limits under --accelerations.
 laserseq::io::CellDescription cell_of(const laserseq::geometry::Workpiece& w, const Args& a) {
   const laserseq::io::CellDescription c = laserseq::io::example_cell(w);
@@ -335,25 +347,14 @@ int main(int argc, char** argv) {
     } else if (s == "--population") {
       a.population = std::atoi(value());
     } else if (s == "--seed" || s == "--seeds") {
-      a.seeds.clear();
-      std::string list = value();
-      for (std::size_t p = 0; p <= list.size();) {
-        const std::size_t q = std::min(list.find(',', p), list.size());
-        if (q > p) a.seeds.push_back(std::strtoull(list.substr(p, q - p).c_str(), nullptr, 10));
-        p = q + 1;
-      }
+      a.seeds = numbers<std::uint64_t>(value());
       if (a.seeds.empty()) a.seeds.push_back(1);
     } else if (s == "--refine") {
       a.refine = std::atoll(value());
-    } else if (s == "--refinements" || s == "--samples") {
-      std::vector<std::size_t>& list = s == "--samples" ? a.samples : a.refinements;
-      list.clear();
-      const std::string v = value();
-      for (std::size_t p = 0; p <= v.size();) {
-        const std::size_t q = std::min(v.find(',', p), v.size());
-        if (q > p) list.push_back(std::strtoull(v.substr(p, q - p).c_str(), nullptr, 10));
-        p = q + 1;
-      }
+    } else if (s == "--refinements") {
+      a.refinements = numbers<std::size_t>(value());
+    } else if (s == "--samples") {
+      a.samples = numbers<std::size_t>(value());
     } else if (s == "--sequencers") {
       a.sequencers = true;
     } else if (s == "--sequencer") {

@@ -105,7 +105,7 @@ TEST(Refinement, ConfigurationsKeepTheFocusOnTheirPointWithinTheLimits) {
 }
 
 // With acceleration limits every refined configuration can be reached, rest to rest, from its task's other
-// end in the tour within the task's processing time at kRefinedPaceShare of the accelerations.
+// end in the tour within the task's processing time at kPairPaceShare of the accelerations.
 TEST(Refinement, WithAccelerationsTheTasksStayPaced) {
   const Sheet& s = sheet();
   const auto cell = laserseq::io::with_default_accelerations(s.cell);
@@ -135,7 +135,7 @@ TEST(Refinement, WithAccelerationsTheTasksStayPaced) {
       for (int j = 0; j < 6; ++j) {
         const double d = std::abs(a[j] - b[j]);
         tv = std::max(tv, d / jl.max_velocity[j]);
-        ta = std::max(ta, d / (ls::kRefinedPaceShare * jl.max_acceleration[j]));
+        ta = std::max(ta, d / (ls::kPairPaceShare * jl.max_acceleration[j]));
       }
       return laserseq::cost::synchronized_move_time(tv, ta) <= duration * (1 + 1e-12);
     };

@@ -38,6 +38,14 @@ namespace laserseq::sequencing {
 /// interpolation).
 inline constexpr double kSmoothingMargin = 0.7;
 
+/// The share of the acceleration limits at which an entry/exit pair's robot joints must be able to go from
+/// the entry to the exit, rest to rest, within the contour's processing time (robot_rest_to_rest_time): the
+/// smoothing minimises the mean-square acceleration, whose rest-to-rest peak is 6 d / T² against the
+/// time-optimal 4 d / T² (2/3), and the discrete path's ends take a little more — so 0.6 of the smoothing's
+/// share. The planner drops the pairs that fail it (drop_too_fast); the refinement keeps its configurations
+/// within it (refine_moves).
+inline constexpr double kPairPaceShare = 0.6 * kSmoothingMargin;
+
 /// A task whose processing trajectory could not be smoothed to the acceleration limits.
 struct Unsmoothed {
   std::size_t task = 0;  ///< index in plan.sequence

@@ -26,6 +26,25 @@
 
 namespace laserseq::sequencing {
 
+/// The time of the rest-to-rest move of the first `kJoints` joints from a to b, synchronised and
+/// time-optimal (cost::synchronized_move_time) at their speed limits and at `share` of their acceleration
+/// limits; `limiting`, when given, gets the joint whose acceleration bounds it most.
+template <int kJoints, class Limits, class A, class B>
+[[nodiscard]] double rest_to_rest_time(const Limits& limits, const A& a, const B& b, double share,
+                                       int* limiting = nullptr) {
+  double tv = 0, ta = -1;
+  for (int j = 0; j < kJoints; ++j) {
+    const double d = std::abs(b[j] - a[j]);
+    tv = std::max(tv, d / limits.max_velocity[j]);
+    const double t = d / (share * limits.max_acceleration[j]);
+    if (t > ta) {
+      ta = t;
+      if (limiting) *limiting = j;
+    }
+  }
+  return cost::synchronized_move_time(tv, ta);
+}
+
 /// A rest-to-rest move a → b along the straight line in joint space: q(t) = a + s(t)·(b − a), with the path
 /// fraction s going from 0 to 1. With acceleration limits s follows the time-optimal trapezoid (or triangle)
 /// of the tightest joint — ṡ ≤ min_j v_j / |Δq_j|, |s̈| ≤ min_j a_j / |Δq_j| — so that its duration is

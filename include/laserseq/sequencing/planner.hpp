@@ -376,18 +376,7 @@ class Planner {
                                                                        : "the deadline passed";
     for (std::size_t c = 0; c < m; ++c) {
       ContourSummary& s = p.contours[c];
-      s.configs_a = p.configurations.a[c].size();
-      s.configs_b = p.configurations.b[c].size();
-      if (p.connectivity.forward[c]) {
-        s.forward = p.connectivity.forward[c]->report();
-        s.finite_pairs += s.forward.finite_pairs;
-        s.pairs += p.connectivity.forward[c]->matrix().entries() * p.connectivity.forward[c]->matrix().exits();
-      }
-      if (p.connectivity.backward[c]) {
-        s.backward = p.connectivity.backward[c]->report();
-        s.finite_pairs += s.backward.finite_pairs;
-        s.pairs += p.connectivity.backward[c]->matrix().entries() * p.connectivity.backward[c]->matrix().exits();
-      }
+      summarise_connectivity(p, c);
       const bool sampled = p.configurations.finished[c];
       s.reason = sampled ? p.configurations.reasons[c] : std::string();
       if (sampled && !s.reason.empty()) {
@@ -453,21 +442,18 @@ class Planner {
     // 4c. The refinement: the instance of its last kept round (then its tour is solved already) or `given`.
     std::optional<PreparedType> refined;
     std::optional<gtsp::Solution> first;
-    RefinementSummary refinement;
-    StepTimes refine_times;
+    PlanResult r = base_result(given);
     if (options_.refinement.rounds > 0) {
-      PlanResult failed = base_result(given);
-      if (!refine_rounds(given, control, search, failed, refined, first, refinement)) return failed;
-      refine_times = failed.times;
-      for (std::size_t k = 0; k < refine_times.seconds.size(); ++k) refine_times.seconds[k] -= given.times.seconds[k];
+      if (!refine_rounds(given, control, search, r, refined, first)) return r;
+      if (refined) {  // the refined instance's figures, with the times and the refinement's summary so far
+        PlanResult again = base_result(*refined);
+        again.times = r.times;
+        again.refinement = r.refinement;
+        r = std::move(again);
+      }
     }
     const PreparedType& p = refined ? *refined : given;
-    PlanResult r = base_result(p);
-    for (std::size_t k = 0; k < r.times.seconds.size(); ++k) r.times.seconds[k] += refine_times.seconds[k];
-    r.refinement = refinement;
-    gtsp::SolverOptions so = config_solver_options(options_, *p.graph, search);
-    so.warm_start = ordered_warm_start(*p.graph, p.planned, p.entry_points.order, p.input.size());
-    so.progress = solve_progress(control);
+    gtsp::SolverOptions so = start_options(p, *p.graph, p.planned, search, control);
     ContourSearchLimits search_limits = options_.contour_search;
     std::shared_ptr<const Graph> graph = p.graph;
     // The connectivity of this run: the prepared one until a contour is rebuilt with every filter (then a
@@ -479,24 +465,20 @@ class Planner {
     bool extra_round = false;  // the round after the last, without the contours that failed in it
     double solve_time = 0;
     // A new E-GTSP (contours left out): the solver starts again from the entry-point order.
-    auto restart = [&] {
-      auto progress_fn = std::move(so.progress);
-      so = config_solver_options(options_, *graph, control.stop);
-      so.progress = std::move(progress_fn);
-      so.warm_start = ordered_warm_start(*graph, planned, p.entry_points.order, p.input.size());
-    };
+    auto restart = [&] { so = start_options(p, *graph, planned, control.stop, control); };
     for (std::size_t round = 0;; ++round) {
       // 4b. Solve.
       auto t0 = Clock::now();
       gtsp::Solution sol;
-      if (round == 0 && first) {
-        sol = std::move(*first);  // the refinement's last search
+      // The refinement's last search ran before the loop, its time counted in the step's already.
+      const bool searched = first.has_value();
+      if (searched) {
+        sol = std::move(*first);
+        first.reset();
       } else if (!guarded(r, Step::kSolve, [&] { sol = solve_sequence(graph, options_.sequencer, so, search_limits, options_.threads); })) {
         return r;
       }
-      // The refinement's last search ran before the loop: its time, counted in the step's already.
-      const bool searched = round == 0 && refinement.rounds > 0;
-      const double took = searched ? refinement.search_seconds : seconds_since(t0);
+      const double took = searched ? sol.stats.time_total : seconds_since(t0);
       if (!searched) r.times.at(Step::kSolve) += took;
       r.solver.iterations += sol.stats.iterations;
       r.solver.local_searches += sol.stats.local_searches;
@@ -555,7 +537,7 @@ class Planner {
       // configurations go — every pair that uses one — instead of a strike against the contour, whose sampled
       // configurations stay.
       if (refined && !last && !extra_round) {
-        graph = without_refined(given, *graph, attempt.tour, failures, unsmoothed, r.verification.pairs_removed);
+        graph = without_refined(given, graph, attempt.tour, failures, unsmoothed, r.verification.pairs_removed);
         if (failures.pairs.empty() && unsmoothed.empty() && failures.moves.empty()) {
           so.warm_start = sol.tour;
           continue;
@@ -649,6 +631,16 @@ class Planner {
     }
   }
 
+  // The search's options for `g` (over `planned` of `p`) from step 1's order, stopped by `stop`, with the run's
+  // progress.
+  gtsp::SolverOptions start_options(const PreparedType& p, const Graph& g, const std::vector<int>& planned,
+                                    const StopCondition& stop, const PlanControl& control) const {
+    gtsp::SolverOptions so = config_solver_options(options_, g, stop);
+    so.warm_start = ordered_warm_start(g, planned, p.entry_points.order, p.input.size());
+    so.progress = solve_progress(control);
+    return so;
+  }
+
   // The solver's progress as the run's (nothing without a callback).
   std::function<bool(const gtsp::Progress&)> solve_progress(const PlanControl& control) const {
     if (!control.progress) return {};
@@ -664,22 +656,19 @@ class Planner {
   // contours that got some again (with the filters they were built with) and the E-GTSP and its bound, and
   // searches it from the last tour; a round whose search does not lower the cost ends the rounds, and its
   // instance is dropped. `refined` gets the instance of the last kept round (none kept: empty), `first` the
-  // last kept search's solution (of `refined`, or of `given`). False when the run ends (`r` says why).
+  // last kept search's solution (of `refined`, or of `given`); `r` gets its times and r.refinement. False
+  // when the run ends (`r` says why).
   bool refine_rounds(const PreparedType& given, const PlanControl& control, const StopCondition& search,
-                     PlanResult& r, std::optional<PreparedType>& refined, std::optional<gtsp::Solution>& first,
-                     RefinementSummary& summary) const {
-    gtsp::SolverOptions so = config_solver_options(options_, *given.graph, search);
-    so.warm_start = ordered_warm_start(*given.graph, given.planned, given.entry_points.order, given.input.size());
-    so.progress = solve_progress(control);
+                     PlanResult& r, std::optional<PreparedType>& refined, std::optional<gtsp::Solution>& first) const {
+    RefinementSummary& summary = r.refinement;
+    const gtsp::SolverOptions so = start_options(given, *given.graph, given.planned, search, control);
     auto t0 = Clock::now();
     gtsp::Solution best;
     if (!guarded(r, Step::kSolve, [&] {
           best = solve_sequence(given.graph, options_.sequencer, so, options_.contour_search, options_.threads);
         }))
       return false;
-    summary.search_seconds = seconds_since(t0);
-    r.times.at(Step::kSolve) += summary.search_seconds;
-    double search_seconds = 0;
+    r.times.at(Step::kSolve) += seconds_since(t0);
     const auto rounds_start = Clock::now();
     summary.before = summary.after = best.cost;
     const std::size_t m = given.input.size();
@@ -712,28 +701,19 @@ class Planner {
         b.insert(b.end(), more.b[c].begin(), more.b[c].end());
         (next.contours[c].checked_while_processing ? checked : plain)[c] = 1;
       }
+      // Within step 4 (a callback sees the steps in order): the ladders built again, counted.
+      const auto counted = [&](std::size_t done, std::size_t total) {
+        progress(control, Step::kSolve, done, total,
+                 "refinement: connectivity " + std::to_string(done) + "/" + std::to_string(total));
+      };
+      auto any = [](const std::vector<char>& mask) { return std::find(mask.begin(), mask.end(), 1) != mask.end(); };
       if (!guarded(r, Step::kConnectivity, [&] {
-            auto connect = [&](const auto& builder, const std::vector<char>& mask) {
-              if (std::none_of(mask.begin(), mask.end(), [](char v) { return v != 0; })) return;
-              ConnectivitySet<System> fresh = build_connectivity(
-                  builder, next.input, next.processed, next.configurations, options_.seed, options_.threads, search,
-                  // Within step 4 (a callback sees the steps in order): the ladders built again, counted.
-                  [&](std::size_t done, std::size_t total) {
-                    progress(control, Step::kSolve, done, total, "refinement: connectivity " +
-                                                                     std::to_string(done) + "/" + std::to_string(total));
-                  },
-                  mask);
-              for (std::size_t c = 0; c < m; ++c) {
-                if (!mask[c]) continue;
-                next.connectivity.forward[c] = std::move(fresh.forward[c]);
-                next.connectivity.backward[c] = std::move(fresh.backward[c]);
-                next.connectivity.finished[c] = fresh.finished[c];
-                next.connectivity.reasons[c] = std::move(fresh.reasons[c]);
-              }
-              drop_too_fast(next.connectivity, next.configurations, next.processed, &mask);
-            };
-            connect(*builder_, plain);
-            connect(*checked_builder_, checked);
+            if (any(plain))
+              connect_again(*builder_, next.input, next.processed, next.configurations, next.connectivity, plain,
+                            search, counted);
+            if (any(checked))
+              connect_again(*checked_builder_, next.input, next.processed, next.configurations, next.connectivity,
+                            checked, search, counted);
           }))
         return false;
       // A contour whose new connectivity was stopped or lost every pair keeps what it had.
@@ -765,14 +745,11 @@ class Planner {
             gtsp::SolverOptions again = config_solver_options(options_, *next.graph, search);
             again.warm_start = same_nodes(*cur->graph, *next.graph, best.tour);
             again.progress = solve_progress(control);
-            const auto s0 = Clock::now();
             sol = solve_sequence(next.graph, options_.sequencer, again, options_.contour_search, options_.threads);
-            search_seconds = seconds_since(s0);
           }))
         return false;
       r.times.at(Step::kSolve) += seconds_since(t0);
       if (!next.graph || !(sol.cost < best.cost * (1 - 1e-9))) break;
-      summary.search_seconds = search_seconds;
       best = std::move(sol);
       summary.after = best.cost;
       ++summary.kept;
@@ -789,9 +766,10 @@ class Planner {
   // `tour`) use a configuration that step 4c added to `given`'s sets: all the pairs of such a contour that
   // use a refined configuration go (counted in `removed`); those failures are taken out of `failures` and
   // `unsmoothed`, the others stay.
-  static std::shared_ptr<const Graph> without_refined(const PreparedType& given, const Graph& g, std::span<const int> tour,
-                                                      Failures& failures, UnsmoothedTasks& unsmoothed,
-                                                      std::size_t& removed) {
+  static std::shared_ptr<const Graph> without_refined(const PreparedType& given, std::shared_ptr<const Graph> graph,
+                                                      std::span<const int> tour, Failures& failures,
+                                                      UnsmoothedTasks& unsmoothed, std::size_t& removed) {
+    const Graph& g = *graph;
     auto sampled = [&](int v) {
       const auto s = static_cast<std::size_t>(v);
       const auto c = static_cast<std::size_t>(g.contour[s]);
@@ -809,12 +787,7 @@ class Planner {
       const std::size_t k = 1 + 2 * u.task;
       return k + 1 < tour.size() && refined_pair(tour[k], tour[k + 1]);
     });
-    if (std::none_of(drop.begin(), drop.end(), [](char d) { return d != 0; })) return std::make_shared<Graph>(g);
-    // The failures left that belong to a dropped contour's refined pairs went with them.
-    std::erase_if(failures.pairs, [&](const auto& f) {
-      return drop[static_cast<std::size_t>(g.contour[static_cast<std::size_t>(f.first.first)])] &&
-             !(sampled(f.first.first) && sampled(f.first.second));
-    });
+    if (std::none_of(drop.begin(), drop.end(), [](char d) { return d != 0; })) return graph;
     auto copy = std::make_shared<Graph>(g);
     for (std::size_t c = 0; c < drop.size(); ++c) {
       if (!drop[c]) continue;
@@ -1068,38 +1041,42 @@ class Planner {
                        const std::vector<char>& redo, const StopCondition& stop,
                        std::vector<ContourSummary>& summaries) const {
     if (std::none_of(redo.begin(), redo.end(), [](char r) { return r != 0; })) return;
-    ConnectivitySet<System> fresh = build_connectivity(*checked_builder_, input, processed, configs, options_.seed,
-                                                       options_.threads, stop, {}, redo);
+    connect_again(*checked_builder_, input, processed, configs, conn, redo, stop);
+    for (std::size_t c = 0; c < redo.size(); ++c)
+      if (redo[c]) summaries[c].checked_while_processing = true;
+  }
+
+  // Builds the connectivity of the contours marked in `mask` again with `builder`, in `conn` (its first
+  // interruption kept), then drop_too_fast on them. The same ladder seeds: deterministic.
+  template <class Builder>
+  void connect_again(const Builder& builder, std::span<const geometry::Contour> input, const ProcessedContours& processed,
+                     const ConfigurationSets<Config>& configs, ConnectivitySet<System>& conn,
+                     const std::vector<char>& mask, const StopCondition& stop,
+                     const std::function<void(std::size_t, std::size_t)>& counted = {}) const {
+    ConnectivitySet<System> fresh =
+        build_connectivity(builder, input, processed, configs, options_.seed, options_.threads, stop, counted, mask);
     if (conn.interrupted == Interruption::kNone) conn.interrupted = fresh.interrupted;
-    for (std::size_t c = 0; c < redo.size(); ++c) {
-      if (!redo[c]) continue;
+    for (std::size_t c = 0; c < mask.size(); ++c) {
+      if (!mask[c]) continue;
       conn.forward[c] = std::move(fresh.forward[c]);
       conn.backward[c] = std::move(fresh.backward[c]);
       conn.finished[c] = fresh.finished[c];
       conn.reasons[c] = std::move(fresh.reasons[c]);
-      summaries[c].checked_while_processing = true;
     }
-    drop_too_fast(conn, configs, processed, &redo);
+    drop_too_fast(conn, configs, processed, &mask);
   }
 
   // With acceleration limits: removes from `conn` (the contours marked in `only`, or all) the reachable pairs
   // whose robot joints cannot go from the entry to the exit configuration, rest to rest, in the contour's
-  // processing time at 0.6 · kSmoothingMargin of their accelerations — the smoothing (ContourConnectivity::
-  // smooth) minimises the mean-square acceleration, whose rest-to-rest peak is 6 d / T² against the
-  // time-optimal 4 d / T² (2/3), and the discrete path's ends take a little more. A contour that loses every
-  // pair gets the reason.
+  // processing time at kPairPaceShare of their accelerations (the smoothing, ContourConnectivity::smooth,
+  // could not follow them). A contour that loses every pair gets the reason.
   void drop_too_fast(ConnectivitySet<System>& conn, const ConfigurationSets<Config>& configs,
                      const ProcessedContours& processed, const std::vector<char>* only) const {
     const auto& jl = system_->limits();
     if (!jl.has_acceleration()) return;
     constexpr int kRobot = System::kRobotDof;
-    const Eigen::Matrix<double, kRobot, 1> v = jl.max_velocity.template head<kRobot>();
-    const Eigen::Matrix<double, kRobot, 1> a =
-        0.6 * kSmoothingMargin * jl.max_acceleration.template head<kRobot>();
     auto time = [&](const Config& x, const Config& y, int& joint) {
-      const Eigen::Matrix<double, kRobot, 1> d = (y - x).template head<kRobot>().cwiseAbs();
-      const double ta = d.cwiseQuotient(a).maxCoeff(&joint);
-      return cost::synchronized_move_time(d.cwiseQuotient(v).maxCoeff(), ta);
+      return rest_to_rest_time<kRobot>(jl, x, y, kPairPaceShare, &joint);
     };
     for (std::size_t c = 0; c < conn.forward.size(); ++c) {
       if ((only && !(*only)[c]) || !conn.finished[c] || !conn.reasons[c].empty()) continue;

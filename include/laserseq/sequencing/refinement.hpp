@@ -27,7 +27,6 @@
 #include <cmath>
 #include <cstddef>
 #include <exception>
-#include <functional>
 #include <limits>
 #include <span>
 #include <stdexcept>
@@ -40,12 +39,13 @@
 #include "laserseq/core/detail/parallel.hpp"
 #include "laserseq/core/error.hpp"
 #include "laserseq/core/stop.hpp"
-#include "laserseq/cost/metrics.hpp"
 #include "laserseq/geometry/contour.hpp"
 #include "laserseq/sampling/redundancy.hpp"
 #include "laserseq/sequencing/concepts.hpp"
+#include "laserseq/sequencing/decode.hpp"
 #include "laserseq/sequencing/detail/focus.hpp"
 #include "laserseq/sequencing/entry_points.hpp"
+#include "laserseq/sequencing/motion.hpp"
 #include "laserseq/sequencing/options.hpp"
 #include "laserseq/sequencing/transform.hpp"
 
@@ -69,13 +69,6 @@ struct RefinedMoves {
   }
 };
 
-/// With acceleration limits, the share of them at which a refined configuration must be reachable, rest to
-/// rest, from the other end of its task within the task's processing time (refine_moves): the share the
-/// planner's drop_too_fast holds every reachable pair to (0.6 · kSmoothingMargin). Measured on plateaus38
-/// with `--accelerations`, seeds 1–3, intertask time: 0.3 → 7.45 / 7.09 / 6.36 s, 0.42 → 7.00 / 6.26 / 5.90 s,
-/// 0.6 → 7.13 / 6.37 / 5.76 s; unconstrained (seed 1) 7.38 s, unrefined 8.52 / 8.41 / 8.54 s.
-inline constexpr double kRefinedPaceShare = 0.42;
-
 namespace detail {
 
 // Where a node's configuration must hold: the kerf frame its focus is on, and the frames whose incidence
@@ -85,16 +78,21 @@ struct RefinePoint {
   Pose kerf;
   std::vector<Pose> also;
   sampling::RedundancyLimits limits;
+  double incidence_pad = 0;  // rad: `margin` of the cone's half-angle, or of the box's narrower half-width
 };
 
 template <class System>
 RefinePoint refine_point(const System& system, std::span<const geometry::Contour> input,
-                         const ProcessedContours& processed, std::size_t c, End end) {
+                         const ProcessedContours& processed, std::size_t c, End end, double margin) {
   RefinePoint p;
   const bool closed = input[c].closed();
   const geometry::Contour& k = closed || end == End::kA ? processed.forward[c] : processed.backward[c];
   p.kerf = k.frame(0);
   p.limits = sampling::RedundancyLimits::from(k.process(), system.scanner().limits());
+  const auto& inc = p.limits.incidence;
+  p.incidence_pad = margin * (inc.shape == geometry::IncidenceLimits::Shape::kCone
+                                  ? inc.cone
+                                  : 0.5 * std::min(inc.travel_max - inc.travel_min, inc.work_max - inc.work_min));
   if (closed) {
     p.also = {k.side_frame(0, true), k.side_frame(0, false)};
   } else {
@@ -127,21 +125,17 @@ RefinedMoves<typename System::Config> refine_moves(const System& system, const F
   out.a.assign(m, {});
   out.b.assign(m, {});
 
-  // The moves: exit node → the next entry node (the free node's edges cost nothing).
-  std::vector<int> order;
-  {
-    std::size_t start = 0;
-    for (std::size_t k = 0; k < tour.size(); ++k)
-      if (g.role[static_cast<std::size_t>(tour[k])] == NodeRole::kFree) start = k;
-    for (std::size_t k = 0; k < tour.size(); ++k) order.push_back(tour[(start + k) % tour.size()]);
-  }
-  std::vector<std::pair<int, int>> moves;
-  std::vector<std::pair<int, int>> partners;  // per move: the entry of the exit's task, the exit of the entry's
+  // The moves: exit node → the next entry node (the free node's edges cost nothing), and per move the other
+  // end of each task in the tour (the exit's entry, the entry's exit).
+  const std::vector<int> order = from_free_node(g, tour);
+  struct Move {
+    int x, e, x_partner, e_partner;
+  };
+  std::vector<Move> moves;
   for (std::size_t k = 0; k + 1 < order.size(); ++k) {
     const auto x = static_cast<std::size_t>(order[k]), e = static_cast<std::size_t>(order[k + 1]);
     if (g.role[x] != NodeRole::kExit || g.role[e] != NodeRole::kEntry) continue;
-    moves.emplace_back(order[k], order[k + 1]);
-    partners.emplace_back(k > 0 ? order[k - 1] : -1, k + 2 < order.size() ? order[k + 2] : -1);
+    moves.push_back({order[k], order[k + 1], k > 0 ? order[k - 1] : -1, k + 2 < order.size() ? order[k + 2] : -1});
   }
   out.moves = moves.size();
 
@@ -164,13 +158,9 @@ RefinedMoves<typename System::Config> refine_moves(const System& system, const F
       if (!(q[j] >= lo + pad && q[j] <= hi - pad)) return false;
     }
     if ((system.forward(q).translation() - p.kerf.translation()).norm() > 1e-9) return false;
-    const auto& inc = p.limits.incidence;
-    const double pad = options.margin * (inc.shape == geometry::IncidenceLimits::Shape::kCone
-                                             ? inc.cone
-                                             : 0.5 * std::min(inc.travel_max - inc.travel_min, inc.work_max - inc.work_min));
     auto admits = [&](const Pose& kerf) {
       const kinematics::Incidence a = system.incidence(q, kerf);
-      return p.limits.admits_incidence(a.travel, a.work, -pad) && p.limits.admits_rotation(a.rotation, 0.0);
+      return p.limits.admits_incidence(a.travel, a.work, -p.incidence_pad) && p.limits.admits_rotation(a.rotation, 0.0);
     };
     if (!admits(p.kerf)) return false;
     for (const Pose& f : p.also)
@@ -178,33 +168,33 @@ RefinedMoves<typename System::Config> refine_moves(const System& system, const F
     return true;
   };
 
-  // With acceleration limits: true when the robot joints can go from the task's other end `partner` (in the
-  // tour) to q, rest to rest, within the task's processing time at kRefinedPaceShare of their accelerations:
-  // a refined pair the smoothing cannot follow is lost in verification.
-  const bool paced_moves = jl.has_acceleration();
-  auto paced = [&](int partner, const Config& q) {
-    if (!paced_moves || partner < 0) return true;
-    const auto c = static_cast<std::size_t>(g.contour[static_cast<std::size_t>(partner)]);
-    const geometry::Contour& k = processed.forward[c];
-    const double duration = k.length() / k.process().speed;
-    const Config& o = g.q[static_cast<std::size_t>(partner)];
-    double tv = 0, ta = 0;
-    for (int j = 0; j < kRobot; ++j) {
-      const double d = std::abs(q[j] - o[j]);
-      tv = std::max(tv, d / jl.max_velocity[j]);
-      ta = std::max(ta, d / (kRefinedPaceShare * jl.max_acceleration[j]));
-    }
-    return cost::synchronized_move_time(tv, ta) <= duration;
+  // With acceleration limits, a task's other end in the tour and its processing time: a refined configuration
+  // must be reachable from it, rest to rest, at kPairPaceShare of the accelerations (what drop_too_fast holds
+  // every pair to), or the smoothing could not follow the pair and it would only be lost in verification.
+  struct Pace {
+    const Config* other = nullptr;  // none: no constraint
+    double duration = 0;
+  };
+  auto pace_of = [&](int partner) {
+    Pace p;
+    if (!jl.has_acceleration() || partner < 0) return p;
+    const geometry::Contour& k = processed.forward[static_cast<std::size_t>(g.contour[static_cast<std::size_t>(partner)])];
+    p.other = &g.q[static_cast<std::size_t>(partner)];
+    p.duration = k.length() / k.process().speed;
+    return p;
+  };
+  auto paced = [&](const Pace& p, const Config& q) {
+    return !p.other || rest_to_rest_time<kRobot>(jl, *p.other, q, kPairPaceShare) <= p.duration;
   };
 
   auto refine = [&](std::size_t i) {
-    const auto [xn, en] = moves[i];
-    const auto [xp, ep] = partners[i];
-    const auto xs = static_cast<std::size_t>(xn), es = static_cast<std::size_t>(en);
+    const Move& mv = moves[i];
+    const auto xs = static_cast<std::size_t>(mv.x), es = static_cast<std::size_t>(mv.e);
     const detail::RefinePoint px = detail::refine_point(system, input, processed,
-                                                        static_cast<std::size_t>(g.contour[xs]), g.end[xs]);
+                                                        static_cast<std::size_t>(g.contour[xs]), g.end[xs], options.margin);
     const detail::RefinePoint pe = detail::refine_point(system, input, processed,
-                                                        static_cast<std::size_t>(g.contour[es]), g.end[es]);
+                                                        static_cast<std::size_t>(g.contour[es]), g.end[es], options.margin);
+    const Pace pace_x = pace_of(mv.x_partner), pace_e = pace_of(mv.e_partner);
     const Config& x0 = g.q[xs];
     const Config& e0 = g.q[es];
     const double c0 = static_cast<double>(g.metric(x0, e0));
@@ -215,40 +205,44 @@ RefinedMoves<typename System::Config> refine_moves(const System& system, const F
     constexpr int n = 2 * kRobot;
     std::vector<double> v0(n), lo(n), hi(n);
     const double box = std::min(options.reach, c0);
-    for (int j = 0; j < kRobot; ++j) {
-      const double s = jl.max_velocity[j];
-      const std::size_t jx = static_cast<std::size_t>(j), je = static_cast<std::size_t>(kRobot + j);
-      v0[jx] = x0[j] / s;
-      v0[je] = e0[j] / s;
-      lo[jx] = std::max(v0[jx] - box, jl.lower[j] / s);
-      hi[jx] = std::min(v0[jx] + box, jl.upper[j] / s);
-      lo[je] = std::max(v0[je] - box, jl.lower[j] / s);
-      hi[je] = std::min(v0[je] + box, jl.upper[j] / s);
+    for (int j = 0; j < n; ++j) {
+      const int joint = j % kRobot;
+      const double s = jl.max_velocity[joint];
+      const auto u = static_cast<std::size_t>(j);
+      v0[u] = (j < kRobot ? x0 : e0)[joint] / s;
+      lo[u] = std::max(v0[u] - box, jl.lower[joint] / s);
+      hi[u] = std::min(v0[u] + box, jl.upper[joint] / s);
     }
-    auto robot_of = [&](const std::vector<double>& v, int offset) {
+    auto robot_of = [&](const double* v) {
       Eigen::Matrix<double, kRobot, 1> r;
-      for (int j = 0; j < kRobot; ++j) r[j] = v[static_cast<std::size_t>(offset + j)] * jl.max_velocity[j];
+      for (int j = 0; j < kRobot; ++j) r[j] = v[j] * jl.max_velocity[j];
       return r;
+    };
+    // The placed pair at w, each end valid (every limit, the pace, and `filtered`: the filters too).
+    auto pair_at = [&](const double* w, Config& qx, Config& qe, bool filtered, bool& okx, bool& oke) {
+      qx = x0;
+      qe = e0;
+      okx = place(px, robot_of(w), qx) && paced(pace_x, qx) && (!filtered || filters(qx));
+      oke = place(pe, robot_of(w + kRobot), qe) && paced(pace_e, qe) && (!filtered || filters(qe));
     };
     // The objective: the metric between the placed pair; outside the limits worse than the start (the
     // simplex turns back). The metric's exception is kept and rethrown once the optimiser returns.
+    auto evaluate = [&](const double* w) {
+      Config qx, qe;
+      bool okx = false, oke = false;
+      pair_at(w, qx, qe, false, okx, oke);
+      if (!okx || !oke) return 2.0 * c0 + 1.0;
+      const double c = static_cast<double>(g.metric(qx, qe));
+      return std::isfinite(c) ? c : 2.0 * c0 + 1.0;
+    };
     struct Objective {
-      std::function<double(const double*)> f;
+      decltype(evaluate)* f;
       std::exception_ptr error;
-    } data{[&](const double* p) {
-             const std::vector<double> w(p, p + n);
-             Config qx = x0, qe = e0;
-             if (!place(px, robot_of(w, 0), qx) || !place(pe, robot_of(w, kRobot), qe) || !paced(xp, qx) ||
-                 !paced(ep, qe))
-               return 2.0 * c0 + 1.0;
-             const double c = static_cast<double>(g.metric(qx, qe));
-             return std::isfinite(c) ? c : 2.0 * c0 + 1.0;
-           },
-           nullptr};
-    auto objective = [](unsigned, const double* p, double*, void* raw) -> double {
+    } data{&evaluate, nullptr};
+    auto objective = [](unsigned, const double* w, double*, void* raw) -> double {
       auto& d = *static_cast<Objective*>(raw);
       try {
-        return d.f(p);
+        return (*d.f)(w);
       } catch (...) {
         d.error = std::current_exception();
         throw nlopt::forced_stop();
@@ -271,11 +265,9 @@ RefinedMoves<typename System::Config> refine_moves(const System& system, const F
       // v holds the best point found
     } catch (const std::invalid_argument&) {
       return;  // a degenerate box (a joint at its limit with no room): nothing to refine
-    } catch (const nlopt::forced_stop&) {
-      if (data.error) std::rethrow_exception(data.error);
-      return;
     } catch (const std::runtime_error&) {
-      if (data.error) std::rethrow_exception(data.error);  // NLopt reports a stopped callback as a failure
+      // A stopped callback: NLopt reports it as forced_stop or as a failure.
+      if (data.error) std::rethrow_exception(data.error);
       return;
     }
     if (!(best < c0 * (1 - 1e-6))) return;
@@ -283,21 +275,19 @@ RefinedMoves<typename System::Config> refine_moves(const System& system, const F
     for (const double t : {1.0, 0.5}) {
       std::vector<double> w(n);
       for (std::size_t j = 0; j < w.size(); ++j) w[j] = v0[j] + t * (v[j] - v0[j]);
-      Config qx = x0, qe = e0;
-      const bool okx = place(px, robot_of(w, 0), qx) && paced(xp, qx) && filters(qx);
-      const bool oke = place(pe, robot_of(w, kRobot), qe) && paced(ep, qe) && filters(qe);
+      Config qx, qe;
+      bool okx = false, oke = false;
+      pair_at(w.data(), qx, qe, true, okx, oke);
       if (okx) f.x.push_back(qx);
       if (oke) f.e.push_back(qe);
       if (okx && oke && t == 1.0) f.after = std::min(f.after, static_cast<double>(g.metric(qx, qe)));
     }
   };
 
-  const laserseq::detail::ParallelRun run = laserseq::detail::parallel_for(
-      moves.size(), laserseq::detail::worker_count(threads, moves.size()), stop,
-      [&](std::size_t i, unsigned) { refine(i); }, [](std::size_t) {});
-  (void)run;
+  (void)laserseq::detail::parallel_for(moves.size(), laserseq::detail::worker_count(threads, moves.size()), stop,
+                                       [&](std::size_t i, unsigned) { refine(i); }, [](std::size_t) {});
   for (std::size_t i = 0; i < moves.size(); ++i) {
-    const auto xs = static_cast<std::size_t>(moves[i].first), es = static_cast<std::size_t>(moves[i].second);
+    const auto xs = static_cast<std::size_t>(moves[i].x), es = static_cast<std::size_t>(moves[i].e);
     const Found& f = found[i];
     out.before += f.before;
     out.after += f.after;

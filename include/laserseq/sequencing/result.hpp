@@ -147,8 +147,6 @@ struct RefinementSummary {
   /// The tour's cost after the last kept round's search; NaN when no round ran.
   double after = std::numeric_limits<double>::quiet_NaN();
   double seconds = 0;              ///< wall time of the rounds (the first search not included)
-  /// Wall time of the search whose tour the plan starts from (the last kept round's, or the first).
-  double search_seconds = 0;
 };
 
 /// The result of a planning run. Plain data.
