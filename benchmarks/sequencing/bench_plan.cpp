@@ -5,10 +5,12 @@
 // seed (steps, end to end, intertask time). Run in Release:
 //   bench_plan [--threads 2] [--seeds 1,2,3] [--stall N] [--entry-stall N] [--population N] [--time-limit S] [--dense] [--dense-samples K] [--baselines] [--accelerations]
 //              [--sequencer contours|memetic] [--sequencers] [--refine N] [--refinements 0,1,2 [--samples 100,200]]
+//              [--entry-rounds N] [--entry-alternatives A]
 // With --baselines: the table of baseline_table (below) on plateaus38, sheet and walls instead. With
 // --accelerations: every cell with the default acceleration limits (io::with_default_accelerations). With
 // --sequencers: the table of sequencer_table (below), step 4's two searches side by side. With --refinements:
-// the table of refinement_table (step 4c's rounds against more samples, per seed).
+// the table of refinement_table (step 4c's rounds against more samples, per seed). --entry-rounds and
+// --entry-alternatives set step 4b (PlanOptions::entry_choice) in every run.
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -45,6 +47,8 @@ struct Args {
   std::vector<std::uint64_t> seeds{1};
   std::size_t dense_samples = 100;
   long long refine = -1;             // refinement rounds; -1: the default options'
+  long long entry_rounds = -1;       // step 4b's rounds; -1: the default options'
+  long long entry_alternatives = -1; // step 4b's alternatives; -1: the default options'
   std::vector<std::size_t> refinements;  // --refinements: the table of refinement_table over these rounds
   std::vector<std::size_t> samples{100};  // --samples: configurations per point of refinement_table's rows
 };
@@ -79,6 +83,8 @@ laserseq::sequencing::PlanOptions options_of(const Args& a, std::uint64_t seed, 
   if (a.entry_stall >= 0) o.entry_stall = a.entry_stall;
   if (a.population >= 0) o.population_size = a.population;
   if (a.refine >= 0) o.refinement.rounds = static_cast<std::size_t>(a.refine);
+  if (a.entry_rounds >= 0) o.entry_choice.rounds = static_cast<std::size_t>(a.entry_rounds);
+  if (a.entry_alternatives >= 0) o.entry_choice.alternatives = static_cast<std::size_t>(a.entry_alternatives);
   return o;
 }
 
@@ -233,9 +239,11 @@ void refinement_table(const Args& a) {
   laserseq::geometry::Workpiece w = laserseq::geometry::make_plateaus_workpiece();
   w.name = "plateaus38";
   const laserseq::io::CellDescription cell = cell_of(w, a);
-  std::printf("\n== plateaus38: refinement rounds against samples per point, %u threads ==\n", a.threads);
-  std::printf("%7s %6s %4s %10s %9s %8s %5s %7s %8s %9s %6s\n", "samples", "rounds", "seed", "intertask", "cycle",
-              "bound", "kept", "added", "solve s", "end2end", "check");
+  std::printf("\n== plateaus38: refinement rounds against samples per point, %u threads, entry choice %zu round(s) "
+              "of %zu alternatives ==\n",
+              a.threads, options_of(a, 1, 100).entry_choice.rounds, options_of(a, 1, 100).entry_choice.alternatives);
+  std::printf("%7s %6s %4s %10s %9s %8s %5s %7s %6s %8s %9s %6s\n", "samples", "rounds", "seed", "intertask", "cycle",
+              "bound", "kept", "added", "moved", "solve s", "end2end", "check");
   struct Summary {
     std::size_t samples, rounds;
     double sum = 0, lo = 1e300, hi = 0, wall = 0;
@@ -255,10 +263,10 @@ void refinement_table(const Args& a) {
         const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         const bool checked = r.has_plan() && laserseq::sequencing::check_plan(r.plan, w.contours, cell).ok();
         const double it = r.plan.metrics.intertask_time;
-        std::printf("%7zu %6zu %4llu %10.4f %9.3f %8.4f %5zu %7zu %8.3f %9.3f %6s\n", k, rounds,
+        std::printf("%7zu %6zu %4llu %10.4f %9.3f %8.4f %5zu %7zu %6zu %8.3f %9.3f %6s\n", k, rounds,
                     static_cast<unsigned long long>(seed), it, r.plan.metrics.cycle_time, r.bound.value,
-                    r.refinement.kept, r.refinement.configurations, r.times[laserseq::sequencing::Step::kSolve], wall,
-                    checked ? "ok" : "FAIL");
+                    r.refinement.kept, r.refinement.configurations, r.entry_choice.moved,
+                    r.times[laserseq::sequencing::Step::kSolve], wall, checked ? "ok" : "FAIL");
         if (!r.ok()) std::printf("    %s: %s\n", laserseq::sequencing::to_string(r.status), r.message.c_str());
         std::fflush(stdout);
         sm.sum += it;
@@ -351,6 +359,10 @@ int main(int argc, char** argv) {
       if (a.seeds.empty()) a.seeds.push_back(1);
     } else if (s == "--refine") {
       a.refine = std::atoll(value());
+    } else if (s == "--entry-rounds") {
+      a.entry_rounds = std::atoll(value());
+    } else if (s == "--entry-alternatives") {
+      a.entry_alternatives = std::atoll(value());
     } else if (s == "--refinements") {
       a.refinements = numbers<std::size_t>(value());
     } else if (s == "--samples") {
@@ -380,7 +392,8 @@ int main(int argc, char** argv) {
       std::fprintf(stderr,
                    "usage: bench_plan [--threads N] [--seeds 1,2,…] [--stall N] [--entry-stall N] [--population N] [--time-limit S] "
                    "[--dense | --dense-only] [--dense-samples K] [--baselines] [--accelerations] [--sequencer contours|memetic] "
-                   "[--sequencers] [--refine N] [--refinements 0,1,2 [--samples 100,200]]\n");
+                   "[--sequencers] [--refine N] [--refinements 0,1,2 [--samples 100,200]] [--entry-rounds N] "
+                   "[--entry-alternatives A]\n");
       return 2;
     }
   }

@@ -128,6 +128,8 @@ internal static class Native {
   [DllImport(Lib, CallingConvention = Cdecl)]
   internal static extern Status ls_options_set_refine(IntPtr o, long v, out IntPtr e);
   [DllImport(Lib, CallingConvention = Cdecl)]
+  internal static extern Status ls_options_set_entry_choice(IntPtr o, long rounds, long alternatives, out IntPtr e);
+  [DllImport(Lib, CallingConvention = Cdecl)]
   internal static extern Status ls_options_set_iterations(IntPtr o, long v, out IntPtr e);
   [DllImport(Lib, CallingConvention = Cdecl)]
   internal static extern Status ls_options_set_population(IntPtr o, long v, out IntPtr e);
@@ -275,6 +277,13 @@ public sealed class Options : IDisposable {
   public long Kicks { set { Set<long>(Native.ls_options_set_kicks, value); } }
   public long Chains { set { Set<long>(Native.ls_options_set_chains, value); } }
   public long Refine { set { Set<long>(Native.ls_options_set_refine, value); } }
+  /// <summary>Step 4b: rounds of choosing closed contours' entry points again, and the other points tried per
+  /// contour and round (--entry-rounds, --entry-alternatives).</summary>
+  public void EntryChoice(long rounds, long alternatives) {
+    if (Handle == IntPtr.Zero) throw new ObjectDisposedException("Options");
+    IntPtr e;
+    Native.Check(Native.ls_options_set_entry_choice(Handle, rounds, alternatives, out e), e);
+  }
   public long Stall { set { Set<long>(Native.ls_options_set_stall, value); } }
   public long Iterations { set { Set<long>(Native.ls_options_set_iterations, value); } }
   public long Population { set { Set<long>(Native.ls_options_set_population, value); } }

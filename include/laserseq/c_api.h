@@ -202,6 +202,13 @@ LS_API ls_status ls_options_set_kicks(ls_options* options, int64_t kicks, ls_err
 /** Contour search: independent chains, 1 … 64; the best wins, whatever the thread count (--chains). */
 LS_API ls_status ls_options_set_chains(ls_options* options, int64_t chains, ls_error** error);
 /**
+ * Step 4b: rounds of choosing closed contours' entry points again after the first search, 0 … 64 (0: step 1's
+ * points; --entry-rounds; default 0), and the other points tried per contour and round, 0 … 64
+ * (--entry-alternatives; default 3).
+ */
+LS_API ls_status ls_options_set_entry_choice(ls_options* options, int64_t rounds, int64_t alternatives,
+                                             ls_error** error);
+/**
  * Step 4c: rounds of refining the tour's configurations within their redundancy, connecting them and searching
  * again, 0 … 64; 0 none (--refine; default 2).
  */

@@ -14,6 +14,7 @@
 #include "laserseq/sequencing/contour_connectivity.hpp"
 #include "laserseq/sequencing/decode.hpp"
 #include "laserseq/sequencing/egtsp.hpp"
+#include "laserseq/sequencing/entry_choice.hpp"
 #include "laserseq/sequencing/entry_points.hpp"
 #include "laserseq/sequencing/options.hpp"
 #include "laserseq/sequencing/plan_svg.hpp"

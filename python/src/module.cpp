@@ -256,7 +256,7 @@ Result plan(const py::object& contours, const py::object& cell, std::uint64_t se
             bool skip_unreachable, std::size_t probe_pairs, double interpolation_tolerance, std::size_t verify_rounds,
             std::int64_t stall, int population, std::int64_t iterations, double time_limit,
             const std::string& sequencer, std::int64_t search_stall, std::int64_t kicks, std::size_t chains,
-            std::size_t refine, const py::object& metric,
+            std::size_t refine, std::size_t entry_rounds, std::size_t entry_alternatives, const py::object& metric,
             const py::object& sampler, const std::optional<double>& deadline, const Cancel* cancel,
             const py::object& progress) {
   Inputs in = inputs_of(contours, cell);
@@ -286,6 +286,8 @@ Result plan(const py::object& contours, const py::object& cell, std::uint64_t se
   options.contour_search.kicks = kicks;
   options.contour_search.chains = chains;
   options.refinement.rounds = refine;
+  options.entry_choice.rounds = entry_rounds;
+  options.entry_choice.alternatives = entry_alternatives;
   if (deadline && !(*deadline > 0)) throw py::value_error("plan: deadline must be positive (seconds; None for none)");
   // As the tool and the C API: contours with points far closer than the trajectory step are refused.
   io::check_point_spacing(in.contours, options.ladder.resolution, contours.is_none() ? "plateaus38" : "plan: contours",
@@ -718,6 +720,22 @@ void bind(py::module_& m) {
           },
           "Step 4c (refine=): rounds run and kept, configurations added, moves shortened in the last round, the "
           "tour's cost before and after (NaN when no round ran), seconds")
+      .def_property_readonly(
+          "entry_choice",
+          [](const Result& r) {
+            const auto& f = r.result.entry_choice;
+            py::dict d;
+            d["rounds"] = f.rounds;
+            d["kept"] = f.kept;
+            d["tried"] = f.tried;
+            d["moved"] = f.moved;
+            d["before"] = f.before;
+            d["after"] = f.after;
+            d["seconds"] = f.seconds;
+            return d;
+          },
+          "Step 4b (entry_rounds=): rounds run and kept, contours tried, entry points moved, the tour's cost before "
+          "and after (NaN when no round ran), seconds")
       .def_property_readonly("draws", [](const Result& r) { return r.result.sampling.draws; }, "Draws of step 2")
       .def_property_readonly("cell", [](const Result& r) { return r.cell; })
       .def_property_readonly("contours", [](const Result& r) { return r.contours; }, "The planned contours (workpiece frame)")
@@ -754,7 +772,8 @@ void bind(py::module_& m) {
         py::arg("time_limit") = d.time_limit, py::arg("sequencer") = "contours",
         py::arg("search_stall") = d.contour_search.stall, py::arg("kicks") = d.contour_search.kicks,
         py::arg("chains") = d.contour_search.chains,
-        py::arg("refine") = d.refinement.rounds, py::arg("metric") = "auto", py::arg("sampler") = py::none(),
+        py::arg("refine") = d.refinement.rounds, py::arg("entry_rounds") = d.entry_choice.rounds,
+        py::arg("entry_alternatives") = d.entry_choice.alternatives, py::arg("metric") = "auto", py::arg("sampler") = py::none(),
         py::arg("deadline") = py::none(), py::arg("cancel") = py::none(), py::arg("progress") = py::none(),
         "Plans contours on a cell (paths, or Contour objects and a Cell; neither: the built-in plateaus38, as "
         "`laserseq plan` does). Keywords mirror the tool's flags. metric: \"auto\", \"per-joint-time\", "

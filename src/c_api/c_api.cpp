@@ -440,6 +440,15 @@ ls_status ls_options_set_chains(ls_options* options, int64_t chains, ls_error** 
   });
 }
 
+ls_status ls_options_set_entry_choice(ls_options* options, int64_t rounds, int64_t alternatives, ls_error** error) {
+  return set_option("ls_options_set_entry_choice", options, error, [&](ls_options& o) {
+    const auto r = static_cast<std::size_t>(require_range(rounds, 0, 64, "entry choice rounds"));
+    const auto a = static_cast<std::size_t>(require_range(alternatives, 0, 64, "entry alternatives"));
+    o.plan.entry_choice.rounds = r;
+    o.plan.entry_choice.alternatives = a;
+  });
+}
+
 ls_status ls_options_set_refine(ls_options* options, int64_t rounds, ls_error** error) {
   return set_option("ls_options_set_refine", options, error, [&](ls_options& o) {
     o.plan.refinement.rounds = static_cast<std::size_t>(require_range(rounds, 0, 64, "refinement rounds"));

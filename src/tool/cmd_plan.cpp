@@ -175,6 +175,11 @@ void print_summary(const sequencing::PlanResult& r, double wall) {
               r.plan.solver.name.c_str(), static_cast<long long>(r.solver.iterations),
               r.plan.solver.name == "memetic" ? "generations" : "kicks", r.solver.time_to_best, r.solver.time_total,
               gtsp::to_string(r.solver.stop_reason), r.verification.rounds, r.verification.rounds == 1 ? "" : "s");
+  if (r.entry_choice.rounds > 0)
+    std::printf("  entry points      %zu round%s (%zu kept), %zu contour trials, %zu entry points moved, objective %.4f "
+                "-> %.4f, %.3f s\n",
+                r.entry_choice.rounds, r.entry_choice.rounds == 1 ? "" : "s", r.entry_choice.kept, r.entry_choice.tried,
+                r.entry_choice.moved, r.entry_choice.before, r.entry_choice.after, r.entry_choice.seconds);
   if (r.refinement.rounds > 0)
     std::printf("  refinement        %zu round%s (%zu kept), %zu of %zu moves shortened, +%zu configurations, "
                 "objective %.4f -> %.4f, %.3f s\n",
@@ -383,6 +388,16 @@ Command add_plan_command(CLI::App& app) {
                   "Contour search: independent chains, the best wins (run on the threads; the plan does not depend on "
                   "their number)")
       ->check(CLI::Range(std::size_t{1}, std::size_t{64}))
+      ->capture_default_str();
+  sub->add_option("--entry-rounds", a.options.entry_choice.rounds,
+                  "Rounds of choosing closed contours' entry points again after the search: other points tried per "
+                  "contour, the cheapest between its neighbours kept, the search again (0: step 1's points; 0 … 64)")
+      ->check(CLI::Range(std::size_t{0}, std::size_t{64}))
+      ->capture_default_str();
+  sub->add_option("--entry-alternatives", a.options.entry_choice.alternatives,
+                  "Entry choice: other entry points tried per closed contour and round (0: only the present one, "
+                  "with the neighbours' robot poses held there; 0 … 64)")
+      ->check(CLI::Range(std::size_t{0}, std::size_t{64}))
       ->capture_default_str();
   sub->add_option("--refine", a.options.refinement.rounds,
                   "Rounds of refining the tour's configurations within their redundancy, connecting them and "

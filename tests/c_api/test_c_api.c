@@ -245,6 +245,9 @@ static void test_options(void) {
   EXPECT(ls_planner_create_builtin("sheet", o, &planner, &error), LS_INVALID_ARGUMENT, "never stops");
   CHECK(planner == NULL);
   EXPECT(ls_options_set_chains(o, 0, &error), LS_INVALID_ARGUMENT, "chains");
+  EXPECT(ls_options_set_entry_choice(o, 65, 3, &error), LS_INVALID_ARGUMENT, "entry choice rounds");
+  EXPECT(ls_options_set_entry_choice(o, 1, -1, &error), LS_INVALID_ARGUMENT, "entry alternatives");
+  EXPECT_OK(ls_options_set_entry_choice(o, 0, 3, &error));
   EXPECT(ls_options_set_refine(o, -1, &error), LS_INVALID_ARGUMENT, "refinement rounds");
   EXPECT(ls_options_set_refine(o, 65, &error), LS_INVALID_ARGUMENT, "refinement rounds");
   EXPECT_OK(ls_options_set_refine(o, 1, &error));

@@ -45,3 +45,19 @@ def test_round_trips_and_a_plan_from_files(tmp_path, sheet):
     assert {"kind", "what", "task", "sample", "intertask"} <= set(bad.violations[0])
     text = plan.to_json()
     assert laserseq.parse_plan(text).metrics == pytest.approx(plan.metrics)
+
+
+def test_entry_choice_from_files(tmp_path, sheet):
+    # Step 4b through the bindings: its summary, a checked plan, a bad option named.
+    contours, cell = sheet
+    laserseq.write_contours(tmp_path / "contours.json", contours)
+    laserseq.write_cell(tmp_path / "cell.json", cell)
+    options = dict(QUICK, seed=3, refine=0, entry_rounds=1, entry_alternatives=4)
+    r = laserseq.plan(tmp_path / "contours.json", tmp_path / "cell.json", **options)
+    assert r.ok, r.message
+    assert r.entry_choice["rounds"] == 1
+    assert r.entry_choice["tried"] > 0
+    assert r.entry_choice["after"] <= r.entry_choice["before"]
+    assert r.check().ok
+    with pytest.raises(laserseq.Error, match="entry_choice: alternatives"):
+        laserseq.plan(tmp_path / "contours.json", tmp_path / "cell.json", **dict(options, entry_alternatives=65))

@@ -185,11 +185,14 @@ std::string explain_filters_at(const System& system, const Filters& filters, con
 /// `options.postures` (nearest to `reference`, or all). At an open contour's ends only configurations valid
 /// for both directions are kept. On `options.threads` workers, the same result for any count. `stop` is
 /// asked between points and every few thousand draws; `progress(done, total)` runs on the calling thread.
+/// `only` (empty: every contour) restricts the sampling to the contours whose entry is non-zero (the others
+/// are left empty and not finished; a sampled contour's seeds do not depend on which others are sampled).
 template <PlanSampler Policy, PlanningSystem System, class Filters>
 ConfigurationSets<typename System::Config> sample_configurations(
     const System& system, const Filters& filters, std::span<const geometry::Contour> input,
     const ProcessedContours& processed, const PlanOptions& options, const typename System::Config& reference,
-    const StopCondition& stop = {}, const std::function<void(std::size_t, std::size_t)>& progress = {}) {
+    const StopCondition& stop = {}, const std::function<void(std::size_t, std::size_t)>& progress = {},
+    std::span<const char> only = {}) {
   using Config = typename System::Config;
   const std::size_t m = input.size();
   ConfigurationSets<Config> out;
@@ -209,6 +212,7 @@ ConfigurationSets<typename System::Config> sample_configurations(
       [&](std::size_t job, unsigned w) {
         const std::size_t c = job / 2;
         const int end = static_cast<int>(job % 2);
+        if (!only.empty() && (c >= only.size() || only[c] == 0)) return;  // not asked for: not finished
         const geometry::Contour& k = end == 0 || input[c].closed() ? processed.forward[c] : processed.backward[c];
         const Pose kerf = k.frame(0);
         const sampling::RedundancyLimits limits = sampling::RedundancyLimits::from(k.process(), system.scanner().limits());
@@ -292,6 +296,7 @@ ConfigurationSets<typename System::Config> sample_configurations(
                      (options.shared_poses == SharedPoses::kWithAccelerations && system.limits().has_acceleration());
   bool first = true;
   for (std::size_t c = 0; c < m; ++c) {
+    if (!only.empty() && (c >= only.size() || only[c] == 0)) continue;
     out.finished[c] = point_done[2 * c] && point_done[2 * c + 1];
     for (std::size_t j = 2 * c; j < 2 * c + 2; ++j) {
       if (!point_done[j]) continue;

@@ -201,6 +201,26 @@ struct RefinementOptions {
   }
 };
 
+/// How a closed contour's entry point is chosen again with the configurations (step 4b, PlanOptions::entry_choice,
+/// docs/design.md "Step 4b"). Plain data; check with `validate`.
+struct EntryChoiceOptions {
+  /// Rounds of: per closed contour of the solved tour, `alternatives` other entry points tried (configurations
+  /// sampled there, the contour's connectivity built from it), the best of them for the contour's two moves
+  /// in the tour kept where it beats the present one, then the search again. The rounds stop early when one
+  /// does not lower the tour's cost. 0: step 1's entry points are kept.
+  std::size_t rounds = 0;
+  /// Entry points tried per closed contour and round besides its present one (each costs a sampling and a
+  /// connectivity build of the contours tried). 0: only the present one, with the neighbours' poses held.
+  std::size_t alternatives = 3;
+
+  /// Throws laserseq::Error naming `where` and the field for a value out of range.
+  void validate(std::string_view where = "EntryChoiceOptions") const {
+    auto fail = [&](const std::string& what) { throw Error(std::string(where) + ": " + what); };
+    if (rounds > 64) fail("rounds must lie in [0, 64]");
+    if (alternatives > 64) fail("alternatives must lie in [0, 64]");
+  }
+};
+
 /// Options of the pipeline. Plain data; check with `validate`. Every budget that decides the plan is
 /// counted in work (draws, generations, rounds), never in seconds, so that the same input and seed give the
 /// same plan on any machine and under any load; wall-clock limits are safety nets (`time_limit`, and the
@@ -244,6 +264,9 @@ struct PlanOptions {
   /// iteration_limit, stall_limit and population_size).
   Sequencer sequencer = Sequencer::kContourSearch;
   ContourSearchLimits contour_search;  ///< the contour search's budget
+  /// Step 4b: closed contours' entry points chosen again with the configurations, after the first search
+  /// (sequencing/entry_choice.hpp).
+  EntryChoiceOptions entry_choice;
   /// Step 4c: the tour's configurations refined within their redundancy, the contours that got refined
   /// ones connected again and the search repeated (sequencing/refinement.hpp).
   RefinementOptions refinement;
@@ -296,6 +319,7 @@ struct PlanOptions {
         contour_search.stall == 0)
       fail("with no time limit, give contour_search.kicks or contour_search.stall, or the search never stops");
     contour_search.validate(std::string(where) + ".contour_search");
+    entry_choice.validate(std::string(where) + ".entry_choice");
     refinement.validate(std::string(where) + ".refinement");
     if (move_samples < 1 || move_samples > 1'000'000) fail("move_samples must lie in [1, 1000000]");
     if (verify_rounds < 1) fail("verify_rounds must be at least 1");

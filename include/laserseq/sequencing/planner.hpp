@@ -64,6 +64,7 @@
 #include "laserseq/sequencing/decode.hpp"
 #include "laserseq/sequencing/detail/guards.hpp"
 #include "laserseq/sequencing/egtsp.hpp"
+#include "laserseq/sequencing/entry_choice.hpp"
 #include "laserseq/sequencing/entry_points.hpp"
 #include "laserseq/sequencing/options.hpp"
 #include "laserseq/sequencing/refinement.hpp"
@@ -439,20 +440,36 @@ class Planner {
 
   PlanResult solve_with(const PreparedType& given, const PlanControl& control, const StopCondition& search) const {
     if (given.status != PlanStatus::kOk) return unplanned(given);
-    // 4c. The refinement: the instance of its last kept round (then its tour is solved already) or `given`.
-    std::optional<PreparedType> refined;
+    // 4b and 4c. The entry points chosen again, then the refinement, each from the last one's tour: the
+    // instance of the last kept round (then its tour is solved already) or `given`.
+    std::optional<PreparedType> chosen, refined;
     std::optional<gtsp::Solution> first;
     PlanResult r = base_result(given);
-    if (options_.refinement.rounds > 0) {
-      if (!refine_rounds(given, control, search, r, refined, first)) return r;
-      if (refined) {  // the refined instance's figures, with the times and the refinement's summary so far
-        PlanResult again = base_result(*refined);
+    if (options_.entry_choice.rounds > 0 || options_.refinement.rounds > 0) {
+      const gtsp::SolverOptions so = start_options(given, *given.graph, given.planned, search, control);
+      auto t0 = Clock::now();
+      gtsp::Solution best;
+      if (!guarded(r, Step::kSolve, [&] {
+            best = solve_sequence(given.graph, options_.sequencer, so, options_.contour_search, options_.threads);
+          }))
+        return r;
+      r.times.at(Step::kSolve) += seconds_since(t0);
+      if (options_.entry_choice.rounds > 0 && !choose_entries(given, control, search, r, chosen, best)) return r;
+      if (options_.refinement.rounds > 0 &&
+          !refine_rounds(chosen ? *chosen : given, control, search, r, refined, best))
+        return r;
+      first = std::move(best);
+      if (chosen || refined) {  // the last instance's figures, with the times and the summaries so far
+        PlanResult again = base_result(refined ? *refined : *chosen);
         again.times = r.times;
+        again.entry_choice = r.entry_choice;
         again.refinement = r.refinement;
         r = std::move(again);
       }
     }
-    const PreparedType& p = refined ? *refined : given;
+    // What step 4c's configurations extend: a refined pair that fails verification goes (without_refined).
+    const PreparedType& sampled = chosen ? *chosen : given;
+    const PreparedType& p = refined ? *refined : sampled;
     gtsp::SolverOptions so = start_options(p, *p.graph, p.planned, search, control);
     ContourSearchLimits search_limits = options_.contour_search;
     std::shared_ptr<const Graph> graph = p.graph;
@@ -537,7 +554,7 @@ class Planner {
       // configurations go — every pair that uses one — instead of a strike against the contour, whose sampled
       // configurations stay.
       if (refined && !last && !extra_round) {
-        graph = without_refined(given, graph, attempt.tour, failures, unsmoothed, r.verification.pairs_removed);
+        graph = without_refined(sampled, graph, attempt.tour, failures, unsmoothed, r.verification.pairs_removed);
         if (failures.pairs.empty() && unsmoothed.empty() && failures.moves.empty()) {
           so.warm_start = sol.tour;
           continue;
@@ -651,25 +668,239 @@ class Planner {
     };
   }
 
-  // Step 4c (PlanOptions::refinement): solves `given`'s E-GTSP, then per round refines the tour's
+  // Step 4b (PlanOptions::entry_choice; sequencing/entry_choice.hpp): from `best`, a solution of `given`'s
+  // E-GTSP, per round every closed contour of the tour whose moves cost something is tried at `alternatives`
+  // other entry points — per alternative the contours processed from there, configurations sampled there
+  // (and the neighbours' robot poses held), their connectivity built with the filters they were built with
+  // (probed as in step 3b) — beside its present point with the held poses added. Per contour the variant
+  // whose best pair is cheapest between its neighbours in the tour wins, where it beats the present sets;
+  // the winners are taken greedily by gain, no two neighbours in the tour (each gain is measured against the
+  // other's configurations, so together they would not add up), which makes the tour's order, with the
+  // neighbours' configurations kept, cheaper by their gains. Then the E-GTSP, its bound and the search from
+  // the tour's order; a round whose search does not lower the cost ends the rounds, and its instance is
+  // dropped. `chosen` gets the instance of the last kept round (none kept: empty), `best` the last kept
+  // search's solution; `r` gets the times and r.entry_choice. False when the run ends (`r` says why).
+  bool choose_entries(const PreparedType& given, const PlanControl& control, const StopCondition& search,
+                      PlanResult& r, std::optional<PreparedType>& chosen, gtsp::Solution& best) const {
+    EntryChoiceSummary& summary = r.entry_choice;
+    const EntryChoiceOptions& eo = options_.entry_choice;
+    const auto rounds_start = Clock::now();
+    summary.before = summary.after = best.cost;
+    const std::size_t m = given.input.size();
+    const PreparedType* cur = &given;
+    // What one variant of the contours tried gives.
+    struct Variant {
+      ProcessedContours processed;
+      ConfigurationSets<Config> configs;
+      ConnectivitySet<System> conn;
+      std::vector<char> checked;  // per contour: built with every filter
+    };
+    // Per contour the best variant so far.
+    struct Winner {
+      double cost = std::numeric_limits<double>::infinity();
+      double sigma = 0;
+      std::optional<geometry::Contour> path;
+      std::vector<Config> a, b;
+      std::optional<connectivity::ContourConnectivity<System>> forward;
+      bool checked = false;
+    };
+    auto any = [](const std::vector<char>& mask) { return std::find(mask.begin(), mask.end(), 1) != mask.end(); };
+    for (std::size_t round = 0; round < eo.rounds; ++round) {
+      if (search.check() != Interruption::kNone || !(best.cost < cur->graph->penalty)) break;
+      const TourNeighbours<Config> nb = tour_neighbours(*cur->graph, best.tour, m);
+      // The contours tried, and what their present sets give between their neighbours.
+      std::vector<char> tried(m, 0);
+      std::vector<double> now(m, std::numeric_limits<double>::infinity());
+      for (const int ci : cur->planned) {
+        const auto c = static_cast<std::size_t>(ci);
+        if (!cur->input[c].closed() || nb.position[c] < 0 || !(nb.cost[c] > 0)) continue;
+        const auto& f = cur->connectivity.forward[c];
+        if (!f) continue;
+        tried[c] = 1;
+        now[c] = local_cost(cur->graph->metric, std::span<const Config>(cur->configurations.a[c]),
+                            std::span<const Config>(cur->configurations.b[c]),
+                            [&](std::size_t e, std::size_t x) { return f->matrix().reachable(e, x); }, nb.before[c],
+                            nb.after[c]);
+      }
+      if (!any(tried)) break;
+      ++summary.rounds;
+      summary.tried += static_cast<std::size_t>(std::count(tried.begin(), tried.end(), 1));
+      std::vector<Winner> win(m);
+      for (std::size_t v = 0; v <= eo.alternatives; ++v) {
+        auto t0 = Clock::now();
+        Variant var{cur->processed, {}, {}, std::vector<char>(m, 0)};
+        std::vector<double> sigma(m, 0.0);
+        if (v == 0) {  // the present entry points and sets
+          var.configs = cur->configurations;
+          for (std::size_t c = 0; c < m; ++c) sigma[c] = cur->entry_points.sigma[c];
+        } else {  // the contours tried processed from an alternative, sampled there
+          for (std::size_t c = 0; c < m; ++c) {
+            if (!tried[c]) continue;
+            sigma[c] = alternative_sigma(cur->entry_points.sigma[c], round, eo.alternatives, v - 1);
+            var.processed.forward[c] = cur->input[c].rotated_start(sigma[c]).resampled(options_.ladder.resolution, 0.0);
+            var.processed.backward[c] = var.processed.forward[c];
+          }
+          PlanOptions so = options_;
+          so.seed = Rng::split(Rng::split(options_.seed, 9), round * (eo.alternatives + 1) + v);
+          if (!guarded(r, Step::kConfigurations, [&] {
+                var.configs = sample_configurations<Policy>(*system_, filters_, cur->input, var.processed, so, reference_,
+                                                            search, {}, tried);
+              }))
+            return false;
+          r.times.at(Step::kConfigurations) += seconds_since(t0);
+          t0 = Clock::now();
+        }
+        if (search.check() != Interruption::kNone) break;
+        // The neighbours' robot poses held at the entry point: for entering and for leaving.
+        std::vector<char> plain(m, 0), checked(m, 0);
+        for (std::size_t c = 0; c < m; ++c) {
+          if (!tried[c] || !var.configs.finished[c] || var.configs.a[c].empty() || var.configs.b[c].empty()) continue;
+          std::vector<Config> robots;
+          if (nb.before[c]) robots.push_back(*nb.before[c]);
+          if (nb.after[c]) robots.push_back(*nb.after[c]);
+          std::vector<Config> held;
+          if (!guarded(r, Step::kSolve, [&] {
+                held = held_configurations(*system_, filters_, var.processed.forward[c], std::span<const Config>(robots));
+              }))
+            return false;
+          var.configs.a[c].insert(var.configs.a[c].end(), held.begin(), held.end());
+          var.configs.b[c].insert(var.configs.b[c].end(), held.begin(), held.end());
+          (cur->contours[c].checked_while_processing ? checked : plain)[c] = 1;
+        }
+        var.conn.forward.resize(m);
+        var.conn.backward.resize(m);
+        var.conn.reasons.assign(m, {});
+        var.conn.finished.assign(m, 0);
+        const auto counted = [&](std::size_t done, std::size_t total) {
+          progress(control, Step::kSolve, done, total,
+                   "entry points: connectivity " + std::to_string(done) + "/" + std::to_string(total));
+        };
+        if (!guarded(r, Step::kConnectivity, [&] {
+              if (any(plain)) {
+                connect_again(*builder_, cur->input, var.processed, var.configs, var.conn, plain, search, counted);
+                // Step 3b's probe: a contour whose trajectories fail the plan's checks is built with every filter.
+                std::vector<char> redo(m, 0);
+                if (options_.probe_pairs > 0)
+                  for (std::size_t c = 0; c < m; ++c)
+                    if (plain[c] && var.conn.finished[c] && v > 0 &&
+                        !probe_trajectories(var.conn, c, filters_, options_.probe_pairs).empty())
+                      redo[c] = 1;
+                if (any(redo)) connect_again(*checked_builder_, cur->input, var.processed, var.configs, var.conn, redo, search);
+                for (std::size_t c = 0; c < m; ++c)
+                  if (redo[c]) checked[c] = 1;
+              }
+              if (any(checked)) {
+                std::vector<char> rest = checked;
+                for (std::size_t c = 0; c < m; ++c)
+                  if (plain[c]) rest[c] = 0;  // built above already
+                if (any(rest)) connect_again(*checked_builder_, cur->input, var.processed, var.configs, var.conn, rest, search);
+              }
+            }))
+          return false;
+        r.times.at(Step::kConnectivity) += seconds_since(t0);
+        if (search.check() != Interruption::kNone) break;
+        // The variant's best pair per contour, between its neighbours.
+        for (std::size_t c = 0; c < m; ++c) {
+          if (!(plain[c] || checked[c]) || !var.conn.finished[c] || !var.conn.reasons[c].empty() || !var.conn.forward[c])
+            continue;
+          const auto& f = *var.conn.forward[c];
+          double cost = 0;
+          if (!guarded(r, Step::kSolve, [&] {
+                cost = local_cost(cur->graph->metric, std::span<const Config>(var.configs.a[c]),
+                                  std::span<const Config>(var.configs.b[c]),
+                                  [&](std::size_t e, std::size_t x) { return f.matrix().reachable(e, x); },
+                                  nb.before[c], nb.after[c]);
+              }))
+            return false;
+          Winner& w = win[c];
+          if (!(cost < w.cost)) continue;
+          w.cost = cost;
+          w.sigma = sigma[c];
+          w.path = var.processed.forward[c];
+          w.a = std::move(var.configs.a[c]);
+          w.b = std::move(var.configs.b[c]);
+          w.forward = std::move(var.conn.forward[c]);
+          w.checked = checked[c] != 0;
+        }
+      }
+      if (search.check() != Interruption::kNone) break;
+      // The winners that gain, greedily by gain, no two neighbours in the tour.
+      std::vector<std::size_t> gainers;
+      for (std::size_t c = 0; c < m; ++c)
+        if (tried[c] && win[c].cost < now[c] * (1 - 1e-9)) gainers.push_back(c);
+      std::stable_sort(gainers.begin(), gainers.end(), [&](std::size_t x, std::size_t y) {
+        return now[x] - win[x].cost > now[y] - win[y].cost;
+      });
+      std::vector<char> taken(m, 0);
+      auto neighbour_taken = [&](std::size_t c) {
+        const int at = nb.position[c];
+        for (const int d : {at - 1, at + 1})
+          if (d >= 0 && d < static_cast<int>(nb.order.size()) && taken[static_cast<std::size_t>(nb.order[static_cast<std::size_t>(d)])])
+            return true;
+        return false;
+      };
+      PreparedType next = *cur;
+      std::size_t moved = 0;
+      for (const std::size_t c : gainers) {
+        if (neighbour_taken(c)) continue;
+        taken[c] = 1;
+        Winner& w = win[c];
+        if (w.sigma != next.entry_points.sigma[c]) ++moved;
+        next.entry_points.sigma[c] = w.sigma;
+        next.contours[c].entry_sigma = w.sigma;
+        next.processed.forward[c] = *w.path;
+        next.processed.backward[c] = std::move(*w.path);
+        next.configurations.a[c] = std::move(w.a);
+        next.configurations.b[c] = std::move(w.b);
+        next.connectivity.forward[c] = std::move(w.forward);
+        next.connectivity.finished[c] = 1;
+        next.connectivity.reasons[c].clear();
+        if (w.checked) next.contours[c].checked_while_processing = true;
+        summarise_connectivity(next, c);
+      }
+      if (!any(taken)) break;
+
+      // Its E-GTSP, bound and search from the tour's order.
+      const auto t0 = Clock::now();
+      gtsp::Solution sol;
+      if (!guarded(r, Step::kSolve, [&] {
+            next.graph = build_config_graph(metric_, next.input, next.planned, next.configurations,
+                                            next.connectivity, options_.threads, control.stop);
+            if (!next.graph) return;
+            next.identity = instance_identity(*next.graph, metric_.name());
+            next.bound = bound_of(*next.graph, search);
+            gtsp::SolverOptions again = config_solver_options(options_, *next.graph, search);
+            const std::vector<std::size_t> order(nb.order.begin(), nb.order.end());
+            again.warm_start = ordered_warm_start(*next.graph, next.planned, order, m);
+            again.progress = solve_progress(control);
+            sol = solve_sequence(next.graph, options_.sequencer, again, options_.contour_search, options_.threads);
+          }))
+        return false;
+      r.times.at(Step::kSolve) += seconds_since(t0);
+      if (!next.graph || !(sol.cost < best.cost * (1 - 1e-9))) break;
+      best = std::move(sol);
+      summary.after = best.cost;
+      ++summary.kept;
+      summary.moved += moved;
+      chosen = std::move(next);
+      cur = &*chosen;
+    }
+    summary.seconds = seconds_since(rounds_start);
+    return true;
+  }
+
+  // Step 4c (PlanOptions::refinement): from `best`, a solution of `given`'s E-GTSP, per round refines the tour's
   // configurations (refine_moves), adds them to the configuration sets, builds the connectivity of the
   // contours that got some again (with the filters they were built with) and the E-GTSP and its bound, and
   // searches it from the last tour; a round whose search does not lower the cost ends the rounds, and its
-  // instance is dropped. `refined` gets the instance of the last kept round (none kept: empty), `first` the
+  // instance is dropped. `refined` gets the instance of the last kept round (none kept: empty), `best` the
   // last kept search's solution (of `refined`, or of `given`); `r` gets its times and r.refinement. False
   // when the run ends (`r` says why).
   bool refine_rounds(const PreparedType& given, const PlanControl& control, const StopCondition& search,
-                     PlanResult& r, std::optional<PreparedType>& refined, std::optional<gtsp::Solution>& first) const {
+                     PlanResult& r, std::optional<PreparedType>& refined, gtsp::Solution& best) const {
     RefinementSummary& summary = r.refinement;
-    const gtsp::SolverOptions so = start_options(given, *given.graph, given.planned, search, control);
-    auto t0 = Clock::now();
-    gtsp::Solution best;
-    if (!guarded(r, Step::kSolve, [&] {
-          best = solve_sequence(given.graph, options_.sequencer, so, options_.contour_search, options_.threads);
-        }))
-      return false;
-    r.times.at(Step::kSolve) += seconds_since(t0);
     const auto rounds_start = Clock::now();
+    auto t0 = rounds_start;
     summary.before = summary.after = best.cost;
     const std::size_t m = given.input.size();
     const PreparedType* cur = &given;
@@ -758,7 +989,6 @@ class Planner {
       cur = &*refined;
     }
     summary.seconds = seconds_since(rounds_start);
-    first = std::move(best);
     return true;
   }
 
@@ -1158,6 +1388,13 @@ class Planner {
     st["verification_rounds"] = static_cast<double>(r.verification.rounds);
     st["pairs_removed_by_verification"] = static_cast<double>(r.verification.pairs_removed);
     st["moves_forbidden_by_verification"] = static_cast<double>(r.verification.moves_forbidden);
+    if (r.entry_choice.rounds > 0) {
+      st["entry_choice_rounds"] = static_cast<double>(r.entry_choice.rounds);
+      st["entry_choice_rounds_kept"] = static_cast<double>(r.entry_choice.kept);
+      st["entry_choice_moved"] = static_cast<double>(r.entry_choice.moved);
+      st["entry_choice_before"] = r.entry_choice.before;
+      st["entry_choice_after"] = r.entry_choice.after;
+    }
     if (r.refinement.rounds > 0) {
       st["refinement_rounds"] = static_cast<double>(r.refinement.rounds);
       st["refinement_rounds_kept"] = static_cast<double>(r.refinement.kept);

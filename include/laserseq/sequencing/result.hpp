@@ -135,6 +135,19 @@ struct VerificationSummary {
   std::size_t moves_forbidden = 0;  ///< exit → entry moves that failed the move check, forbidden
 };
 
+/// Step 4b, the entry points chosen again (PlanOptions::entry_choice).
+struct EntryChoiceSummary {
+  std::size_t rounds = 0;    ///< rounds run (alternatives tried, the search again)
+  std::size_t kept = 0;      ///< rounds whose search lowered the tour's cost (their instance is planned)
+  std::size_t tried = 0;     ///< contours tried, summed over the rounds
+  std::size_t moved = 0;     ///< contours whose entry point the kept rounds changed
+  /// The tour's cost before the first round; NaN when no round ran.
+  double before = std::numeric_limits<double>::quiet_NaN();
+  /// The tour's cost after the last kept round's search; NaN when no round ran.
+  double after = std::numeric_limits<double>::quiet_NaN();
+  double seconds = 0;        ///< wall time of the rounds (the first search not included)
+};
+
 /// Step 4c, the refinement of the tour's configurations (PlanOptions::refinement).
 struct RefinementSummary {
   std::size_t rounds = 0;          ///< rounds run (refine the tour's moves, connect, search again)
@@ -162,9 +175,10 @@ struct PlanResult {
   GraphSummary graph;                    ///< the E-GTSP
   /// The objective: the decoded tour's cost under the metric (Σ metric over the intertask moves).
   double tour_cost = 0;
-  /// The E-GTSP tour (from the free node): a tour of the prepared E-GTSP (Prepared::graph), or, when step 4c
-  /// kept a round (refinement.kept > 0), of the refined one, which extends its configuration sets — then
-  /// `identity` names that instance, and the tour cannot be decoded with the prepared one.
+  /// The E-GTSP tour (from the free node): a tour of the prepared E-GTSP (Prepared::graph), or, when step 4b
+  /// or 4c kept a round (entry_choice.kept or refinement.kept > 0), of the instance it built (other entry
+  /// points, configuration sets extended) — then `identity` names that instance, and the tour cannot be
+  /// decoded with the prepared one.
   std::vector<int> tour;
   /// The identity of the E-GTSP `tour` belongs to (sequencing::instance_identity), empty when none was built.
   std::string identity;
@@ -173,6 +187,7 @@ struct PlanResult {
   TourBound bound;
   gtsp::SolverStats solver;              ///< the solver's runs, summed over the verification rounds
   VerificationSummary verification;      ///< the verify → re-solve loop
+  EntryChoiceSummary entry_choice;       ///< step 4b
   RefinementSummary refinement;          ///< step 4c
   sampling::SamplingStats sampling;      ///< step 2 in all
   EntryPoints entry_points;              ///< step 1
