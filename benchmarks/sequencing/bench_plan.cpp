@@ -289,7 +289,8 @@ void refinement_table(const Args& a) {
 // method (step 1's entry points, the configuration E-GTSP at its sizes) and (c) laserseq's defaults — today
 // the same run: the defaults are the paper's sizes, and what laserseq adds (the checks, re-solving what
 // fails them) is what makes the plan valid for the cell. Each with the E-GTSP's lower bound (the same
-// instance: the bound holds for every tour of it, the baseline's too).
+// instance: the bound holds for every tour of it, the baseline's too). With --dense the dense part too (at
+// --dense-samples); with --entry-rounds, (c) chooses the entry points again (step 4b) before step 4c.
 void baseline_table(const Args& a) {
   std::printf("\n== baselines, %u threads: intertask and cycle time, s; bound and gap on the E-GTSP's objective ==\n",
               a.threads);
@@ -298,13 +299,19 @@ void baseline_table(const Args& a) {
   std::printf("(b) the paper's method: step 1's entry points, the configuration E-GTSP at the paper's sizes, no "
               "refinement; (c) laserseq's defaults: (b) then step 4c's refinement rounds (the bound of (c) is its "
               "refined E-GTSP's)\n");
-  for (const char* name : {"plateaus38", "sheet", "walls"}) {
-    laserseq::geometry::Workpiece w = laserseq::geometry::make_example_workpiece(name);
+  std::vector<std::string> parts{"plateaus38", "sheet", "walls"};
+  if (a.dense) parts.emplace_back("dense");
+  for (const std::string& part : parts) {
+    const char* name = part.c_str();
+    const bool dense = part == "dense";
+    laserseq::geometry::Workpiece w = dense ? dense_workpiece() : laserseq::geometry::make_example_workpiece(name);
+    const std::size_t samples = dense ? a.dense_samples : 100;
     const laserseq::io::CellDescription cell = cell_of(w, a);
     for (const std::uint64_t seed : a.seeds) {
       Args paper = a;
       paper.refine = 0;
-      const laserseq::planning::CellPlanning planning(cell, w.contours, options_of(paper, seed, 100));
+      paper.entry_rounds = 0;
+      const laserseq::planning::CellPlanning planning(cell, w.contours, options_of(paper, seed, samples));
       const auto prepared = planning.prepare();
       auto row = [&](const char* method, const laserseq::sequencing::PlanResult& r) {
         const bool checked = r.has_plan() && laserseq::sequencing::check_plan(r.plan, w.contours, cell).ok();
@@ -325,8 +332,8 @@ void baseline_table(const Args& a) {
       // (c): the same steps 1-3, then step 4c's refinement (its bound is the refined instance's).
       Args full = a;
       if (full.refine < 0) full.refine = static_cast<long long>(laserseq::sequencing::RefinementOptions{}.rounds);
-      const laserseq::planning::CellPlanning laserseq_planning(cell, w.contours, options_of(full, seed, 100));
-      row("(c) laserseq, refined", laserseq_planning.plan());
+      const laserseq::planning::CellPlanning laserseq_planning(cell, w.contours, options_of(full, seed, samples));
+      row(full.entry_rounds > 0 ? "(c) laserseq, 4b + 4c" : "(c) laserseq, refined", laserseq_planning.plan());
     }
   }
 }

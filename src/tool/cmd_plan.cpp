@@ -181,10 +181,10 @@ void print_summary(const sequencing::PlanResult& r, double wall) {
                 r.entry_choice.rounds, r.entry_choice.rounds == 1 ? "" : "s", r.entry_choice.kept, r.entry_choice.tried,
                 r.entry_choice.moved, r.entry_choice.before, r.entry_choice.after, r.entry_choice.seconds);
   if (r.refinement.rounds > 0)
-    std::printf("  refinement        %zu round%s (%zu kept), %zu of %zu moves shortened, +%zu configurations, "
-                "objective %.4f -> %.4f, %.3f s\n",
+    std::printf("  refinement        %zu round%s (%zu kept), %zu of %zu moves shortened (to %.4f if all connected), "
+                "+%zu configurations, objective %.4f -> %.4f, %.3f s\n",
                 r.refinement.rounds, r.refinement.rounds == 1 ? "" : "s", r.refinement.kept, r.refinement.shortened,
-                r.refinement.moves, r.refinement.configurations, r.refinement.before, r.refinement.after,
+                r.refinement.moves, r.refinement.refined_cost, r.refinement.configurations, r.refinement.before, r.refinement.after,
                 r.refinement.seconds);
   std::string rebuilt;
   for (const auto& c : r.contours)

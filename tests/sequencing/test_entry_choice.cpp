@@ -31,18 +31,9 @@ using Q = Eigen::Matrix<double, 9, 1>;
 
 // Small sizes, `rounds` of entry choice and no refinement (its rounds would hide what the choice gives).
 ls::PlanOptions small_options(std::size_t rounds, unsigned threads = 1) {
-  ls::PlanOptions o;
+  ls::PlanOptions o = laserseq::testing::small_sheet_options(threads);
   o.entry_choice.rounds = rounds;
   o.entry_choice.alternatives = 4;
-  o.refinement.rounds = 0;
-  o.entry_candidates = 12;
-  o.samples_per_point = 30;
-  o.max_draws_per_point = 20'000;
-  o.ladder.samples_per_layer = 30;
-  o.ladder.layer_spacing = 0.02;
-  o.contour_search.stall = 50;
-  o.seed = 3;
-  o.threads = threads;
   return o;
 }
 

@@ -27,16 +27,8 @@ using CellPlanning = laserseq::planning::BasicCellPlanning<>;
 
 // Small sizes, `rounds` of refinement.
 ls::PlanOptions small_options(std::size_t rounds, unsigned threads = 1) {
-  ls::PlanOptions o;
+  ls::PlanOptions o = laserseq::testing::small_sheet_options(threads);
   o.refinement.rounds = rounds;
-  o.entry_candidates = 12;
-  o.samples_per_point = 30;
-  o.max_draws_per_point = 20'000;
-  o.ladder.samples_per_layer = 30;
-  o.ladder.layer_spacing = 0.02;
-  o.contour_search.stall = 50;
-  o.seed = 3;
-  o.threads = threads;
   return o;
 }
 

@@ -668,6 +668,22 @@ class Planner {
     };
   }
 
+  // Steps 4b and 4c: `next`'s E-GTSP, identity and bound built, then searched from `warm(graph)`, a tour of it
+  // to start from. `next.graph` stays null (and the solution empty) when the hard stop cut the build.
+  template <class Warm>
+  gtsp::Solution search_again(PreparedType& next, const PlanControl& control, const StopCondition& search,
+                              Warm&& warm) const {
+    next.graph = build_config_graph(metric_, next.input, next.planned, next.configurations, next.connectivity,
+                                    options_.threads, control.stop);
+    if (!next.graph) return {};
+    next.identity = instance_identity(*next.graph, metric_.name());
+    next.bound = bound_of(*next.graph, search);
+    gtsp::SolverOptions again = config_solver_options(options_, *next.graph, search);
+    again.warm_start = warm(*next.graph);
+    again.progress = solve_progress(control);
+    return solve_sequence(next.graph, options_.sequencer, again, options_.contour_search, options_.threads);
+  }
+
   // Step 4b (PlanOptions::entry_choice; sequencing/entry_choice.hpp): from `best`, a solution of `given`'s
   // E-GTSP, per round every closed contour of the tour whose moves cost something is tried at `alternatives`
   // other entry points — per alternative the contours processed from there, configurations sampled there
@@ -863,17 +879,10 @@ class Planner {
       // Its E-GTSP, bound and search from the tour's order.
       const auto t0 = Clock::now();
       gtsp::Solution sol;
+      const std::vector<std::size_t> order(nb.order.begin(), nb.order.end());
       if (!guarded(r, Step::kSolve, [&] {
-            next.graph = build_config_graph(metric_, next.input, next.planned, next.configurations,
-                                            next.connectivity, options_.threads, control.stop);
-            if (!next.graph) return;
-            next.identity = instance_identity(*next.graph, metric_.name());
-            next.bound = bound_of(*next.graph, search);
-            gtsp::SolverOptions again = config_solver_options(options_, *next.graph, search);
-            const std::vector<std::size_t> order(nb.order.begin(), nb.order.end());
-            again.warm_start = ordered_warm_start(*next.graph, next.planned, order, m);
-            again.progress = solve_progress(control);
-            sol = solve_sequence(next.graph, options_.sequencer, again, options_.contour_search, options_.threads);
+            sol = search_again(next, control, search,
+                               [&](const Graph& g) { return ordered_warm_start(g, next.planned, order, m); });
           }))
         return false;
       r.times.at(Step::kSolve) += seconds_since(t0);
@@ -916,6 +925,7 @@ class Planner {
       ++summary.rounds;
       summary.moves = more.moves;
       summary.shortened = more.shortened;
+      summary.refined_cost = more.after;
       r.times.at(Step::kSolve) += seconds_since(t0);
       if (more.added() == 0 || search.check() != Interruption::kNone) break;
 
@@ -968,15 +978,8 @@ class Planner {
       t0 = Clock::now();
       gtsp::Solution sol;
       if (!guarded(r, Step::kSolve, [&] {
-            next.graph = build_config_graph(metric_, next.input, next.planned, next.configurations,
-                                            next.connectivity, options_.threads, control.stop);
-            if (!next.graph) return;
-            next.identity = instance_identity(*next.graph, metric_.name());
-            next.bound = bound_of(*next.graph, search);
-            gtsp::SolverOptions again = config_solver_options(options_, *next.graph, search);
-            again.warm_start = same_nodes(*cur->graph, *next.graph, best.tour);
-            again.progress = solve_progress(control);
-            sol = solve_sequence(next.graph, options_.sequencer, again, options_.contour_search, options_.threads);
+            sol = search_again(next, control, search,
+                               [&](const Graph& g) { return same_nodes(*cur->graph, g, best.tour); });
           }))
         return false;
       r.times.at(Step::kSolve) += seconds_since(t0);

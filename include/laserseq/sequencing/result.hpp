@@ -155,6 +155,9 @@ struct RefinementSummary {
   std::size_t configurations = 0;  ///< configurations the kept rounds added
   std::size_t moves = 0;           ///< intertask moves refined in the last round
   std::size_t shortened = 0;       ///< of them, the moves a refined pair shortened
+  /// The last round's tour with every move at its refined pair, connectable or not: what the round's search
+  /// would reach if the ladders connected every refined configuration (NaN when no round ran).
+  double refined_cost = std::numeric_limits<double>::quiet_NaN();
   /// The tour's cost before the first round; NaN when no round ran.
   double before = std::numeric_limits<double>::quiet_NaN();
   /// The tour's cost after the last kept round's search; NaN when no round ran.
