@@ -4,6 +4,7 @@
 //
 //   bench_gtsplib [--data DIR] [--set all|small|glns45|asym|large|NAME,NAME,...] [--seeds K] [--first-seed S]
 //                 [--time-per-node S] [--max-time S] [--stop-at-best-known] [--jobs J] [--cpu-time] [--runs]
+//                 [--population N] [--restart-after N]
 //
 // The time limit of a run is nodes × time-per-node seconds (default 0.01, the n/100 s of the GLNS
 // comparison), capped by --max-time. Each run is single-threaded; --jobs runs that many at once.
@@ -11,7 +12,8 @@
 // `large` is the library's instances of 1,000 nodes and more and the generated ones above it
 // (generated.hpp: 1,173–3,038 nodes), whose gaps are to the best tour found for them (no best known
 // exists); a generated instance's name also works in a list. --runs also prints every run (instance, seed,
-// cost, gap, time to best, time).
+// cost, gap, time to best, time). --population and --restart-after set the solver's (0: its own, from the
+// instance's size), to measure other sizes against them.
 
 #include <algorithm>
 #include <atomic>
@@ -90,6 +92,7 @@ int main(int argc, char** argv) {
   int jobs = 1;
   bool cpu_time = false;
   bool print_runs = false;
+  int population = 0, restart_after = 0;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&]() -> std::string {
@@ -119,6 +122,10 @@ int main(int argc, char** argv) {
       cpu_time = true;
     else if (a == "--runs")
       print_runs = true;
+    else if (a == "--population")
+      population = std::max(0, std::stoi(value()));
+    else if (a == "--restart-after")
+      restart_after = std::max(0, std::stoi(value()));
     else {
       std::fprintf(stderr, "unknown argument %s\n", a.c_str());
       return 2;
@@ -171,6 +178,8 @@ int main(int argc, char** argv) {
       opt.time_limit = std::min(max_time, per_node * inst.node_count());
       opt.seed = static_cast<std::uint64_t>(seed + first_seed);
       if (cpu_time) opt.clock = laserseq::gtsp::SolverOptions::Clock::ThreadCpu;
+      opt.population_size = population;
+      opt.restart_after = restart_after;
       if (stop_at_best && chosen[i].best > 0) opt.target = chosen[i].best;
       const auto sol = laserseq::gtsp::solve(inst, opt);
       const std::string bad = laserseq::gtsp::tour_error(inst, sol.tour);

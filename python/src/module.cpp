@@ -713,13 +713,15 @@ void bind(py::module_& m) {
             d["configurations"] = f.configurations;
             d["moves"] = f.moves;
             d["shortened"] = f.shortened;
+            d["refined_cost"] = f.refined_cost;
             d["before"] = f.before;
             d["after"] = f.after;
             d["seconds"] = f.seconds;
             return d;
           },
-          "Step 4c (refine=): rounds run and kept, configurations added, moves shortened in the last round, the "
-          "tour's cost before and after (NaN when no round ran), seconds")
+          "Step 4c (refine=): rounds run and kept, configurations added, moves shortened in the last round and "
+          "its tour with every move at its refined pair (refined_cost), the tour's cost before and after (NaN when "
+          "no round ran), seconds")
       .def_property_readonly(
           "entry_choice",
           [](const Result& r) {
