@@ -11,6 +11,9 @@
 namespace laserseq::planning {
 
 using Default = BasicCellPlanning<cost::MoveTime<9>, sampling::UniformSampler>;
+// Its one instantiation (basic_cell_planning.hpp declares it extern): what CellPlanning and every unit that
+// uses BasicCellPlanning<> link.
+template class BasicCellPlanning<cost::MoveTime<9>, sampling::UniformSampler>;
 
 namespace {
 constexpr std::string_view kPrefix = "laserseq-";

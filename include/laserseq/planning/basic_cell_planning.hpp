@@ -45,10 +45,7 @@ class BasicCellPlanning {
   /// `metric`. Throws laserseq::Error for a cell that cannot be built (or its collision world: a missing
   /// mesh) or invalid options.
   BasicCellPlanning(io::CellDescription cell, const std::vector<geometry::Contour>& contours,
-                    sequencing::PlanOptions options, Metric metric, const CellPlanningOptions& checks = {})
-      : cell_(std::move(cell)),
-        checked_(io::make_system(cell_), io::contours_in_world(cell_, contours), world_of(cell_, checks),
-                 std::move(options), std::move(metric), checks) {}
+                    sequencing::PlanOptions options, Metric metric, const CellPlanningOptions& checks = {});
 
   /// The same with the metric made from the cell's joint limits (e.g. cost::PerJointTime<9>; a
   /// cost::MoveTime<9> times as `checks.timing` says, by default with accelerations when the cell has them).
@@ -71,20 +68,18 @@ class BasicCellPlanning {
   /// The pipeline with its checks.
   [[nodiscard]] const Checked& checked() const noexcept { return checked_; }
 
+  // The members that run the pipeline are defined below the class, not in it: for the default metric and
+  // sampler they are compiled once into laserseq::planning (the explicit instantiation at the end of this
+  // file), and a unit that uses BasicCellPlanning<> links them instead of instantiating the pipeline again.
+
   /// Steps 1–3 and the E-GTSP.
-  [[nodiscard]] PreparedType prepare(const sequencing::PlanControl& control = {}) const { return checked_.prepare(control); }
+  [[nodiscard]] PreparedType prepare(const sequencing::PlanControl& control = {}) const;
   /// Solves with the built-in solver, decodes and verifies; the plan embeds the cell.
-  [[nodiscard]] sequencing::PlanResult solve(const PreparedType& p, const sequencing::PlanControl& control = {}) const {
-    return with_cell(checked_.solve(p, control));
-  }
+  [[nodiscard]] sequencing::PlanResult solve(const PreparedType& p, const sequencing::PlanControl& control = {}) const;
   /// Decodes a tour from elsewhere; the plan embeds the cell.
-  [[nodiscard]] sequencing::PlanResult decode(const PreparedType& p, std::span<const int> tour) const {
-    return with_cell(checked_.decode(p, tour));
-  }
+  [[nodiscard]] sequencing::PlanResult decode(const PreparedType& p, std::span<const int> tour) const;
   /// The whole pipeline; the plan embeds the cell.
-  [[nodiscard]] sequencing::PlanResult plan(const sequencing::PlanControl& control = {}) const {
-    return with_cell(checked_.plan(control));
-  }
+  [[nodiscard]] sequencing::PlanResult plan(const sequencing::PlanControl& control = {}) const;
 
  private:
   static std::optional<collision::World> world_of(const io::CellDescription& cell, const CellPlanningOptions& o) {
@@ -108,5 +103,40 @@ class BasicCellPlanning {
   io::CellDescription cell_;
   Checked checked_;
 };
+
+template <sequencing::PlanMetric<io::CellSystem> Metric, sequencing::PlanSampler Sampler>
+BasicCellPlanning<Metric, Sampler>::BasicCellPlanning(io::CellDescription cell,
+                                                      const std::vector<geometry::Contour>& contours,
+                                                      sequencing::PlanOptions options, Metric metric,
+                                                      const CellPlanningOptions& checks)
+    : cell_(std::move(cell)),
+      checked_(io::make_system(cell_), io::contours_in_world(cell_, contours), world_of(cell_, checks),
+               std::move(options), std::move(metric), checks) {}
+
+template <sequencing::PlanMetric<io::CellSystem> Metric, sequencing::PlanSampler Sampler>
+auto BasicCellPlanning<Metric, Sampler>::prepare(const sequencing::PlanControl& control) const -> PreparedType {
+  return checked_.prepare(control);
+}
+
+template <sequencing::PlanMetric<io::CellSystem> Metric, sequencing::PlanSampler Sampler>
+sequencing::PlanResult BasicCellPlanning<Metric, Sampler>::solve(const PreparedType& p,
+                                                                 const sequencing::PlanControl& control) const {
+  return with_cell(checked_.solve(p, control));
+}
+
+template <sequencing::PlanMetric<io::CellSystem> Metric, sequencing::PlanSampler Sampler>
+sequencing::PlanResult BasicCellPlanning<Metric, Sampler>::decode(const PreparedType& p,
+                                                                  std::span<const int> tour) const {
+  return with_cell(checked_.decode(p, tour));
+}
+
+template <sequencing::PlanMetric<io::CellSystem> Metric, sequencing::PlanSampler Sampler>
+sequencing::PlanResult BasicCellPlanning<Metric, Sampler>::plan(const sequencing::PlanControl& control) const {
+  return with_cell(checked_.plan(control));
+}
+
+/// The default metric and sampler (CellPlanning's), compiled once into laserseq::planning
+/// (src/planning/cell_planning.cpp).
+extern template class BasicCellPlanning<cost::MoveTime<9>, sampling::UniformSampler>;
 
 }  // namespace laserseq::planning
