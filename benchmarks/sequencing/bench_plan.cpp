@@ -5,7 +5,7 @@
 // seed (steps, end to end, intertask time). Run in Release:
 //   bench_plan [--threads 2] [--seeds 1,2,3] [--stall N] [--entry-stall N] [--population N] [--time-limit S] [--dense] [--dense-samples K] [--baselines] [--accelerations]
 //              [--sequencer contours|memetic] [--sequencers] [--refine N] [--refinements 0,1,2 [--samples 100,200]]
-//              [--entry-rounds N] [--entry-alternatives A]
+//              [--entry-rounds N] [--entry-alternatives A] [--refine-window W]
 // With --baselines: the table of baseline_table (below) on plateaus38, sheet and walls instead. With
 // --accelerations: every cell with the default acceleration limits (io::with_default_accelerations). With
 // --sequencers: the table of sequencer_table (below), step 4's two searches side by side. With --refinements:
@@ -49,6 +49,7 @@ struct Args {
   long long refine = -1;             // refinement rounds; -1: the default options'
   long long entry_rounds = -1;       // step 4b's rounds; -1: the default options'
   long long entry_alternatives = -1; // step 4b's alternatives; -1: the default options'
+  long long refine_window = -1;      // step 4c's window; -1: the default options'
   std::vector<std::size_t> refinements;  // --refinements: the table of refinement_table over these rounds
   std::vector<std::size_t> samples{100};  // --samples: configurations per point of refinement_table's rows
 };
@@ -85,6 +86,7 @@ laserseq::sequencing::PlanOptions options_of(const Args& a, std::uint64_t seed, 
   if (a.refine >= 0) o.refinement.rounds = static_cast<std::size_t>(a.refine);
   if (a.entry_rounds >= 0) o.entry_choice.rounds = static_cast<std::size_t>(a.entry_rounds);
   if (a.entry_alternatives >= 0) o.entry_choice.alternatives = static_cast<std::size_t>(a.entry_alternatives);
+  if (a.refine_window >= 0) o.refinement.window = static_cast<std::size_t>(a.refine_window);
   return o;
 }
 
@@ -239,9 +241,10 @@ void refinement_table(const Args& a) {
   laserseq::geometry::Workpiece w = laserseq::geometry::make_plateaus_workpiece();
   w.name = "plateaus38";
   const laserseq::io::CellDescription cell = cell_of(w, a);
+  const laserseq::sequencing::PlanOptions shown = options_of(a, 1, 100);
   std::printf("\n== plateaus38: refinement rounds against samples per point, %u threads, entry choice %zu round(s) "
-              "of %zu alternatives ==\n",
-              a.threads, options_of(a, 1, 100).entry_choice.rounds, options_of(a, 1, 100).entry_choice.alternatives);
+              "of %zu alternatives, refinement window %zu ==\n",
+              a.threads, shown.entry_choice.rounds, shown.entry_choice.alternatives, shown.refinement.window);
   std::printf("%7s %6s %4s %10s %9s %8s %5s %7s %6s %8s %9s %6s\n", "samples", "rounds", "seed", "intertask", "cycle",
               "bound", "kept", "added", "moved", "solve s", "end2end", "check");
   struct Summary {
@@ -370,6 +373,8 @@ int main(int argc, char** argv) {
       a.entry_rounds = std::atoll(value());
     } else if (s == "--entry-alternatives") {
       a.entry_alternatives = std::atoll(value());
+    } else if (s == "--refine-window") {
+      a.refine_window = std::atoll(value());
     } else if (s == "--refinements") {
       a.refinements = numbers<std::size_t>(value());
     } else if (s == "--samples") {
@@ -400,7 +405,7 @@ int main(int argc, char** argv) {
                    "usage: bench_plan [--threads N] [--seeds 1,2,…] [--stall N] [--entry-stall N] [--population N] [--time-limit S] "
                    "[--dense | --dense-only] [--dense-samples K] [--baselines] [--accelerations] [--sequencer contours|memetic] "
                    "[--sequencers] [--refine N] [--refinements 0,1,2 [--samples 100,200]] [--entry-rounds N] "
-                   "[--entry-alternatives A]\n");
+                   "[--entry-alternatives A] [--refine-window W]\n");
       return 2;
     }
   }

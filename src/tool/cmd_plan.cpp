@@ -417,6 +417,11 @@ Command add_plan_command(CLI::App& app) {
                   "Refinement: how far a robot joint may move from its configuration, s at its speed limit (> 0)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  sub->add_option("--refine-window", a.options.refinement.window,
+                  "Refinement: also the moves from each task to the tasks within this many places of it in the tour, "
+                  "for the orders the next search could make (0: the tour's moves only; 0 … 64)")
+      ->check(CLI::Range(std::size_t{0}, std::size_t{64}))
+      ->capture_default_str();
   sub->add_option("--iterations", a.options.iteration_limit, "Memetic solver: generation limit per solve (0: none)")
       ->capture_default_str();
   sub->add_option("--stall", a.options.stall_limit,

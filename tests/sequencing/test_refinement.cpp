@@ -47,12 +47,22 @@ TEST(Refinement, ConfigurationsKeepTheFocusOnTheirPointWithinTheLimits) {
   const laserseq::sampling::FilterChain<> accept_all;
   ls::RefinementOptions o;
   o.rounds = 1;
+  const auto tour_only = ls::refine_moves(sys, accept_all, p.input, p.processed, *p.graph, r.tour, o, 1);
+  // With a window, the adjacencies near the tour too: more configurations, the tour's own moves as before.
+  o.window = 2;
   const auto more = ls::refine_moves(sys, accept_all, p.input, p.processed, *p.graph, r.tour, o, 1);
   ASSERT_EQ(more.moves, s.w.contours.size() - 1);
   EXPECT_GT(more.shortened, 0u);
-  EXPECT_GT(more.added(), 0u);
+  EXPECT_GT(more.added(), tour_only.added());
+  EXPECT_EQ(more.moves, tour_only.moves);
+  EXPECT_EQ(more.shortened, tour_only.shortened);
+  EXPECT_EQ(more.after, tour_only.after);
   EXPECT_LT(more.after, more.before);
   EXPECT_NEAR(more.before, r.tour_cost, 1e-9);  // every move of the tour, as the tour has them
+  for (std::size_t c = 0; c < p.input.size(); ++c) {  // per contour at least what the tour's moves gave
+    ASSERT_GE(more.a[c].size(), tour_only.a[c].size());
+    ASSERT_GE(more.b[c].size(), tour_only.b[c].size());
+  }
 
   const auto& jl = sys.limits();
   for (std::size_t c = 0; c < p.input.size(); ++c) {
@@ -220,6 +230,14 @@ TEST(Refinement, AMetricsExceptionCrossesTheThreads) {
 
 TEST(Refinement, BadOptionsAreNamed) {
   ls::PlanOptions o;
+  o.refinement.window = 65;
+  try {
+    o.validate();
+    FAIL() << "no error";
+  } catch (const laserseq::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("refinement: window"), std::string::npos) << e.what();
+  }
+  o = {};
   o.refinement.evaluations = 1;
   try {
     o.validate();

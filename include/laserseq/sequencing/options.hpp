@@ -190,6 +190,10 @@ struct RefinementOptions {
   /// How far a robot joint may move from its configuration, in seconds at its speed limit, at most (the box
   /// the optimiser searches: also at most the move's own cost, which bounds what it can gain).
   double reach = 0.5;
+  /// Besides the tour's moves, the moves from each task to the tasks within this many places of it in the
+  /// tour (other than its successor), each from the cheapest pair of the two contours: refined pairs for
+  /// the orders a search could make next. 0: the tour's moves only.
+  std::size_t window = 0;
 
   /// Throws laserseq::Error naming `where` and the field for a value out of range.
   void validate(std::string_view where = "RefinementOptions") const {
@@ -198,6 +202,7 @@ struct RefinementOptions {
     if (evaluations < 10 || evaluations > 1'000'000) fail("evaluations must lie in [10, 1000000]");
     if (!(margin >= 0 && margin < 0.5)) fail("margin must lie in [0, 0.5)");
     if (!(reach > 0) || !std::isfinite(reach)) fail("reach must be finite and > 0 s");
+    if (window > 64) fail("window must lie in [0, 64]");
   }
 };
 

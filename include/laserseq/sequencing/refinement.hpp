@@ -130,6 +130,7 @@ RefinedMoves<typename System::Config> refine_moves(const System& system, const F
   const std::vector<int> order = from_free_node(g, tour);
   struct Move {
     int x, e, x_partner, e_partner;
+    bool in_tour = true;  // else an adjacency within the window: its pair is found first, from the clusters
   };
   std::vector<Move> moves;
   for (std::size_t k = 0; k + 1 < order.size(); ++k) {
@@ -138,6 +139,32 @@ RefinedMoves<typename System::Config> refine_moves(const System& system, const F
     moves.push_back({order[k], order[k + 1], k > 0 ? order[k - 1] : -1, k + 2 < order.size() ? order[k + 2] : -1});
   }
   out.moves = moves.size();
+  // RefinementOptions::window: the adjacencies a search could make near the tour — from each task to the
+  // tasks within `window` places of it, other than its successor — each from the cheapest pair of the two
+  // contours' clusters (found in the worker), so that the next search has refined pairs for other orders.
+  std::vector<std::pair<std::size_t, std::size_t>> cluster_of(m, {0, 0});  // contour → (entry, exit) cluster
+  for (std::size_t ci = 0; ci < g.clusters.size(); ++ci) {
+    if (g.clusters[ci].empty()) continue;
+    const auto v = static_cast<std::size_t>(g.clusters[ci].front());
+    if (g.role[v] == NodeRole::kFree) continue;
+    auto& slot = cluster_of[static_cast<std::size_t>(g.contour[v])];
+    (g.role[v] == NodeRole::kEntry ? slot.first : slot.second) = ci;
+  }
+  if (options.window > 0) {
+    std::vector<std::pair<int, int>> tasks;  // (entry, exit) nodes in tour order
+    for (std::size_t k = 0; k + 1 < order.size(); ++k) {
+      const auto e = static_cast<std::size_t>(order[k]), x = static_cast<std::size_t>(order[k + 1]);
+      if (g.role[e] == NodeRole::kEntry && g.role[x] == NodeRole::kExit) tasks.emplace_back(order[k], order[k + 1]);
+    }
+    const auto w = static_cast<std::ptrdiff_t>(options.window), n = static_cast<std::ptrdiff_t>(tasks.size());
+    for (std::ptrdiff_t i = 0; i < n; ++i)
+      for (std::ptrdiff_t j = std::max<std::ptrdiff_t>(0, i - w); j <= std::min(n - 1, i + w); ++j) {
+        if (j == i || j == i + 1) continue;
+        const auto& from = tasks[static_cast<std::size_t>(i)];
+        const auto& to = tasks[static_cast<std::size_t>(j)];
+        moves.push_back({from.second, to.first, from.first, to.second, false});
+      }
+  }
 
   const auto& jl = system.limits();
   struct Found {
@@ -188,7 +215,21 @@ RefinedMoves<typename System::Config> refine_moves(const System& system, const F
   };
 
   auto refine = [&](std::size_t i) {
-    const Move& mv = moves[i];
+    Move& mv = moves[i];
+    if (!mv.in_tour) {  // the cheapest pair between the two contours' exit and entry clusters
+      const auto& xs = g.clusters[cluster_of[static_cast<std::size_t>(g.contour[static_cast<std::size_t>(mv.x)])].second];
+      const auto& es = g.clusters[cluster_of[static_cast<std::size_t>(g.contour[static_cast<std::size_t>(mv.e)])].first];
+      double least = std::numeric_limits<double>::infinity();
+      for (const int x : xs)
+        for (const int e : es) {
+          const double c = static_cast<double>(g.metric(g.q[static_cast<std::size_t>(x)], g.q[static_cast<std::size_t>(e)]));
+          if (c < least) {
+            least = c;
+            mv.x = x;
+            mv.e = e;
+          }
+        }
+    }
     const auto xs = static_cast<std::size_t>(mv.x), es = static_cast<std::size_t>(mv.e);
     const detail::RefinePoint px = detail::refine_point(system, input, processed,
                                                         static_cast<std::size_t>(g.contour[xs]), g.end[xs], options.margin);
@@ -289,9 +330,11 @@ RefinedMoves<typename System::Config> refine_moves(const System& system, const F
   for (std::size_t i = 0; i < moves.size(); ++i) {
     const auto xs = static_cast<std::size_t>(moves[i].x), es = static_cast<std::size_t>(moves[i].e);
     const Found& f = found[i];
-    out.before += f.before;
-    out.after += f.after;
-    if (f.after < f.before) ++out.shortened;
+    if (moves[i].in_tour) {
+      out.before += f.before;
+      out.after += f.after;
+      if (f.after < f.before) ++out.shortened;
+    }
     auto& xset = g.end[xs] == End::kA ? out.a : out.b;
     auto& eset = g.end[es] == End::kA ? out.a : out.b;
     for (const Config& q : f.x) xset[static_cast<std::size_t>(g.contour[xs])].push_back(q);
