@@ -11,6 +11,10 @@ endif()
 find_package(laserseq 0.1 REQUIRED COMPONENTS collision)
 add_executable(consumer_collision collision.cpp)
 target_link_libraries(consumer_collision PRIVATE laserseq::collision)
+# The planning module: BasicCellPlanning<> links its one instantiation from the installed library.
+find_package(laserseq 0.1 REQUIRED COMPONENTS planning)
+add_executable(consumer_planning planning.cpp)
+target_link_libraries(consumer_planning PRIVATE laserseq::planning)
 # The C API from C (its own component), when the install has it (run.cmake passes WITH_C_API).
 if(WITH_C_API)
   enable_language(C)

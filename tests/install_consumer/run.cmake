@@ -1,5 +1,5 @@
-# Run by CTest: installs the built laserseq into a scratch prefix and builds two consumers against it (the
-# core library, and the collision module with its FCL dependency), and the embedding example.
+# Run by CTest: installs the built laserseq into a scratch prefix and builds three consumers against it (the
+# core library, the collision module with its FCL dependency, the planning module), and the embedding example.
 file(REMOVE_RECURSE ${WORK_DIR})
 set(prefix ${WORK_DIR}/prefix)
 if(NOT BUILD_TYPE)
@@ -28,6 +28,7 @@ run(${CMAKE_COMMAND} -S ${CONSUMER_SOURCE} -B ${WORK_DIR}/build -DCMAKE_BUILD_TY
 run(${CMAKE_COMMAND} --build ${WORK_DIR}/build --config ${BUILD_TYPE})
 run(${WORK_DIR}/build/consumer)
 run(${WORK_DIR}/build/consumer_collision)
+run(${WORK_DIR}/build/consumer_planning)
 if(WITH_C_API)
   run(${WORK_DIR}/build/consumer_c)
   # C alone, with none of laserseq's C++ dependencies to be found.

@@ -709,7 +709,6 @@ class Planner {
       ProcessedContours processed;
       ConfigurationSets<Config> configs;
       ConnectivitySet<System> conn;
-      std::vector<char> checked;  // per contour: built with every filter
     };
     // Per contour the best variant so far.
     struct Winner {
@@ -744,7 +743,7 @@ class Planner {
       std::vector<Winner> win(m);
       for (std::size_t v = 0; v <= eo.alternatives; ++v) {
         auto t0 = Clock::now();
-        Variant var{cur->processed, {}, {}, std::vector<char>(m, 0)};
+        Variant var{cur->processed, {}, {}};
         std::vector<double> sigma(m, 0.0);
         if (v == 0) {  // the present entry points and sets
           var.configs = cur->configurations;
