@@ -7,8 +7,10 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <laserseq/core/random.hpp>
 #include <laserseq/geometry.hpp>
 #include <laserseq/io.hpp>
@@ -187,3 +189,49 @@ TEST(TourBound, ATinyPartsBoundIsBelowItsExactOptimum) {
 }
 
 }  // namespace
+
+// A weighted L1 metric: monotone in every |Δq_j| (kMonotone), but not a maximum, so the pruned scan's
+// single-joint test is far below the move it stands for.
+struct WeightedSum {
+  static constexpr bool kSymmetric = true;
+  static constexpr bool kMonotone = true;
+  double operator()(const Config& a, const Config& b) const { return (b - a).cwiseAbs().dot(Config{0.3, 1.0, 2.0}); }
+};
+
+template <class Metric>
+void expect_pruned_scan_exact(std::uint64_t seed) {
+  laserseq::Rng rng(seed);
+  const auto g = random_graph<Metric>(rng, 12, 0.5);
+  const std::size_t n = g->clusters.size() / 2;
+  int compared = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = 0; j < n; ++j) {
+      if (i == j) continue;
+      const auto& exits = g->clusters[2 * i + 1];
+      const auto& entries = g->clusters[2 * j];
+      double brute = std::numeric_limits<double>::infinity();
+      for (const int x : exits)
+        for (const int e : entries) brute = std::min(brute, g->metric(g->q[static_cast<std::size_t>(x)], g->q[static_cast<std::size_t>(e)]));
+      const auto sorted = laserseq::sequencing::detail::sort_entries(*g, entries);
+      const auto mean = laserseq::sequencing::detail::mean_of(*g, exits);
+      const auto move = [&](int x, int e) {
+        return g->metric(g->q[static_cast<std::size_t>(x)], g->q[static_cast<std::size_t>(e)]);
+      };
+      using laserseq::sequencing::detail::cheapest_move;
+      EXPECT_EQ(cheapest_move(*g, exits, mean, sorted, std::numeric_limits<double>::infinity(), move), brute)
+          << "contours " << i << " -> " << j << " of seed " << seed;
+      // Capped: the minimum where it is below the cap, else the cap.
+      for (const double cap : {0.5 * brute, brute, 2.0 * brute})
+        EXPECT_EQ(cheapest_move(*g, exits, mean, sorted, cap, move), std::min(brute, cap))
+            << "contours " << i << " -> " << j << " of seed " << seed << ", cap " << cap;
+      ++compared;
+    }
+  EXPECT_EQ(compared, static_cast<int>(n * (n - 1)));
+}
+
+TEST(TourBound, ThePrunedScanFindsTheCheapestMoveOfEveryPairOfContours) {
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    expect_pruned_scan_exact<MaxMetric>(seed);
+    expect_pruned_scan_exact<WeightedSum>(seed);
+  }
+}

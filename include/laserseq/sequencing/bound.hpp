@@ -27,11 +27,13 @@
 ///
 /// Above BoundOptions::ascent_contours contours the Held–Karp bound of the contour graph (1-trees with node penalties;
 /// an edge costs the cheapest move between its contours either way) takes its place: weaker (plateaus38:
-/// 0.6485 s against the ascent's 0.6942 s) but O(n²) per iteration.
+/// 0.6485 s against the ascent's 0.6942 s) but O(n²) per iteration. For a metric that declares kMonotone its
+/// edges come from a pruned scan (detail::cheapest_move): exact to each contour's `neighbours` nearest,
+/// capped at the dearest of those for the others (a value below every move of the pair, so still a bound).
 ///
 /// Cost: one pass over the exit × entry pairs of different contours (the metric, as the solver sees it;
 /// for a metric that declares kMonotone only between each contour and its `BoundOptions::neighbours`
-/// nearest ones, the gap bound for the rest), O(pairs · n) for the T tables, O(n³ + cuts · n²) per ascent
+/// nearest ones, the gap bound or the capped scan for the rest), O(pairs · n) for the T tables, O(n³ + cuts · n²) per ascent
 /// iteration. Deterministic: the ascent runs on one thread for a fixed number of iterations; the pass and
 /// the tables are exact minima, the same on any thread count.
 ///
@@ -136,6 +138,88 @@ std::vector<std::vector<char>> near_contours(const ConfigGraph<Config, Metric>& 
     for (std::size_t k = 0; k < neighbours; ++k) near[i][by_gap[k].second] = 1;
   }
   return near;
+}
+
+// A contour's entries sorted along each joint, for the pruned scan of `cheapest_move`: per joint k the
+// entries' q_k ascending with their nodes, and the mean of the entries' configurations.
+struct SortedEntries {
+  std::vector<std::vector<std::pair<double, int>>> by_joint;  // [k]: (q_k, node), ascending
+  Eigen::VectorXd mean;
+};
+
+template <class Config, class Metric>
+SortedEntries sort_entries(const ConfigGraph<Config, Metric>& g, const std::vector<int>& entries) {
+  SortedEntries out;
+  const auto dof = g.q[static_cast<std::size_t>(entries.front())].size();
+  out.by_joint.resize(static_cast<std::size_t>(dof));
+  out.mean = Eigen::VectorXd::Zero(dof);
+  for (Eigen::Index k = 0; k < dof; ++k) {
+    auto& v = out.by_joint[static_cast<std::size_t>(k)];
+    v.reserve(entries.size());
+    for (const int e : entries) {
+      const double q = static_cast<double>(g.q[static_cast<std::size_t>(e)][k]);
+      v.emplace_back(q, e);
+      out.mean[k] += q;
+    }
+    std::sort(v.begin(), v.end());
+  }
+  out.mean /= static_cast<double>(entries.size());
+  return out;
+}
+
+// The mean of the configurations `nodes`.
+template <class Config, class Metric>
+Eigen::VectorXd mean_of(const ConfigGraph<Config, Metric>& g, const std::vector<int>& nodes) {
+  Eigen::VectorXd m = Eigen::VectorXd::Zero(g.q[static_cast<std::size_t>(nodes.front())].size());
+  for (const int v : nodes)
+    for (Eigen::Index k = 0; k < m.size(); ++k) m[k] += static_cast<double>(g.q[static_cast<std::size_t>(v)][k]);
+  return m / static_cast<double>(nodes.size());
+}
+
+// The cheapest move from one of `exits` (mean `exit_mean`) into one of `to`'s entries — or `cap` when
+// every such move costs at least `cap` — for a metric that declares kMonotone. The entries are scanned
+// along the joint k whose difference between the two means costs the most by itself; per exit x outwards
+// from x's q_k, each way until the metric of |Δq_k| alone reaches the cheapest move so far (or `cap`): it
+// is below every move further out (monotone), so the entries skipped cannot be cheaper. `move(x, e)` is
+// the move's cost (≥ the metric). With an infinite cap the same minimum as every pair evaluated; with a
+// cap below a far pair's moves, about two metric calls per exit.
+template <class Config, class Metric, class Move>
+double cheapest_move(const ConfigGraph<Config, Metric>& g, const std::vector<int>& exits,
+                     const Eigen::VectorXd& exit_mean, const SortedEntries& to, double cap, Move&& move) {
+  double best = cap;
+  if (exits.empty() || to.by_joint.empty() || to.by_joint.front().empty()) return best;
+  Config zero = g.q[static_cast<std::size_t>(exits.front())], gap = zero;
+  for (Eigen::Index j = 0; j < zero.size(); ++j) zero[j] = gap[j] = 0;
+  Eigen::Index k = 0;
+  double widest = -1;
+  for (Eigen::Index j = 0; j < zero.size(); ++j) {
+    gap[j] = std::abs(exit_mean[j] - to.mean[j]);
+    const double c = static_cast<double>(g.metric(zero, gap));
+    gap[j] = 0;
+    if (c > widest) {
+      widest = c;
+      k = j;
+    }
+  }
+  auto alone = [&](double d) {
+    gap[k] = d;
+    return static_cast<double>(g.metric(zero, gap));
+  };
+  const auto& v = to.by_joint[static_cast<std::size_t>(k)];
+  for (const int x : exits) {
+    const double qx = static_cast<double>(g.q[static_cast<std::size_t>(x)][k]);
+    const auto at = static_cast<std::size_t>(
+        std::lower_bound(v.begin(), v.end(), std::make_pair(qx, std::numeric_limits<int>::min())) - v.begin());
+    for (std::size_t u = at; u < v.size(); ++u) {
+      if (!(alone(v[u].first - qx) < best)) break;
+      best = std::min(best, static_cast<double>(move(x, v[u].second)));
+    }
+    for (std::size_t u = at; u-- > 0;) {
+      if (!(alone(qx - v[u].first) < best)) break;
+      best = std::min(best, static_cast<double>(move(x, v[u].second)));
+    }
+  }
+  return best;
 }
 
 // The Held–Karp bound of the contour graph with the free node: edge {i, j} costs the cheapest move between
@@ -298,8 +382,7 @@ TourBound tour_lower_bound(const ConfigGraph<Config, Metric>& g, const BoundOpti
     return out;
   }
 
-  // Many contours: the Held–Karp bound of the contour graph alone (BoundOptions::ascent_contours), from the cheapest
-  // move between each two contours — exact between near ones, the gap bound otherwise.
+  // The contours near each other (the ascent's; for a monotone metric the per-joint bounds of `parts` too).
   const std::vector<std::vector<char>> near = detail::near_contours(g, parts, options.neighbours);
   auto move = [&](int x, int e) {
     return g.forbidden_moves.empty() ? static_cast<double>(g.metric(g.q[static_cast<std::size_t>(x)],
@@ -312,30 +395,79 @@ TourBound tour_lower_bound(const ConfigGraph<Config, Metric>& g, const BoundOpti
       for (std::size_t j = 0; j < n; ++j)
         if (i != j && (near.empty() || near[i][j])) ++out.exact_pairs;
   };
+  // Many contours: the Held–Karp bound of the contour graph alone (BoundOptions::ascent_contours), from the cheapest
+  // move between each two contours.
   if (n > options.ascent_contours) {
     out.method = "held-karp contour graph";
     std::vector<double> w(n * n, kInf);
-    const auto pass = laserseq::detail::parallel_for(
-        n, laserseq::detail::worker_count(threads, n), stop,
-        [&](std::size_t i, unsigned) {
-          const detail::BoundContour& from = parts[i];
-          for (std::size_t j = 0; j < n; ++j) {
-            if (j == i) continue;
-            const detail::BoundContour& to = parts[j];
-            double best = kInf;
-            if (!near.empty() && !near[i][j]) {
-              best = detail::box_gap_cost(g, g.q[static_cast<std::size_t>(from.exits.front())], from.exit_lo,
-                                          from.exit_hi, to.entry_lo, to.entry_hi);
+    if constexpr (cost::declares_monotone<Metric>()) {
+      // A monotone metric: every pair's cheapest move by the pruned scan (cheapest_move), exact between each
+      // contour and its `neighbours` nearest (by the metric between the means of its exits and their
+      // entries); for the others capped at the dearest of those, which the 1-trees hardly use (a capped
+      // value is below the pair's every move, so the bound stays valid), and at least the gap bound.
+      std::vector<detail::SortedEntries> sorted(n);
+      std::vector<Eigen::VectorXd> exit_means(n);
+      for (std::size_t j = 0; j < n; ++j) {
+        sorted[j] = detail::sort_entries(g, parts[j].entries);
+        exit_means[j] = detail::mean_of(g, parts[j].exits);
+      }
+      const bool capped = options.neighbours > 0 && options.neighbours + 1 < n;
+      std::vector<std::size_t> exact_in_row(n, 0);
+      const auto pass = laserseq::detail::parallel_for(
+          n, laserseq::detail::worker_count(threads, n), stop,
+          [&](std::size_t i, unsigned) {
+            const detail::BoundContour& from = parts[i];
+            std::vector<std::pair<double, std::size_t>> by_mean;
+            if (capped) {
+              Config a = g.q[static_cast<std::size_t>(from.exits.front())], b = a;
+              for (Eigen::Index k = 0; k < a.size(); ++k) a[k] = exit_means[i][k];
+              for (std::size_t j = 0; j < n; ++j) {
+                if (j == i) continue;
+                for (Eigen::Index k = 0; k < b.size(); ++k) b[k] = sorted[j].mean[k];
+                by_mean.emplace_back(static_cast<double>(g.metric(a, b)), j);
+              }
+              std::sort(by_mean.begin(), by_mean.end());
             } else {
-              for (const int x : from.exits)
-                for (const int e : to.entries) best = std::min(best, move(x, e));
+              for (std::size_t j = 0; j < n; ++j)
+                if (j != i) by_mean.emplace_back(0.0, j);
             }
-            w[i * n + j] = best;
-          }
-        },
-        [](std::size_t) {});
-    if (!pass.complete(n)) return out;
-    count_exact();
+            const std::size_t nearest = capped ? options.neighbours : by_mean.size();
+            double cap = 0;
+            std::size_t exact = 0;
+            for (std::size_t r = 0; r < by_mean.size(); ++r) {
+              const std::size_t j = by_mean[r].second;
+              const detail::BoundContour& to = parts[j];
+              const double limit = r < nearest ? kInf : cap;
+              const double c = detail::cheapest_move(g, from.exits, exit_means[i], sorted[j], limit, move);
+              if (r < nearest) cap = std::max(cap, c);
+              if (c < limit) ++exact;
+              w[i * n + j] =
+                  r < nearest ? c
+                              : std::max(c, detail::box_gap_cost(g, g.q[static_cast<std::size_t>(from.exits.front())],
+                                                                 from.exit_lo, from.exit_hi, to.entry_lo, to.entry_hi));
+            }
+            exact_in_row[i] = exact;
+          },
+          [](std::size_t) {});
+      if (!pass.complete(n)) return out;
+      out.exact_pairs = 0;
+      for (const std::size_t e : exact_in_row) out.exact_pairs += e;
+    } else {
+      const auto pass = laserseq::detail::parallel_for(
+          n, laserseq::detail::worker_count(threads, n), stop,
+          [&](std::size_t i, unsigned) {
+            for (std::size_t j = 0; j < n; ++j) {
+              if (j == i) continue;
+              double best = kInf;
+              for (const int x : parts[i].exits)
+                for (const int e : parts[j].entries) best = std::min(best, move(x, e));
+              w[i * n + j] = best;
+            }
+          },
+          [](std::size_t) {});
+      if (!pass.complete(n)) return out;
+      count_exact();
+    }
     out.relaxed = detail::rounding_safe(detail::held_karp(w, n, 0), n);
     out.value = detail::rounding_safe(detail::held_karp(std::move(w), n, options.iterations), n);
     out.iterations = options.iterations;

@@ -114,12 +114,15 @@ struct BoundOptions {
   /// Subgradient iterations of its Lagrangian ascent (a work budget: the bound does not depend on the
   /// machine); 0: the relaxation alone. The default: plateaus38's bound 0.6942 s (400: 0.6886 s).
   std::size_t iterations = 1000;
-  /// For a metric that declares kMonotone: the move costs are evaluated exactly between each contour and
-  /// the `neighbours` contours nearest to it in joint space (by the per-joint bounds of their
-  /// configurations), and bounded below by the metric across those bounds' gap for the others — the bound
-  /// stays valid but weakens (plateaus38 with 16: 0.627 s instead of 0.694 s: the bounds are wide), and its
-  /// pass costs O(contours · neighbours) instead of O(contours²) contour pairs. 0: every pair exactly
-  /// (always so for other metrics). The default keeps the reference parts exact.
+  /// For a metric that declares kMonotone, what is evaluated exactly. Up to `ascent_contours` contours:
+  /// the move costs between each contour and the `neighbours` contours nearest to it in joint space (by the
+  /// per-joint bounds of their configurations), the others bounded below by the metric across those
+  /// bounds' gap — the bound stays valid but weakens (plateaus38 with 16: 0.627 s instead of 0.694 s: the
+  /// bounds are wide). Above it (Held–Karp): the cheapest move to each contour's `neighbours` nearest (by
+  /// the metric between the means of its exits and their entries) exactly, to the others capped at the
+  /// dearest of those — a pruned scan that stops at the cap (the dense part's 380 contours: bound 3.4947 s,
+  /// the same as every pair exact, in 2.4 s instead of 9.3 s; with the gap bound it was 0). 0: every pair
+  /// exactly (always so for other metrics). The default keeps the reference parts exact.
   std::size_t neighbours = 48;
   /// Price in subtour cuts during the ascent (relax and cut; sequencing/bound.hpp): plateaus38 0.694 s
   /// with them, 0.639 s without.
