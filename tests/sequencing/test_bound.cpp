@@ -126,6 +126,16 @@ TEST(TourBound, ManyContoursGetTheHeldKarpBound) {
   EXPECT_GT(one.value, 0.0);
   EXPECT_LE(one.value, cost);
   EXPECT_GE(one.value, one.relaxed);
+  // Every pair exact (no cap): a bound of the same tour too, on both thread counts alike; the capped scan
+  // evaluated fewer pairs exactly.
+  laserseq::sequencing::BoundOptions all;
+  all.neighbours = 0;
+  const auto exact = laserseq::sequencing::tour_lower_bound(*g, all, 2);
+  EXPECT_EQ(exact.value, laserseq::sequencing::tour_lower_bound(*g, all, 1).value);
+  EXPECT_GT(exact.value, 0.0);
+  EXPECT_LE(exact.value, cost);
+  EXPECT_EQ(exact.exact_pairs, 130u * 129u);
+  EXPECT_LT(one.exact_pairs, exact.exact_pairs);
 }
 
 TEST(TourBound, OneContourIsZeroAndAContourWithoutPairsIsInfinite) {
