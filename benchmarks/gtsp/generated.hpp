@@ -34,7 +34,7 @@ struct GeneratedSpec {
 // the least cost over the 134 runs made on 2026-12-22 (seeds 1-3 at n/100 s thread CPU time, of the
 // solver as committed and of variants of it; docs/design.md, "The E-GTSP solver"), and of the 18 runs of
 // the larger populations' (later that day: 287rand1432 and 431rand2152 went lower), and of 2026-12-24's runs
-// with restarts after m/4 generations (seeds 4-6: 608clus3038 went lower; seeds 1-3: 287rand1432). They are neither optima
+// of a variant with restarts after m/4 generations (not kept: 608clus3038 and 287rand1432 went lower). They are neither optima
 // nor the solver's value at 10x the time: a gap to them is a lower bound of the gap to the optimum.
 inline constexpr GeneratedSpec kGenerated[] = {
     {"235rand1173", 1173, false, 10171874}, {"261clus1304", 1304, true, 10523656},

@@ -43,16 +43,15 @@ class Memetic {
     queue_.resize(static_cast<std::size_t>(m_) + 1);
     queued_.assign(static_cast<std::size_t>(m_), 0);
     succ_.assign(4 * static_cast<std::size_t>(n_), -1);
-    // From kLargeClusters on, a larger population and later restarts, from 280 clusters on after m/4
-    // generations (docs/design.md, "The E-GTSP solver": at n/100 s the generated instances of 235-608
-    // clusters 0.51 % -> 0.32 % above their references, the library's of 200-217 clusters 0.047 % -> 0.027 %;
-    // then m/4 on the three largest, over seeds 1-6, 0.518 % -> 0.445 %); below, the sizes every smaller
-    // instance was tuned with.
+    // From kLargeClusters on, a larger population and later restarts (docs/design.md, "The E-GTSP solver":
+    // at n/100 s the generated instances of 235-608 clusters 0.51 % -> 0.32 % above their references, the
+    // library's of 200-217 clusters 0.047 % -> 0.027 %; restarts after m/4 generations were no better over
+    // nine seeds); below, the sizes every smaller instance was tuned with.
     pop_size_ = opt.population_size > 0 ? opt.population_size
                 : m_ >= kLargeClusters  ? kLargePopulation
                                         : 10 + m_ / 20;
     restart_after_ = opt.restart_after > 0 ? opt.restart_after
-                     : m_ >= kLargeClusters ? std::max(kLargeRestartAfter, m_ / 4)
+                     : m_ >= kLargeClusters ? kLargeRestartAfter
                                             : 10 + m_ / 10;
     if (m_ > 1) build_neighbours();
     // Segments of up to 3 clusters, and on small instances up to half the tour, where that is cheap
@@ -120,7 +119,7 @@ class Memetic {
   static constexpr int kNeighbours = 16;
   static constexpr int kLargeClusters = 200;     // from this many clusters on:
   static constexpr int kLargePopulation = 40;    //   tours in the population
-  static constexpr int kLargeRestartAfter = 70;  //   generations without a better tour before a restart, or m/4
+  static constexpr int kLargeRestartAfter = 70;  //   generations without a better tour before a restart
   static constexpr std::uint64_t kStepsPerCheck = 256;  // local-search steps between looks at the limits
   static constexpr double kNeighbourBudget = 2.5e7;  // cost evaluations for the neighbour lists
 
