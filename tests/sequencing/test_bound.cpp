@@ -198,7 +198,6 @@ TEST(TourBound, ATinyPartsBoundIsBelowItsExactOptimum) {
   EXPECT_GE(tried, 1);
 }
 
-}  // namespace
 
 // A weighted L1 metric: monotone in every |Δq_j| (kMonotone), but not a maximum, so the pruned scan's
 // single-joint test is far below the move it stands for.
@@ -223,7 +222,7 @@ void expect_pruned_scan_exact(std::uint64_t seed) {
       for (const int x : exits)
         for (const int e : entries) brute = std::min(brute, g->metric(g->q[static_cast<std::size_t>(x)], g->q[static_cast<std::size_t>(e)]));
       const auto sorted = laserseq::sequencing::detail::sort_entries(*g, entries);
-      const auto mean = laserseq::sequencing::detail::mean_of(*g, exits);
+      const Config mean = laserseq::sequencing::detail::mean_of(*g, exits);
       const auto move = [&](int x, int e) {
         return g->metric(g->q[static_cast<std::size_t>(x)], g->q[static_cast<std::size_t>(e)]);
       };
@@ -245,3 +244,5 @@ TEST(TourBound, ThePrunedScanFindsTheCheapestMoveOfEveryPairOfContours) {
     expect_pruned_scan_exact<WeightedSum>(seed);
   }
 }
+
+}  // namespace

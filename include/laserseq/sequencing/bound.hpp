@@ -100,14 +100,16 @@ double gap_cost(const ConfigGraph<Config, Metric>& g, const Config& q, const Eig
   return box_gap_cost(g, q, p, p, lo, hi);
 }
 
-// Per contour i, the contours whose moves from i are evaluated exactly: the `neighbours` nearest by the
-// metric across the gap between the per-joint bounds of i's exits and their entries (ties: the lower
-// index). Empty (all exact) for a metric that does not declare kMonotone, or when every contour is near.
+// True when the pass bounds some contour pairs instead of evaluating them: a metric that declares kMonotone
+// and fewer `neighbours` than other contours (0: all exact).
+template <class Metric>
+bool bounds_far_pairs(std::size_t contours, std::size_t neighbours) {
+  return cost::declares_monotone<Metric>() && neighbours > 0 && neighbours + 1 < contours;
+}
+
+// The per-joint bounds of every contour's entries and exits (BoundContour's lo/hi).
 template <class Config, class Metric>
-std::vector<std::vector<char>> near_contours(const ConfigGraph<Config, Metric>& g,
-                                             std::vector<BoundContour>& parts, std::size_t neighbours) {
-  const std::size_t n = parts.size();
-  if (!cost::declares_monotone<Metric>() || neighbours == 0 || neighbours + 1 >= n) return {};
+void fill_boxes(const ConfigGraph<Config, Metric>& g, std::vector<BoundContour>& parts) {
   auto box = [&](const std::vector<int>& nodes, Eigen::VectorXd& lo, Eigen::VectorXd& hi) {
     const Config& first = g.q[static_cast<std::size_t>(nodes.front())];
     lo.resize(first.size());
@@ -125,6 +127,17 @@ std::vector<std::vector<char>> near_contours(const ConfigGraph<Config, Metric>& 
     box(p.entries, p.entry_lo, p.entry_hi);
     box(p.exits, p.exit_lo, p.exit_hi);
   }
+}
+
+// Per contour i, the contours whose moves from i are evaluated exactly: the `neighbours` nearest by the
+// metric across the gap between the per-joint bounds of i's exits and their entries (ties: the lower
+// index); fills the bounds. Empty (all exact) unless bounds_far_pairs.
+template <class Config, class Metric>
+std::vector<std::vector<char>> near_contours(const ConfigGraph<Config, Metric>& g,
+                                             std::vector<BoundContour>& parts, std::size_t neighbours) {
+  const std::size_t n = parts.size();
+  if (!bounds_far_pairs<Metric>(n, neighbours)) return {};
+  fill_boxes(g, parts);
   std::vector<std::vector<char>> near(n, std::vector<char>(n, 0));
   std::vector<std::pair<double, std::size_t>> by_gap;
   for (std::size_t i = 0; i < n; ++i) {
@@ -140,40 +153,35 @@ std::vector<std::vector<char>> near_contours(const ConfigGraph<Config, Metric>& 
   return near;
 }
 
+// The mean of the configurations `nodes` (not empty).
+template <class Config, class Metric>
+Config mean_of(const ConfigGraph<Config, Metric>& g, const std::vector<int>& nodes) {
+  Config m = g.q[static_cast<std::size_t>(nodes.front())];
+  m.setZero();
+  for (const int v : nodes) m += g.q[static_cast<std::size_t>(v)];
+  return m / static_cast<double>(nodes.size());
+}
+
 // A contour's entries sorted along each joint, for the pruned scan of `cheapest_move`: per joint k the
 // entries' q_k ascending with their nodes, and the mean of the entries' configurations.
+template <class Config>
 struct SortedEntries {
   std::vector<std::vector<std::pair<double, int>>> by_joint;  // [k]: (q_k, node), ascending
-  Eigen::VectorXd mean;
+  Config mean;
 };
 
 template <class Config, class Metric>
-SortedEntries sort_entries(const ConfigGraph<Config, Metric>& g, const std::vector<int>& entries) {
-  SortedEntries out;
-  const auto dof = g.q[static_cast<std::size_t>(entries.front())].size();
-  out.by_joint.resize(static_cast<std::size_t>(dof));
-  out.mean = Eigen::VectorXd::Zero(dof);
-  for (Eigen::Index k = 0; k < dof; ++k) {
+SortedEntries<Config> sort_entries(const ConfigGraph<Config, Metric>& g, const std::vector<int>& entries) {
+  SortedEntries<Config> out;
+  out.mean = mean_of(g, entries);
+  out.by_joint.resize(static_cast<std::size_t>(out.mean.size()));
+  for (Eigen::Index k = 0; k < out.mean.size(); ++k) {
     auto& v = out.by_joint[static_cast<std::size_t>(k)];
     v.reserve(entries.size());
-    for (const int e : entries) {
-      const double q = static_cast<double>(g.q[static_cast<std::size_t>(e)][k]);
-      v.emplace_back(q, e);
-      out.mean[k] += q;
-    }
+    for (const int e : entries) v.emplace_back(static_cast<double>(g.q[static_cast<std::size_t>(e)][k]), e);
     std::sort(v.begin(), v.end());
   }
-  out.mean /= static_cast<double>(entries.size());
   return out;
-}
-
-// The mean of the configurations `nodes`.
-template <class Config, class Metric>
-Eigen::VectorXd mean_of(const ConfigGraph<Config, Metric>& g, const std::vector<int>& nodes) {
-  Eigen::VectorXd m = Eigen::VectorXd::Zero(g.q[static_cast<std::size_t>(nodes.front())].size());
-  for (const int v : nodes)
-    for (Eigen::Index k = 0; k < m.size(); ++k) m[k] += static_cast<double>(g.q[static_cast<std::size_t>(v)][k]);
-  return m / static_cast<double>(nodes.size());
 }
 
 // The cheapest move from one of `exits` (mean `exit_mean`) into one of `to`'s entries — or `cap` when
@@ -184,8 +192,8 @@ Eigen::VectorXd mean_of(const ConfigGraph<Config, Metric>& g, const std::vector<
 // the move's cost (≥ the metric). With an infinite cap the same minimum as every pair evaluated; with a
 // cap below a far pair's moves, about two metric calls per exit.
 template <class Config, class Metric, class Move>
-double cheapest_move(const ConfigGraph<Config, Metric>& g, const std::vector<int>& exits,
-                     const Eigen::VectorXd& exit_mean, const SortedEntries& to, double cap, Move&& move) {
+double cheapest_move(const ConfigGraph<Config, Metric>& g, const std::vector<int>& exits, const Config& exit_mean,
+                     const SortedEntries<Config>& to, double cap, Move&& move) {
   double best = cap;
   if (exits.empty() || to.by_joint.empty() || to.by_joint.front().empty()) return best;
   Config zero = g.q[static_cast<std::size_t>(exits.front())], gap = zero;
@@ -382,18 +390,10 @@ TourBound tour_lower_bound(const ConfigGraph<Config, Metric>& g, const BoundOpti
     return out;
   }
 
-  // The contours near each other (the ascent's; for a monotone metric the per-joint bounds of `parts` too).
-  const std::vector<std::vector<char>> near = detail::near_contours(g, parts, options.neighbours);
   auto move = [&](int x, int e) {
     return g.forbidden_moves.empty() ? static_cast<double>(g.metric(g.q[static_cast<std::size_t>(x)],
                                                                      g.q[static_cast<std::size_t>(e)]))
                                      : g.cost(x, e);
-  };
-  auto count_exact = [&] {
-    out.exact_pairs = 0;
-    for (std::size_t i = 0; i < n; ++i)
-      for (std::size_t j = 0; j < n; ++j)
-        if (i != j && (near.empty() || near[i][j])) ++out.exact_pairs;
   };
   // Many contours: the Held–Karp bound of the contour graph alone (BoundOptions::ascent_contours), from the cheapest
   // move between each two contours.
@@ -405,32 +405,24 @@ TourBound tour_lower_bound(const ConfigGraph<Config, Metric>& g, const BoundOpti
       // contour and its `neighbours` nearest (by the metric between the means of its exits and their
       // entries); for the others capped at the dearest of those, which the 1-trees hardly use (a capped
       // value is below the pair's every move, so the bound stays valid), and at least the gap bound.
-      std::vector<detail::SortedEntries> sorted(n);
-      std::vector<Eigen::VectorXd> exit_means(n);
+      std::vector<detail::SortedEntries<Config>> sorted(n);
+      std::vector<Config> exit_means(n);
       for (std::size_t j = 0; j < n; ++j) {
         sorted[j] = detail::sort_entries(g, parts[j].entries);
         exit_means[j] = detail::mean_of(g, parts[j].exits);
       }
-      const bool capped = options.neighbours > 0 && options.neighbours + 1 < n;
+      const bool capped = detail::bounds_far_pairs<Metric>(n, options.neighbours);
+      if (capped) detail::fill_boxes(g, parts);
       std::vector<std::size_t> exact_in_row(n, 0);
       const auto pass = laserseq::detail::parallel_for(
           n, laserseq::detail::worker_count(threads, n), stop,
           [&](std::size_t i, unsigned) {
             const detail::BoundContour& from = parts[i];
             std::vector<std::pair<double, std::size_t>> by_mean;
-            if (capped) {
-              Config a = g.q[static_cast<std::size_t>(from.exits.front())], b = a;
-              for (Eigen::Index k = 0; k < a.size(); ++k) a[k] = exit_means[i][k];
-              for (std::size_t j = 0; j < n; ++j) {
-                if (j == i) continue;
-                for (Eigen::Index k = 0; k < b.size(); ++k) b[k] = sorted[j].mean[k];
-                by_mean.emplace_back(static_cast<double>(g.metric(a, b)), j);
-              }
-              std::sort(by_mean.begin(), by_mean.end());
-            } else {
-              for (std::size_t j = 0; j < n; ++j)
-                if (j != i) by_mean.emplace_back(0.0, j);
-            }
+            for (std::size_t j = 0; j < n; ++j)
+              if (j != i)
+                by_mean.emplace_back(capped ? static_cast<double>(g.metric(exit_means[i], sorted[j].mean)) : 0.0, j);
+            if (capped) std::sort(by_mean.begin(), by_mean.end());
             const std::size_t nearest = capped ? options.neighbours : by_mean.size();
             double cap = 0;
             std::size_t exact = 0;
@@ -466,7 +458,7 @@ TourBound tour_lower_bound(const ConfigGraph<Config, Metric>& g, const BoundOpti
           },
           [](std::size_t) {});
       if (!pass.complete(n)) return out;
-      count_exact();
+      out.exact_pairs = n * (n - 1);
     }
     out.relaxed = detail::rounding_safe(detail::held_karp(w, n, 0), n);
     out.value = detail::rounding_safe(detail::held_karp(std::move(w), n, options.iterations), n);
@@ -475,6 +467,8 @@ TourBound tour_lower_bound(const ConfigGraph<Config, Metric>& g, const BoundOpti
     return out;
   }
 
+  // The contours near each other, whose moves are evaluated exactly (fills the per-joint bounds of `parts`).
+  const std::vector<std::vector<char>> near = detail::near_contours(g, parts, options.neighbours);
   // in(i, e) and out(x, j): the cheapest move into entry e from contour i, and from exit x into contour j —
   // exact between near contours; for a metric that declares kMonotone and contours far apart, the metric
   // across the gap between the configuration and the other contour's per-joint bounds, below every move
@@ -515,7 +509,10 @@ TourBound tour_lower_bound(const ConfigGraph<Config, Metric>& g, const BoundOpti
       },
       [](std::size_t) {});
   if (!run.complete(n)) return out;
-  count_exact();
+  out.exact_pairs = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = 0; j < n; ++j)
+      if (i != j && (near.empty() || near[i][j])) ++out.exact_pairs;
 
   // T_k(p, s), p and s in [0, n] (n = the free node), as (n + 1)² tables: the cheapest charge of contour k
   // between predecessor p and successor s.
