@@ -4,7 +4,7 @@
 //
 //   bench_gtsplib [--data DIR] [--set all|small|glns45|asym|large|NAME,NAME,...] [--seeds K] [--first-seed S]
 //                 [--time-per-node S] [--max-time S] [--stop-at-best-known] [--jobs J] [--cpu-time] [--runs]
-//                 [--population N] [--restart-after N]
+//                 [--population N] [--restart-after N] [--no-gain-criterion]
 //
 // The time limit of a run is nodes × time-per-node seconds (default 0.01, the n/100 s of the GLNS
 // comparison), capped by --max-time. Each run is single-threaded; --jobs runs that many at once.
@@ -12,12 +12,14 @@
 // `large` is the library's instances of 1,000 nodes and more and the generated ones above it
 // (generated.hpp: 1,173–3,038 nodes), whose gaps are to the best tour found for them (no best known
 // exists); a generated instance's name also works in a list. --runs also prints every run (instance, seed,
-// cost, gap, time to best, time). --population and --restart-after set the solver's (0: its own, from the
-// instance's size), to measure other sizes against them.
+// cost, gap, time to best, time, generations, local searches). --population and --restart-after set the solver's (0: its own, from the
+// instance's size), to measure other sizes against them. --no-gain-criterion turns the local search's gain
+// criterion off (SolverOptions::gain_criterion).
 
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -77,6 +79,7 @@ double median(std::vector<double> v) {
 
 struct Run {
   double cost = 0, time_to_best = 0, time_total = 0;
+  std::int64_t generations = 0, local_searches = 0;
 };
 
 }  // namespace
@@ -93,6 +96,7 @@ int main(int argc, char** argv) {
   bool cpu_time = false;
   bool print_runs = false;
   int population = 0, restart_after = 0;
+  bool gain_criterion = true;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&]() -> std::string {
@@ -126,6 +130,8 @@ int main(int argc, char** argv) {
       population = std::max(0, std::stoi(value()));
     else if (a == "--restart-after")
       restart_after = std::max(0, std::stoi(value()));
+    else if (a == "--no-gain-criterion")
+      gain_criterion = false;
     else {
       std::fprintf(stderr, "unknown argument %s\n", a.c_str());
       return 2;
@@ -180,6 +186,7 @@ int main(int argc, char** argv) {
       if (cpu_time) opt.clock = laserseq::gtsp::SolverOptions::Clock::ThreadCpu;
       opt.population_size = population;
       opt.restart_after = restart_after;
+      opt.gain_criterion = gain_criterion;
       if (stop_at_best && chosen[i].best > 0) opt.target = chosen[i].best;
       const auto sol = laserseq::gtsp::solve(inst, opt);
       const std::string bad = laserseq::gtsp::tour_error(inst, sol.tour);
@@ -188,7 +195,8 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "%s seed %d: invalid tour: %s\n", chosen[i].name.c_str(), seed, bad.c_str());
         std::exit(1);
       }
-      runs[i][static_cast<std::size_t>(seed)] = {sol.cost, sol.stats.time_to_best, sol.stats.time_total};
+      runs[i][static_cast<std::size_t>(seed)] = {sol.cost, sol.stats.time_to_best, sol.stats.time_total,
+                                                   sol.stats.iterations, sol.stats.local_searches};
     }
   };
   std::vector<std::thread> pool;
@@ -198,10 +206,11 @@ int main(int argc, char** argv) {
   if (print_runs) {
     for (std::size_t i = 0; i < chosen.size(); ++i)
       for (std::size_t s = 0; s < runs[i].size(); ++s)
-        std::printf("run %-12s seed %3d cost %12.0f gap %8.3f %% ttb %8.3f s time %8.3f s\n", chosen[i].name.c_str(),
-                    static_cast<int>(s) + first_seed, runs[i][s].cost,
+        std::printf("run %-12s seed %3d cost %12.0f gap %8.3f %% ttb %8.3f s time %8.3f s gens %7lld ls %8lld\n",
+                    chosen[i].name.c_str(), static_cast<int>(s) + first_seed, runs[i][s].cost,
                     100.0 * (runs[i][s].cost - chosen[i].best) / chosen[i].best, runs[i][s].time_to_best,
-                    runs[i][s].time_total);
+                    runs[i][s].time_total, static_cast<long long>(runs[i][s].generations),
+                    static_cast<long long>(runs[i][s].local_searches));
     std::printf("\n");
   }
   std::printf("%-12s %6s %5s %10s %10s %10s %8s %8s %8s %5s\n", "instance", "nodes", "sets", "best_known", "min",

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <laserseq/gtsp.hpp>
 #include <limits>
 #include <memory>
@@ -245,6 +246,47 @@ TEST(Solver, LargeInstanceReachesItsKnownOptimum) {
   EXPECT_EQ(tour_error(inst, s.tour), "");
   EXPECT_NEAR(s.cost, optimum, 1e-9) << "stopped by " << to_string(s.stats.stop_reason) << " after "
                                      << s.stats.iterations << " generations";
+}
+
+// The gain criterion (SolverOptions::gain_criterion) skips the neighbours a 2-opt or or-opt move cannot
+// gain from: on a symmetric instance, over the same number of generations, it evaluates far fewer costs,
+// and its tours are no worse for it beyond the noise of one run (here within 1 %; at equal time they are
+// better, docs/design.md "The E-GTSP solver"). Asymmetric instances are searched in full either way.
+TEST(Solver, TheGainCriterionEvaluatesFewerCostsForToursAsGood) {
+  struct Counted {
+    std::shared_ptr<const DenseInstance> inst;
+    std::shared_ptr<std::int64_t> calls;
+    double operator()(int i, int j) const {
+      ++*calls;
+      return static_cast<double>(inst->cost()(i, j));
+    }
+  };
+  laserseq::Rng rng(41);
+  for (const bool symmetric : {true, false}) {
+    auto dense = std::make_shared<const DenseInstance>(random_instance(rng, 150, 5, symmetric));
+    Solution sol[2];
+    std::int64_t calls[2] = {0, 0};
+    for (const int gain : {0, 1}) {
+      auto counter = std::make_shared<std::int64_t>(0);
+      const Instance<Counted> inst(dense->clustering(), Counted{dense, counter},
+                                   symmetric ? Symmetry::Symmetric : Symmetry::Asymmetric);
+      SolverOptions opt = deterministic_options(5);
+      opt.stall_limit = 0;
+      opt.iteration_limit = 10;
+      opt.gain_criterion = gain == 1;
+      sol[gain] = solve(inst, opt);
+      EXPECT_EQ(tour_error(inst, sol[gain].tour), "");
+      EXPECT_EQ(sol[gain].stats.iterations, 10);
+      calls[gain] = *counter;
+    }
+    if (symmetric) {
+      EXPECT_LT(calls[1], calls[0] / 2);
+      EXPECT_LT(sol[1].cost, 1.01 * sol[0].cost);
+    } else {
+      EXPECT_EQ(calls[1], calls[0]);
+      EXPECT_EQ(sol[1].tour, sol[0].tour);
+    }
+  }
 }
 
 TEST(Solver, NeighbourHintsAreCheckedAndUsed) {

@@ -52,6 +52,14 @@ struct SolverOptions {
   int population_size = 0;
   /// Generations without a new best tour after which the population is restarted around the best.
   int restart_after = 0;  ///< 0 picks one from the instance size.
+  /// The local search's gain criterion, on symmetric instances: a 2-opt or or-opt move is tried only where
+  /// its new edge from the cluster it starts at costs less than the move can gain (the edge it replaces,
+  /// for 2-opt; what taking the segment out saves, for or-opt), the neighbour lists scanned in order of
+  /// distance up to there. Exact for 2-opt, a heuristic for or-opt (an improving move can be skipped); it
+  /// makes the local search about 2.5 times faster. Cluster insertion tries every neighbour either way, and
+  /// asymmetric instances every move (there the criterion made tours worse). Off, the solver before
+  /// 2026-12-24.
+  bool gain_criterion = true;
   /// Called at every new best tour and once per generation; return false to stop the solver. Runs on
   /// the solver's thread; an exception it throws propagates out of `solve`.
   std::function<bool(const Progress&)> progress;

@@ -32,7 +32,8 @@ class Memetic {
         m_(inst.cluster_count()),
         n_(inst.node_count()),
         rng_(opt.seed),
-        start_(now()) {
+        start_(now()),
+        gain_(opt.gain_criterion && inst.symmetric()) {
     dist_.resize(static_cast<std::size_t>(n_));
     pred_.resize(static_cast<std::size_t>(n_));
     fwd_.resize(static_cast<std::size_t>(m_) + 1);
@@ -46,12 +47,13 @@ class Memetic {
     // From kLargeClusters on, a larger population and later restarts (docs/design.md, "The E-GTSP solver":
     // at n/100 s the generated instances of 235-608 clusters 0.51 % -> 0.32 % above their references, the
     // library's of 200-217 clusters 0.047 % -> 0.027 %; restarts after m/4 generations were no better over
-    // nine seeds); below, the sizes every smaller instance was tuned with.
+    // nine seeds; under the gain criterion, whose generations are faster, restarts after 150: the generated
+    // instances over nine seeds 0.40 % -> 0.26 %); below, the sizes every smaller instance was tuned with.
     pop_size_ = opt.population_size > 0 ? opt.population_size
                 : m_ >= kLargeClusters  ? kLargePopulation
                                         : 10 + m_ / 20;
     restart_after_ = opt.restart_after > 0 ? opt.restart_after
-                     : m_ >= kLargeClusters ? kLargeRestartAfter
+                     : m_ >= kLargeClusters ? (gain_ ? kLargeRestartAfterGain : kLargeRestartAfter)
                                             : 10 + m_ / 10;
     if (m_ > 1) build_neighbours();
     // Segments of up to 3 clusters, and on small instances up to half the tour, where that is cheap
@@ -120,6 +122,7 @@ class Memetic {
   static constexpr int kLargeClusters = 200;     // from this many clusters on:
   static constexpr int kLargePopulation = 40;    //   tours in the population
   static constexpr int kLargeRestartAfter = 70;  //   generations without a better tour before a restart
+  static constexpr int kLargeRestartAfterGain = 150;  //   the same under the gain criterion (faster generations)
   static constexpr std::uint64_t kStepsPerCheck = 256;  // local-search steps between looks at the limits
   static constexpr double kNeighbourBudget = 2.5e7;  // cost evaluations for the neighbour lists
 
@@ -463,7 +466,9 @@ class Memetic {
     }
     // Per cluster: the caller's hints, then the nearest others, k_ in all (or more when the hints are more).
     nbr_.clear();
+    nbr_d_.clear();
     nbr_offsets_.assign(mm + 1, 0);
+    nbr_sorted_.assign(mm, 0);
     std::vector<int> order;
     std::fill(mark_.begin(), mark_.end(), 0);
     auto sym = [&](int a, int b) { return std::min(at(a, b), at(b, a)); };
@@ -474,8 +479,10 @@ class Memetic {
           if (h == a || mark_[static_cast<std::size_t>(h)]) continue;
           mark_[static_cast<std::size_t>(h)] = 1;
           nbr_.push_back(h);
+          nbr_d_.push_back(sym(a, h));
         }
       }
+      nbr_sorted_[static_cast<std::size_t>(a)] = nbr_.size();
       const auto want = static_cast<std::ptrdiff_t>(k_) - static_cast<std::ptrdiff_t>(nbr_.size() - first);
       order.clear();
       for (int b = 0; b < m_; ++b)
@@ -485,6 +492,7 @@ class Memetic {
         std::partial_sort(order.begin(), order.begin() + take, order.end(),
                           [&](int x, int y) { return sym(a, x) < sym(a, y) || (sym(a, x) == sym(a, y) && x < y); });
         nbr_.insert(nbr_.end(), order.begin(), order.begin() + take);
+        for (auto it = order.begin(); it != order.begin() + take; ++it) nbr_d_.push_back(sym(a, *it));
       }
       for (std::size_t k = first; k < nbr_.size(); ++k) mark_[static_cast<std::size_t>(nbr_[k])] = 0;
       nbr_offsets_[static_cast<std::size_t>(a) + 1] = nbr_.size();
@@ -493,6 +501,24 @@ class Memetic {
   std::span<const int> representatives(int cidx) const {
     const std::size_t b = rep_offsets_[static_cast<std::size_t>(cidx)], e = rep_offsets_[static_cast<std::size_t>(cidx) + 1];
     return {reps_.data() + b, e - b};
+  }
+  // Calls f(D, d) for the neighbours D of cluster C, d the least cost between their nodes, until f returns
+  // true (then true). With the gain criterion (SolverOptions::gain_criterion) only those with d < bound,
+  // what the move can gain: 2-opt and or-opt, whose new edge from C would cost more, are not tried. The
+  // caller's hints come first, at any distance; the solver's own are sorted by d, so the scan stops at the
+  // first too far.
+  template <class F>
+  bool near(int C, double bound, F&& f) const {
+    const std::size_t b = nbr_offsets_[static_cast<std::size_t>(C)], e = nbr_offsets_[static_cast<std::size_t>(C) + 1];
+    const std::size_t sorted = nbr_sorted_[static_cast<std::size_t>(C)];
+    for (std::size_t k = b; k < e; ++k) {
+      if (gain_ && !(nbr_d_[k] < bound)) {
+        if (k >= sorted) break;
+        continue;
+      }
+      if (f(nbr_[k], nbr_d_[k])) return true;
+    }
+    return false;
   }
   std::span<const int> neighbours(int cidx) const {
     const std::size_t b = nbr_offsets_[static_cast<std::size_t>(cidx)], e = nbr_offsets_[static_cast<std::size_t>(cidx) + 1];
@@ -537,15 +563,21 @@ class Memetic {
   }
 
   // 2-opt moves that make an edge from cluster C to a neighbouring cluster (after both of their
-  // successors, or before both of their predecessors).
+  // successors, or before both of their predecessors). With the gain criterion, only where the new edge
+  // C–D costs less than the edge it replaces at C (the successor's for the first move, the predecessor's
+  // for the second): on symmetric costs one of the two new edges of an improving 2-opt move does, and
+  // each end is searched from its own cluster, so no improving move between neighbours is lost.
   bool two_opt_at(Tour& T, int C) {
     if (m_ < 4) return false;
+    const auto& t = T.t;
     const int i = pos_[static_cast<std::size_t>(C)];
-    for (const int D : neighbours(C)) {
+    const double succ = c(t[static_cast<std::size_t>(i)], t[static_cast<std::size_t>(next(i))]);
+    const double pred = c(t[static_cast<std::size_t>(prev(i))], t[static_cast<std::size_t>(i)]);
+    return near(C, std::max(succ, pred), [&](int D, double d) {
       const int j = pos_[static_cast<std::size_t>(D)];
-      if (try_two_opt(T, i, j) || try_two_opt(T, prev(i), prev(j))) return true;
-    }
-    return false;
+      return ((!gain_ || d < succ) && try_two_opt(T, i, j)) ||
+             ((!gain_ || d < pred) && try_two_opt(T, prev(i), prev(j)));
+    });
   }
 
   // Cluster insertion: take cluster C out and put it back where it is cheapest, with its cheapest node
@@ -578,7 +610,7 @@ class Memetic {
       }
     };
     try_edge(prev(i));
-    for (const int D : neighbours(C)) {
+    for (const int D : neighbours(C)) {  // every neighbour: under the gain criterion tours got worse
       const int j = pos_[static_cast<std::size_t>(D)];
       try_edge(j);
       try_edge(prev(j));
@@ -597,7 +629,8 @@ class Memetic {
 
   // Or-opt: move a segment of `len` consecutive clusters that starts or ends at cluster C between two
   // other neighbours, in either orientation, keeping its nodes; places tried are next to clusters
-  // neighbouring the segment's ends.
+  // neighbouring the segment's ends (with the gain criterion, those nearer to the end than what taking the
+  // segment out saves: the new edge at that end would cost more).
   bool or_opt_at(Tour& T, int C, int len) {
     if (m_ < len + 3) return false;
     auto& t = T.t;
@@ -636,11 +669,12 @@ class Memetic {
         }
       };
       for (const int end : {s0, sl}) {
-        for (const int D : neighbours(cluster(end))) {
+        near(cluster(end), gain, [&](int D, double) {
           const int j = pos_[static_cast<std::size_t>(D)];
           try_edge(j);
           try_edge(prev(j));
-        }
+          return false;
+        });
       }
       if (best_k >= 0) {
         const int x = t[static_cast<std::size_t>(best_k)], y = t[static_cast<std::size_t>(next(best_k))];
@@ -846,6 +880,9 @@ class Memetic {
   int max_segment_ = 3;  // longest segment or-opt moves
   std::vector<int> nbr_;                  // neighbour lists, cluster after cluster
   std::vector<std::size_t> nbr_offsets_;  // cluster c's neighbours: nbr_[nbr_offsets_[c] .. [c + 1])
+  std::vector<double> nbr_d_;             // per neighbour entry: the least cost between the two clusters
+  std::vector<std::size_t> nbr_sorted_;   // cluster c's own (sorted) neighbours start at nbr_sorted_[c]
+  bool gain_ = true;                      // SolverOptions::gain_criterion, on symmetric costs
   std::vector<int> reps_;                 // representatives of every cluster, cluster after cluster
   std::vector<std::size_t> rep_offsets_;  // cluster c's representatives: reps_[rep_offsets_[c] .. [c + 1])
   int restart_after_ = 20;
