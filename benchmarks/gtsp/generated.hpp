@@ -34,12 +34,14 @@ struct GeneratedSpec {
 // the least cost over the 134 runs made on 2026-12-22 (seeds 1-3 at n/100 s thread CPU time, of the
 // solver as committed and of variants of it; docs/design.md, "The E-GTSP solver"), and of the 18 runs of
 // the larger populations' (later that day: 287rand1432 and 431rand2152 went lower), and of 2026-12-24's runs
-// of a variant with restarts after m/4 generations (not kept: 608clus3038 and 287rand1432 went lower). They are neither optima
-// nor the solver's value at 10x the time: a gap to them is a lower bound of the gap to the optimum.
+// of a variant with restarts after m/4 generations (not kept: 608clus3038 and 287rand1432 went lower), and of
+// 2026-12-24's nine-seed runs of the gain criterion's variants and of the solver before it (287rand1432 seed 4
+// before it, 431rand2152 seed 9 and 608clus3038 seed 2 with it, went lower). They are neither optima nor the
+// solver's value at 10x the time: a gap to them is a lower bound of the gap to the optimum.
 inline constexpr GeneratedSpec kGenerated[] = {
     {"235rand1173", 1173, false, 10171874}, {"261clus1304", 1304, true, 10523656},
-    {"287rand1432", 1432, false, 11362850}, {"421clus2103", 2103, true, 13268385},
-    {"431rand2152", 2152, false, 13651063}, {"608clus3038", 3038, true, 15855802},
+    {"287rand1432", 1432, false, 11353572}, {"421clus2103", 2103, true, 13268385},
+    {"431rand2152", 2152, false, 13639510}, {"608clus3038", 3038, true, 15841710},
 };
 
 inline const GeneratedSpec* find_generated(const std::string& name) {
