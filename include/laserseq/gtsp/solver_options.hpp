@@ -55,10 +55,10 @@ struct SolverOptions {
   /// The local search's gain criterion, on symmetric instances: a 2-opt or or-opt move is tried only where
   /// its new edge from the cluster it starts at costs less than the move can gain (the edge it replaces,
   /// for 2-opt; what taking the segment out saves, for or-opt), the neighbour lists scanned in order of
-  /// distance up to there. Exact for 2-opt, a heuristic for or-opt (an improving move can be skipped); it
-  /// makes the local search about 2.5 times faster. Cluster insertion tries every neighbour either way, and
-  /// asymmetric instances every move (there the criterion made tours worse). Off, the solver before
-  /// 2026-12-24.
+  /// distance up to there. Exact for 2-opt where the lists' least costs are (n² up to 25 million, see
+  /// neighbour_hints), a heuristic for or-opt (an improving move can be skipped); the local search runs
+  /// about 2.5 times faster. Cluster insertion tries every neighbour either way, and asymmetric instances
+  /// every move (there the criterion made tours worse). Off, the solver is as it was before 2026-12-24.
   bool gain_criterion = true;
   /// Called at every new best tour and once per generation; return false to stop the solver. Runs on
   /// the solver's thread; an exception it throws propagates out of `solve`.
