@@ -12,9 +12,9 @@
 // `large` is the library's instances of 1,000 nodes and more and the generated ones above it
 // (generated.hpp: 1,173–3,038 nodes), whose gaps are to the best tour found for them (no best known
 // exists); a generated instance's name also works in a list. --runs also prints every run (instance, seed,
-// cost, gap, time to best, time, generations, local searches). --population and --restart-after set the solver's (0: its own, from the
-// instance's size), to measure other sizes against them. --no-gain-criterion turns the local search's gain
-// criterion off (SolverOptions::gain_criterion).
+// cost, gap, time to best, time, generations, local searches). --population and --restart-after set the
+// solver's (0: its own, from the instance's size), to measure other sizes against them. --no-gain-criterion
+// turns the local search's gain criterion off (SolverOptions::gain_criterion).
 
 #include <algorithm>
 #include <atomic>

@@ -198,7 +198,6 @@ TEST(TourBound, ATinyPartsBoundIsBelowItsExactOptimum) {
   EXPECT_GE(tried, 1);
 }
 
-
 // A weighted L1 metric: monotone in every |Δq_j| (kMonotone), but not a maximum, so the pruned scan's
 // single-joint test is far below the move it stands for.
 struct WeightedSum {

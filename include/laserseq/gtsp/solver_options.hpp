@@ -56,9 +56,10 @@ struct SolverOptions {
   /// its new edge from the cluster it starts at costs less than the move can gain (the edge it replaces,
   /// for 2-opt; what taking the segment out saves, for or-opt), the neighbour lists scanned in order of
   /// distance up to there. Exact for 2-opt where the lists' least costs are (n² up to 25 million, see
-  /// neighbour_hints), a heuristic for or-opt (an improving move can be skipped); the local search runs
-  /// about 2.5 times faster. Cluster insertion tries every neighbour either way, and asymmetric instances
-  /// every move (there the criterion made tours worse). Off, the solver is as it was before 2026-12-24.
+  /// neighbour_hints), a heuristic for or-opt (an improving move can be skipped); at equal time the solver
+  /// polishes 1.9-2.5 times as many tours (GTSPLIB-style instances of 1,173-3,038 nodes). Cluster insertion
+  /// tries every neighbour either way, and asymmetric instances every move (on a random asymmetric instance
+  /// the criterion gave a tour 2.2 % dearer in as many generations). Off, the solver is as before 2026-12-24.
   bool gain_criterion = true;
   /// Called at every new best tour and once per generation; return false to stop the solver. Runs on
   /// the solver's thread; an exception it throws propagates out of `solve`.

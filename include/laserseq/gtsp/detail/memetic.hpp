@@ -571,8 +571,11 @@ class Memetic {
     if (m_ < 4) return false;
     const auto& t = T.t;
     const int i = pos_[static_cast<std::size_t>(C)];
-    const double succ = c(t[static_cast<std::size_t>(i)], t[static_cast<std::size_t>(next(i))]);
-    const double pred = c(t[static_cast<std::size_t>(prev(i))], t[static_cast<std::size_t>(i)]);
+    double succ = 0, pred = 0;  // the edges at C: looked up only for the criterion
+    if (gain_) {
+      succ = c(t[static_cast<std::size_t>(i)], t[static_cast<std::size_t>(next(i))]);
+      pred = c(t[static_cast<std::size_t>(prev(i))], t[static_cast<std::size_t>(i)]);
+    }
     return near(C, std::max(succ, pred), [&](int D, double d) {
       const int j = pos_[static_cast<std::size_t>(D)];
       return ((!gain_ || d < succ) && try_two_opt(T, i, j)) ||
