@@ -180,6 +180,11 @@ LS_API void ls_options_free(ls_options* options);
 LS_API ls_status ls_options_set_seed(ls_options* options, uint64_t seed, ls_error** error);
 /** Worker threads of the sampling and connectivity steps, 0 … 1024; 0 = all cores (--threads). */
 LS_API ls_status ls_options_set_threads(ls_options* options, int64_t threads, ls_error** error);
+/**
+ * Independent runs of the whole pipeline, 1 … 64, each with its own seed derived from the seed; the best plan is
+ * kept (--runs; default 1).
+ */
+LS_API ls_status ls_options_set_runs(ls_options* options, int64_t runs, ls_error** error);
 /** Configurations per entry and exit point, 1 … 10000 (--samples). */
 LS_API ls_status ls_options_set_samples_per_point(ls_options* options, int64_t samples, ls_error** error);
 /** Draws per point before it is called unreachable, 1 … 10^7, at least the samples (--max-draws). */

@@ -378,6 +378,12 @@ ls_status ls_options_set_seed(ls_options* options, uint64_t seed, ls_error** err
   return set_option("ls_options_set_seed", options, error, [&](ls_options& o) { o.plan.seed = seed; });
 }
 
+ls_status ls_options_set_runs(ls_options* options, int64_t runs, ls_error** error) {
+  return set_option("ls_options_set_runs", options, error, [&](ls_options& o) {
+    o.plan.runs = static_cast<std::size_t>(require_range(runs, 1, 64, "runs"));
+  });
+}
+
 ls_status ls_options_set_threads(ls_options* options, int64_t threads, ls_error** error) {
   return set_option("ls_options_set_threads", options, error, [&](ls_options& o) {
     o.plan.threads = static_cast<unsigned>(require_range(threads, 0, 1024, "threads"));

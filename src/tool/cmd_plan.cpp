@@ -180,6 +180,17 @@ void print_summary(const sequencing::PlanResult& r, double wall) {
                 "-> %.4f, %.3f s\n",
                 r.entry_choice.rounds, r.entry_choice.rounds == 1 ? "" : "s", r.entry_choice.kept, r.entry_choice.tried,
                 r.entry_choice.moved, r.entry_choice.before, r.entry_choice.after, r.entry_choice.seconds);
+  if (!r.runs.empty()) {
+    std::printf("  runs              %zu, the plan is run %zu's (seed %llu); objective per run:", r.runs.size(),
+                r.chosen_run + 1, static_cast<unsigned long long>(r.runs[r.chosen_run].seed));
+    for (const auto& run : r.runs) {
+      if (run.tasks == 0)
+        std::printf(" %s", sequencing::to_string(run.status));
+      else
+        std::printf(" %.4f", run.cost);
+    }
+    std::printf("\n");
+  }
   if (r.refinement.rounds > 0)
     std::printf("  refinement        %zu round%s (%zu kept), %zu of %zu moves shortened (to %.4f if all connected), "
                 "+%zu configurations, objective %.4f -> %.4f, %.3f s\n",
@@ -210,6 +221,9 @@ int run_plan(PlanArgs& a) {
   if (a.options.max_draws_per_point < a.options.samples_per_point)
     throw Error("plan: --max-draws (" + std::to_string(a.options.max_draws_per_point) + ") must be at least --samples (" +
                 std::to_string(a.options.samples_per_point) + ")");
+  if (a.options.runs > 1 && (!a.export_gtsp.empty() || !a.import_tour.empty()))
+    throw Error("plan: --runs " + std::to_string(a.options.runs) + " cannot go with --export-gtsp or --import-tour: " +
+                "an E-GTSP and its tour are one run's (export or import with --runs 1 and the run's --seed)");
   if (!a.report.empty()) (void)embedded_report_scripts();  // before the work: no plan without the page asked for
   io::CellDescription cell;
   std::vector<geometry::Contour> contours;
@@ -365,6 +379,11 @@ Command add_plan_command(CLI::App& app) {
                   "metrics, charts, the checker's verdict (laserseq report)");
   sub->add_option("--unit", a.unit, "Length unit of the plan file")->check(CLI::IsMember({"mm", "m"}))->capture_default_str();
   sub->add_option("--seed", a.options.seed, "Seed of every randomised step")->capture_default_str();
+  sub->add_option("--runs", a.options.runs,
+                  "Independent runs of the whole pipeline, each with its own seed (derived from --seed); the best "
+                  "plan is kept (1 … 64)")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{64}))
+      ->capture_default_str();
   sub->add_option("--threads", a.options.threads, "Worker threads (0: all cores)")
       ->check(CLI::Range(0u, 1024u))
       ->capture_default_str();

@@ -251,6 +251,9 @@ static void test_options(void) {
   EXPECT(ls_options_set_refine(o, -1, &error), LS_INVALID_ARGUMENT, "refinement rounds");
   EXPECT(ls_options_set_refine(o, 65, &error), LS_INVALID_ARGUMENT, "refinement rounds");
   EXPECT_OK(ls_options_set_refine(o, 1, &error));
+  EXPECT(ls_options_set_runs(o, 0, &error), LS_INVALID_ARGUMENT, "runs");
+  EXPECT(ls_options_set_runs(o, 65, &error), LS_INVALID_ARGUMENT, "runs");
+  EXPECT_OK(ls_options_set_runs(o, 1, &error));
   EXPECT(ls_options_set_sequencer(o, (ls_sequencer)7, &error), LS_INVALID_ARGUMENT, "LS_SEQUENCER_MEMETIC");
   EXPECT_OK(ls_options_set_sequencer(o, LS_SEQUENCER_MEMETIC, &error)); /* its own limits apply */
   EXPECT_OK(ls_options_set_stall(o, 0, &error));

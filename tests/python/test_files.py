@@ -61,3 +61,19 @@ def test_entry_choice_from_files(tmp_path, sheet):
     assert r.check().ok
     with pytest.raises(laserseq.Error, match="entry_choice: alternatives"):
         laserseq.plan(tmp_path / "contours.json", tmp_path / "cell.json", **dict(options, entry_alternatives=65))
+
+
+def test_runs_keep_the_best(sheet):
+    # Several runs through the bindings: each listed, the best kept, that run's single plan, a bad value named.
+    contours, cell = sheet
+    options = dict(QUICK, seed=3, refine=0)
+    r = laserseq.plan(contours, cell, runs=3, **options)
+    assert r.ok, r.message
+    assert len(r.runs) == 3 and r.runs[0]["seed"] == 3
+    costs = [run["cost"] for run in r.runs]
+    assert r.runs[r.chosen_run]["cost"] == min(costs)
+    alone = laserseq.plan(contours, cell, **dict(options, seed=r.runs[r.chosen_run]["seed"]))
+    assert alone.runs == [] and alone.order == r.order
+    assert r.check().ok
+    with pytest.raises(laserseq.Error, match="runs must lie in"):
+        laserseq.plan(contours, cell, runs=65, **options)

@@ -17,6 +17,7 @@
 
 #include "laserseq/connectivity/options.hpp"
 #include "laserseq/core/error.hpp"
+#include "laserseq/core/random.hpp"
 #include "laserseq/core/stop.hpp"
 
 namespace laserseq::sequencing {
@@ -305,6 +306,14 @@ struct PlanOptions {
 
   // Everywhere.
   std::uint64_t seed = 1;  ///< seed of every randomised step
+  /// Independent runs of the whole pipeline (steps 1–5), run after run: the first with `seed`, run j with
+  /// `run_seed(seed, j)`; the plan of the best one is kept (more contours planned, then the lower cost) and
+  /// PlanResult::runs lists them all. The plan's draws decide more than its search: on plateaus38 the
+  /// standard deviation of the intertask time over seeds is no smaller with Halton or stratified draws, 10×
+  /// the search, 6 refinement rounds or K = 200 (docs/design.md, "Several runs"); over seeds 1–10, with 3
+  /// refinement rounds, window 4 and margin 0, it goes 0.0162 → 0.0115 s with 3 runs and 0.0103 s with 5
+  /// (mean 0.1762 → 0.1531 s), in 3 and 5 times the time. 1 … 64.
+  std::size_t runs = 1;
   unsigned threads = 0;    ///< worker threads of steps 2 and 3; 0 = hardware concurrency
 
   /// Throws laserseq::Error naming `where` and the field for a value out of range.
@@ -335,7 +344,14 @@ struct PlanOptions {
       fail("interpolation_tolerance must be finite and >= 0 m");
     ladder.validate(std::string(where) + ".ladder");
     bound.validate(std::string(where) + ".bound");
+    if (runs < 1 || runs > 64) fail("runs must lie in [1, 64]");
   }
 };
+
+/// The seed of run `j` of PlanOptions::runs (run 0: `seed` itself). A plan of run j is the plan of a single
+/// run (`runs` = 1) with this seed.
+[[nodiscard]] inline std::uint64_t run_seed(std::uint64_t seed, std::size_t j) noexcept {
+  return j == 0 ? seed : Rng::split(Rng::split(seed, 11), j);
+}
 
 }  // namespace laserseq::sequencing

@@ -438,7 +438,91 @@ class Planner {
     return p;
   }
 
+  // PlanOptions::runs: run 0 is `given`'s; run j >= 1 prepares `given`'s contours again and solves them with
+  // its own seed (run_seed), on a copy of this planner (the builders shared; the metric, filters and checks
+  // copied). The best plan is kept (better_run); a run that fails with kError ends the runs with its result
+  // (an exception of the user's code is never dropped); an interruption ends them, and the best plan so far
+  // is the result, its status saying so. A prepared instance that failed (an unreachable contour, …) is the
+  // result as it is, with no further run. The step times are summed over the runs.
   PlanResult solve_with(const PreparedType& given, const PlanControl& control, const StopCondition& search) const {
+    PlanResult best = solve_run(given, control, search);
+    if (options_.runs <= 1 || given.status != PlanStatus::kOk) return best;
+    std::vector<RunSummary> runs{run_summary(best, given.seed)};
+    std::size_t chosen = 0;
+    StepTimes times = best.times;
+    Interruption stopped = best.interrupted;
+    std::optional<Step> stopped_in = best.interrupted_in;
+    std::size_t stopped_run = 0;  // the run interrupted, from 1
+    for (std::size_t j = 1; j < options_.runs && best.status != PlanStatus::kError && stopped == Interruption::kNone;
+         ++j) {
+      if (const Interruption why = search.check(); why != Interruption::kNone) {
+        stopped = why;
+        stopped_in = Step::kEntryPoints;
+        stopped_run = j + 1;
+        break;
+      }
+      Planner run = *this;
+      run.options_.runs = 1;
+      run.options_.seed = run_seed(given.seed, j);
+      const PreparedType p = run.prepare_with(given.input, control, search);
+      PlanResult r = p.status == PlanStatus::kOk ? run.solve_run(p, control, search) : run.unplanned(p);
+      runs.push_back(run_summary(r, run.options_.seed));
+      for (std::size_t k = 0; k < times.seconds.size(); ++k) times.seconds[k] += r.times.seconds[k];
+      if (r.interrupted != Interruption::kNone) {
+        stopped = r.interrupted;
+        stopped_in = r.interrupted_in;
+        stopped_run = j + 1;
+      }
+      if (r.status == PlanStatus::kError)
+        r.message = "run " + std::to_string(j + 1) + " of " + std::to_string(options_.runs) + " (seed " +
+                    std::to_string(run.options_.seed) + "): " + r.message;
+      if (r.status == PlanStatus::kError || better_run(r, best)) {
+        best = std::move(r);
+        chosen = j;
+      }
+    }
+    best.times = times;
+    best.runs = std::move(runs);
+    best.chosen_run = chosen;
+    auto& st = best.plan.solver.stats;
+    st["runs"] = static_cast<double>(best.runs.size());
+    st["run_chosen"] = static_cast<double>(chosen);
+    // A later run interrupted: the kept plan is checked, but not every run asked for was made.
+    if (stopped != Interruption::kNone && best.interrupted == Interruption::kNone && best.status == PlanStatus::kOk) {
+      best.interrupted = stopped;
+      best.interrupted_in = stopped_in;
+      best.status = status_of(stopped);
+      best.message = std::string(stopped == Interruption::kCancelled ? "cancelled" : "the deadline passed") +
+                     " during run " + std::to_string(stopped_run) + " of " + std::to_string(options_.runs) +
+                     "; the plan is run " + std::to_string(chosen + 1) + "'s, the best checked one by then";
+    }
+    return best;
+  }
+
+  // Of two runs' results, whether `a`'s plan is better than `b`'s: a plan against none, then the complete
+  // one, then more contours, then the lower cost (a tie keeps `b`, the earlier run).
+  static bool better_run(const PlanResult& a, const PlanResult& b) {
+    if (!a.has_plan()) return false;
+    if (!b.has_plan()) return true;
+    if (a.plan.complete != b.plan.complete) return a.plan.complete;
+    if (a.plan.sequence.size() != b.plan.sequence.size()) return a.plan.sequence.size() > b.plan.sequence.size();
+    return a.tour_cost < b.tour_cost;
+  }
+
+  static RunSummary run_summary(const PlanResult& r, std::uint64_t seed) {
+    RunSummary s;
+    s.seed = seed;
+    s.status = r.status;
+    s.seconds = r.times.total();
+    if (r.has_plan()) {
+      s.tasks = r.plan.sequence.size();
+      s.cost = r.tour_cost;
+    }
+    return s;
+  }
+
+  // One run (steps 4 and 5) on `given`.
+  PlanResult solve_run(const PreparedType& given, const PlanControl& control, const StopCondition& search) const {
     if (given.status != PlanStatus::kOk) return unplanned(given);
     // 4b and 4c. The entry points chosen again, then the refinement, each from the last one's tour: the
     // instance of the last kept round (then its tour is solved already) or `given`.

@@ -165,6 +165,16 @@ struct RefinementSummary {
   double seconds = 0;              ///< wall time of the rounds (the first search not included)
 };
 
+/// One run of PlanOptions::runs.
+struct RunSummary {
+  std::uint64_t seed = 0;                 ///< its seed (run_seed)
+  PlanStatus status = PlanStatus::kOk;    ///< how it ended
+  std::size_t tasks = 0;                  ///< contours its plan processes (0: no plan)
+  /// Its plan's objective (PlanResult::tour_cost); NaN without a plan.
+  double cost = std::numeric_limits<double>::quiet_NaN();
+  double seconds = 0;                     ///< its steps' wall time (StepTimes::total)
+};
+
 /// The result of a planning run. Plain data.
 struct PlanResult {
   PlanStatus status = PlanStatus::kOk;  ///< how it ended
@@ -192,6 +202,10 @@ struct PlanResult {
   VerificationSummary verification;      ///< the verify → re-solve loop
   EntryChoiceSummary entry_choice;       ///< step 4b
   RefinementSummary refinement;          ///< step 4c
+  /// PlanOptions::runs: every run, in order, when there were several (empty for one). The result is run
+  /// `chosen_run`'s — its plan, tour, bound and summaries — with `times` summed over the runs.
+  std::vector<RunSummary> runs;
+  std::size_t chosen_run = 0;            ///< the run whose plan this is
   sampling::SamplingStats sampling;      ///< step 2 in all
   EntryPoints entry_points;              ///< step 1
   Interruption interrupted = Interruption::kNone;  ///< what stopped the run early, if anything

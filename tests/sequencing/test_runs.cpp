@@ -1,0 +1,142 @@
+// PlanOptions::runs, independent runs of the whole pipeline: the result is the best run's plan, and that plan
+// is the one a single run with that run's seed gives (the oracle: each run planned alone); the same plan on
+// any thread count; a cancellation during a later run keeps the best checked plan so far and says so; an
+// exception of the user's code in a later run is the result; bad values are named.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <laserseq/planning/basic_cell_planning.hpp>
+#include <laserseq/sequencing.hpp>
+#include <stdexcept>
+#include <stop_token>
+#include <string>
+
+#include "sequencing/plan_compare.hpp"
+#include "sequencing/sheet_part.hpp"
+
+namespace {
+
+namespace ls = laserseq::sequencing;
+using CellPlanning = laserseq::planning::BasicCellPlanning<>;
+using Sheet = laserseq::testing::SheetPart;
+const Sheet& sheet() { return laserseq::testing::sheet_part(); }
+
+ls::PlanOptions runs_options(std::size_t runs, unsigned threads = 1) {
+  ls::PlanOptions o = laserseq::testing::small_sheet_options(threads);
+  o.runs = runs;
+  return o;
+}
+
+TEST(Runs, TheBestRunIsKeptAndIsThatSeedsSingleRun) {
+  const Sheet& s = sheet();
+  const ls::PlanOptions o = runs_options(3);
+  const ls::PlanResult r = CellPlanning(s.cell, s.w.contours, o).plan();
+  ASSERT_TRUE(r.ok()) << r.message;
+  ASSERT_EQ(r.runs.size(), 3u);
+  ASSERT_LT(r.chosen_run, 3u);
+  double least = INFINITY;
+  double seconds = 0;
+  for (std::size_t j = 0; j < r.runs.size(); ++j) {
+    EXPECT_EQ(r.runs[j].seed, ls::run_seed(o.seed, j));
+    EXPECT_EQ(r.runs[j].status, ls::PlanStatus::kOk);
+    least = std::min(least, r.runs[j].cost);
+    seconds += r.runs[j].seconds;
+    // Each run is the single run of its seed.
+    ls::PlanOptions one = o;
+    one.runs = 1;
+    one.seed = r.runs[j].seed;
+    const ls::PlanResult alone = CellPlanning(s.cell, s.w.contours, one).plan();
+    ASSERT_TRUE(alone.ok()) << alone.message;
+    EXPECT_TRUE(alone.runs.empty());
+    EXPECT_EQ(alone.tour_cost, r.runs[j].cost) << "run " << j;
+    if (j == r.chosen_run) laserseq::testing::expect_same_plan(r.plan, alone.plan);
+  }
+  EXPECT_EQ(r.runs[0].seed, o.seed);
+  EXPECT_NE(r.runs[1].seed, r.runs[2].seed);
+  EXPECT_EQ(r.tour_cost, least);
+  EXPECT_EQ(r.tour_cost, r.runs[r.chosen_run].cost);
+  EXPECT_EQ(r.plan.solver.seed, r.runs[r.chosen_run].seed);
+  EXPECT_EQ(r.plan.solver.stats.at("runs"), 3.0);
+  EXPECT_EQ(r.plan.solver.stats.at("run_chosen"), static_cast<double>(r.chosen_run));
+  // The step times are the runs' together.
+  EXPECT_NEAR(r.times.total(), seconds, 1e-9);
+  const auto check = ls::check_plan(r.plan, s.w.contours, s.cell);
+  EXPECT_TRUE(check.ok()) << check.summary();
+
+  // Two threads: the same runs and plan.
+  const ls::PlanResult r2 = CellPlanning(s.cell, s.w.contours, runs_options(3, 2)).plan();
+  ASSERT_TRUE(r2.ok()) << r2.message;
+  ASSERT_EQ(r2.runs.size(), 3u);
+  for (std::size_t j = 0; j < 3; ++j) EXPECT_EQ(r2.runs[j].cost, r.runs[j].cost) << "run " << j;
+  EXPECT_EQ(r2.chosen_run, r.chosen_run);
+  laserseq::testing::expect_same_plan(r.plan, r2.plan);
+}
+
+// The progress callback sees the entry-point step start once per run.
+struct RunCounter {
+  int starts = 0;
+  bool started(const ls::PlanProgress& p) {
+    if (p.step == ls::Step::kEntryPoints && p.done == 0) ++starts;
+    return true;
+  }
+};
+
+TEST(Runs, ACancellationInALaterRunKeepsTheBestCheckedPlan) {
+  const Sheet& s = sheet();
+  for (const unsigned threads : {1u, 2u}) {
+    std::stop_source cancel;
+    RunCounter counter;
+    ls::PlanControl control;
+    control.stop = laserseq::StopCondition(cancel.get_token());
+    control.progress = [&](const ls::PlanProgress& p) {
+      counter.started(p);
+      if (counter.starts == 2 && p.step == ls::Step::kConnectivity) cancel.request_stop();
+    };
+    const ls::PlanResult r = CellPlanning(s.cell, s.w.contours, runs_options(3, threads)).plan(control);
+    EXPECT_EQ(r.status, ls::PlanStatus::kCancelled) << r.message;
+    ASSERT_TRUE(r.has_plan()) << r.message;
+    EXPECT_TRUE(r.plan.complete);
+    ASSERT_EQ(r.runs.size(), 2u);
+    EXPECT_EQ(r.runs[0].status, ls::PlanStatus::kOk);
+    EXPECT_EQ(r.chosen_run, 0u);
+    EXPECT_NE(r.message.find("run 2 of 3"), std::string::npos) << r.message;
+    EXPECT_EQ(r.interrupted, laserseq::Interruption::kCancelled);
+    const auto check = ls::check_plan(r.plan, s.w.contours, s.cell);
+    EXPECT_TRUE(check.ok()) << check.summary();
+  }
+}
+
+TEST(Runs, AnExceptionInALaterRunIsTheResult) {
+  const Sheet& s = sheet();
+  for (const unsigned threads : {1u, 2u}) {
+    RunCounter counter;
+    ls::PlanControl control;
+    control.progress = [&](const ls::PlanProgress& p) {
+      counter.started(p);
+      if (counter.starts == 2 && p.step == ls::Step::kConfigurations && p.done > 0)
+        throw std::runtime_error("the test's callback refuses");
+    };
+    const ls::PlanResult r = CellPlanning(s.cell, s.w.contours, runs_options(3, threads)).plan(control);
+    EXPECT_EQ(r.status, ls::PlanStatus::kError) << r.message;
+    EXPECT_NE(r.message.find("the test's callback refuses"), std::string::npos) << r.message;
+    EXPECT_EQ(r.message.rfind("run 2 of 3 (seed ", 0), 0u) << r.message;
+    EXPECT_EQ(r.runs.size(), 2u);
+    EXPECT_EQ(r.chosen_run, 1u);
+  }
+}
+
+TEST(Runs, BadValuesAreNamed) {
+  for (const std::size_t runs : {std::size_t{0}, std::size_t{65}}) {
+    ls::PlanOptions o;
+    o.runs = runs;
+    try {
+      o.validate();
+      FAIL() << "no error for " << runs;
+    } catch (const laserseq::Error& e) {
+      EXPECT_NE(std::string(e.what()).find("runs must lie in [1, 64]"), std::string::npos) << e.what();
+    }
+  }
+}
+
+}  // namespace
