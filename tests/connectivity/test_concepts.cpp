@@ -25,6 +25,9 @@ static_assert(!lc::LadderSystem<int>);
 
 static_assert(lc::SeededSampler<ls::UniformSampler>);
 static_assert(lc::SeededSampler<ls::HaltonSampler>);
+static_assert(lc::SeededSampler<ls::StratifiedGrid<10>>);
+// The grid size is not a seed: a one-integer StratifiedSampler would take the pipeline's seed for its grid.
+static_assert(!lc::SeededSampler<ls::StratifiedSampler>);
 
 struct NoSeed {  // a redundancy sampler that cannot be made from a seed
   NoSeed() = delete;

@@ -236,6 +236,25 @@ TEST(Planner, SameSeedSamePlanWhateverTheThreadCount) {
   EXPECT_NE(a.plan.sequence.front().entry, c.plan.sequence.front().entry);  // another seed, other samples
 }
 
+// The built-in stratified sampler through the whole pipeline (the pipeline makes its samplers from a seed
+// alone: StratifiedGrid fixes the grid): a checked plan, other draws than the uniform sampler's, the same plan
+// on two threads.
+TEST(Planner, TheStratifiedSamplerPlansThroughThePipeline) {
+  const Sheet& s = sheet();
+  using Stratified =
+      laserseq::planning::BasicCellPlanning<laserseq::cost::MoveTime<9>, laserseq::sampling::StratifiedGrid<6>>;
+  const PlanResult a = Stratified(s.cell, s.w.contours, small_options(5, 1)).plan();
+  ASSERT_TRUE(a.ok()) << a.message;
+  const auto check = laserseq::sequencing::check_plan(a.plan, s.w.contours, s.cell);
+  EXPECT_TRUE(check.ok()) << check.summary();
+  const PlanResult b = Stratified(s.cell, s.w.contours, small_options(5, 2)).plan();
+  ASSERT_TRUE(b.ok()) << b.message;
+  expect_same_plan(a.plan, b.plan);
+  const PlanResult u = CellPlanning(s.cell, s.w.contours, small_options(5, 1)).plan();
+  ASSERT_TRUE(u.ok()) << u.message;
+  EXPECT_NE(a.plan.sequence.front().entry, u.plan.sequence.front().entry);
+}
+
 TEST(Planner, SolverFindsTheExactOptimumOfATinyTransform) {
   // Three contours (two closed, one open) with 3 configurations per point: 25 nodes in 7 clusters, small
   // enough for the exact dynamic programme.

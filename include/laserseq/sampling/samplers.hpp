@@ -1,6 +1,7 @@
 #pragma once
 /// @file
-/// The built-in `RedundancySampler` policies: uniform random, scrambled Halton and stratified.
+/// The built-in `RedundancySampler` policies: uniform random, scrambled Halton and stratified (StratifiedGrid
+/// for the pipeline).
 /// Each generates points of [0, 1)^6 and places them with `RedundancyLimits::map_unit`.
 /// All hold state and are not thread-safe: give each thread its own (seed with `Rng::split`).
 
@@ -125,7 +126,8 @@ class HaltonSampler {
 /// Stratified sampling in batches of m² draws: (u0, u1) — the incidence angles — visit every cell of an
 /// m × m grid once per batch (in random order, jittered inside the cell), and u2 … u5 (Z_R and the scanner
 /// joints) form a Latin hypercube over the batch (each of m² strata hit once per dimension). The buffers
-/// are allocated once, in the constructor; `next` never allocates.
+/// are allocated once, in the constructor; `next` never allocates. The grid size and the seed are both
+/// required: the pipeline, which makes its samplers from a seed alone, takes `StratifiedGrid<m>`.
 ///
 /// Example:
 /// @code
@@ -135,7 +137,7 @@ class StratifiedSampler {
  public:
   /// A sampler with an m × m incidence grid (m >= 1; throws laserseq::Error otherwise or for m > 4096),
   /// seeded by `seed`.
-  explicit StratifiedSampler(std::uint32_t m, std::uint64_t seed = 0) : m_(m), rng_(seed) {
+  StratifiedSampler(std::uint32_t m, std::uint64_t seed) : m_(m), rng_(seed) {
     if (m < 1 || m > 4096) throw Error("StratifiedSampler: the grid size m must lie in [1, 4096]");
     n_ = m_ * m_;
     for (auto& p : perm_) p.resize(n_);
@@ -177,8 +179,26 @@ class StratifiedSampler {
   std::array<std::vector<std::uint32_t>, 5> perm_;  // [0]: grid cells; [1..4]: strata of u2 … u5
 };
 
+/// `StratifiedSampler` with its grid size fixed at compile time, made from a seed alone — the form the
+/// pipeline's sampling policy takes (sequencing::PlanSampler: `P(seed)`).
+///
+/// Example:
+/// @code
+/// laserseq::planning::BasicCellPlanning<laserseq::cost::MoveTime<9>, laserseq::sampling::StratifiedGrid<10>>
+///     planning(cell, contours, options);   // batches of 100 draws per point and layer
+/// @endcode
+template <std::uint32_t M>
+class StratifiedGrid : public StratifiedSampler {
+  static_assert(M >= 1 && M <= 4096, "StratifiedGrid: the grid size M must lie in [1, 4096]");
+
+ public:
+  /// A sampler with an M × M incidence grid, seeded by `seed`.
+  explicit StratifiedGrid(std::uint64_t seed = 0) : StratifiedSampler(M, seed) {}
+};
+
 static_assert(RedundancySampler<UniformSampler>);
 static_assert(RedundancySampler<HaltonSampler>);
 static_assert(RedundancySampler<StratifiedSampler>);
+static_assert(RedundancySampler<StratifiedGrid<10>>);
 
 }  // namespace laserseq::sampling

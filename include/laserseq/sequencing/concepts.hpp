@@ -46,7 +46,7 @@ template <class M, class System>
 concept PlanMetric = cost::CostMetric<M, typename System::Config>;
 
 /// A redundancy-sampling policy the pipeline can seed per point and per layer (connectivity::SeededSampler:
-/// `P(seed)` and `next(limits)`): uniform, Halton, stratified, or the user's.
+/// `P(seed)` and `next(limits)`): uniform, Halton, stratified (`sampling::StratifiedGrid<m>`), or the user's.
 template <class P>
 concept PlanSampler = connectivity::SeededSampler<P>;
 
