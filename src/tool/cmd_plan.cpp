@@ -58,7 +58,7 @@ class ProgressPrinter {
   void operator()(const sequencing::PlanProgress& p) {
     if (quiet_) return;
     const auto step = static_cast<int>(p.step);
-    if (step != step_) {
+    if (step != step_ || p.run != last_.run) {
       finish();
       step_ = step;
       start_ = Clock::now();
@@ -88,6 +88,7 @@ class ProgressPrinter {
     std::string bar(static_cast<std::size_t>(filled), '#');
     bar.resize(kWidth, '.');
     if (lead) std::fputc(lead, stderr);
+    if (last_.run > 0) std::fprintf(stderr, "run %zu: ", last_.run + 1);
     const char* clear = tty_ ? "\033[K" : "";
     if (last_.step == sequencing::Step::kSolve) {
       std::fprintf(stderr, "[%d/5] %-15s generation %zu  %5.2f s  %s%s", step_ + 1, sequencing::to_string(last_.step),

@@ -60,6 +60,7 @@ struct PlanProgress {
   std::size_t done = 0;            ///< units done
   std::size_t total = 0;           ///< units in the step
   std::string_view detail;         ///< e.g. "contour c07" or "best 0.7333"
+  std::size_t run = 0;             ///< the run, from 0 (PlanOptions::runs)
 };
 
 /// Progress callback of the pipeline (see PlanProgress).

@@ -464,8 +464,15 @@ class Planner {
       Planner run = *this;
       run.options_.runs = 1;
       run.options_.seed = run_seed(given.seed, j);
-      const PreparedType p = run.prepare_with(given.input, control, search);
-      PlanResult r = p.status == PlanStatus::kOk ? run.solve_run(p, control, search) : run.unplanned(p);
+      PlanControl within = control;  // the same stop; the progress says which run
+      if (control.progress)
+        within.progress = [&control, j](const PlanProgress& p) {
+          PlanProgress q = p;
+          q.run = j;
+          control.progress(q);
+        };
+      const PreparedType p = run.prepare_with(given.input, within, search);
+      PlanResult r = p.status == PlanStatus::kOk ? run.solve_run(p, within, search) : run.unplanned(p);
       runs.push_back(run_summary(r, run.options_.seed));
       for (std::size_t k = 0; k < times.seconds.size(); ++k) times.seconds[k] += r.times.seconds[k];
       if (r.interrupted != Interruption::kNone) {
