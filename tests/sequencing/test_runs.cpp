@@ -77,14 +77,13 @@ TEST(Runs, TheBestRunIsKeptAndIsThatSeedsSingleRun) {
 struct RunCounter {
   int starts = 0;
   std::size_t last_run = 0;
-  bool started(const ls::PlanProgress& p) {
+  void started(const ls::PlanProgress& p) {
     if (p.step == ls::Step::kEntryPoints && p.done == 0) {
       ++starts;
       EXPECT_EQ(p.run, static_cast<std::size_t>(starts - 1));
     }
     EXPECT_GE(p.run, last_run);  // runs in order
     last_run = p.run;
-    return true;
   }
 };
 

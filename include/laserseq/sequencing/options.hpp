@@ -313,7 +313,7 @@ struct PlanOptions {
   /// standard deviation of the intertask time over seeds is no smaller with Halton or stratified draws, 10×
   /// the search, 6 refinement rounds or K = 200 (docs/design.md, "Several runs"); over seeds 1–10, with 3
   /// refinement rounds, window 4 and margin 0, it goes 0.0162 → 0.0115 s with 3 runs and 0.0103 s with 5
-  /// (mean 0.1762 → 0.1531 s), in 3 and 5 times the time. 1 … 64.
+  /// (mean 0.1762 → 0.1531 s; 58.9 s a plan against 11.7 s for one run). 1 … 64.
   std::size_t runs = 1;
   unsigned threads = 0;    ///< worker threads of steps 2 and 3; 0 = hardware concurrency
 

@@ -285,6 +285,10 @@ class Planner {
   static PlanStatus status_of(Interruption why) {
     return why == Interruption::kCancelled ? PlanStatus::kCancelled : PlanStatus::kDeadline;
   }
+  // What stopped it, as a result's message begins.
+  static std::string stopped_message(Interruption why) {
+    return why == Interruption::kCancelled ? "cancelled" : "the deadline passed";
+  }
 
   PreparedType prepare_with(std::span<const geometry::Contour> contours, const PlanControl& control,
                             const StopCondition& search) const {
@@ -480,10 +484,12 @@ class Planner {
         stopped_in = r.interrupted_in;
         stopped_run = j + 1;
       }
-      if (r.status == PlanStatus::kError)
+      if (r.status == PlanStatus::kError) {  // ends the runs (the loop's condition)
         r.message = "run " + std::to_string(j + 1) + " of " + std::to_string(options_.runs) + " (seed " +
                     std::to_string(run.options_.seed) + "): " + r.message;
-      if (r.status == PlanStatus::kError || better_run(r, best)) {
+        best = std::move(r);
+        chosen = j;
+      } else if (better_run(r, best)) {
         best = std::move(r);
         chosen = j;
       }
@@ -499,7 +505,7 @@ class Planner {
       best.interrupted = stopped;
       best.interrupted_in = stopped_in;
       best.status = status_of(stopped);
-      best.message = std::string(stopped == Interruption::kCancelled ? "cancelled" : "the deadline passed") +
+      best.message = stopped_message(stopped) +
                      " during run " + std::to_string(stopped_run) + " of " + std::to_string(options_.runs) +
                      "; the plan is run " + std::to_string(chosen + 1) + "'s, the best checked one by then";
     }
@@ -631,7 +637,7 @@ class Planner {
                            late == Interruption::kCancelled ? "the run was cancelled" : "the deadline passed");
         if (attempt.plan.sequence.empty()) {
           attempt.status = status_of(late);
-          attempt.message = std::string(late == Interruption::kCancelled ? "cancelled" : "the deadline passed") +
+          attempt.message = stopped_message(late) +
                             " before a plan passed its checks: " + failures.first();
           return attempt;
         }
@@ -1503,7 +1509,7 @@ class Planner {
     if (r.status != PlanStatus::kOk) return r;
     if (r.interrupted != Interruption::kNone) {
       r.status = status_of(r.interrupted);
-      r.message = std::string(r.interrupted == Interruption::kCancelled ? "cancelled" : "the deadline passed") +
+      r.message = stopped_message(r.interrupted) +
                   " during the " + to_string(*r.interrupted_in) + " step; the plan is the best checked one found by then" +
                   (r.plan.complete ? "" : ", without the contours not planned by then");
     }
