@@ -5,7 +5,7 @@
 // seed (steps, end to end, intertask time). Run in Release:
 //   bench_plan [--threads 2] [--seeds 1,2,3] [--stall N] [--entry-stall N] [--population N] [--time-limit S] [--dense] [--dense-samples K] [--baselines] [--accelerations]
 //              [--sequencer contours|memetic] [--sequencers] [--refine N] [--refinements 0,1,2 [--samples 100,200]]
-//              [--entry-rounds N] [--entry-alternatives A] [--refine-window W] [--refine-margin M] [--bound-neighbours N] [--runs N]
+//              [--entry-rounds N] [--entry-alternatives A] [--refine-window W] [--refine-margin M] [--bound-neighbours N] [--runs N] [--pool]
 // With --baselines: the table of baseline_table (below) on plateaus38, sheet and walls instead. With
 // --accelerations: every cell with the default acceleration limits (io::with_default_accelerations). With
 // --sequencers: the table of sequencer_table (below), step 4's two searches side by side. With --refinements:
@@ -52,6 +52,7 @@ struct Args {
   long long refine_window = -1;      // step 4c's window; -1: the default options'
   long long bound_neighbours = -1;   // BoundOptions::neighbours; -1: the default options'
   long long runs = -1;               // PlanOptions::runs; -1: the default options'
+  bool pool = false;                 // PlanOptions::pool_runs
   double refine_margin = -1;         // step 4c's margin; < 0: the default options'
   std::vector<std::size_t> refinements;  // --refinements: the table of refinement_table over these rounds
   std::vector<std::size_t> samples{100};  // --samples: configurations per point of refinement_table's rows
@@ -93,6 +94,7 @@ laserseq::sequencing::PlanOptions options_of(const Args& a, std::uint64_t seed, 
   if (a.refine_margin >= 0) o.refinement.margin = a.refine_margin;
   if (a.bound_neighbours >= 0) o.bound.neighbours = static_cast<std::size_t>(a.bound_neighbours);
   if (a.runs >= 0) o.runs = static_cast<std::size_t>(a.runs);
+  if (a.pool) o.pool_runs = true;
   return o;
 }
 
@@ -127,8 +129,11 @@ void seed_table(laserseq::geometry::Workpiece w, const Args& a) {
                 ok ? "ok" : "FAIL");
     if (r.runs.size() > 1) {
       std::printf("%5s runs:", "");
-      for (const auto& run : r.runs) std::printf(" %.4f", run.cost);
-      std::printf(" (run %zu kept)\n", r.chosen_run + 1);
+      for (const auto& run : r.runs) {
+        std::printf(" %s%.4f", run.pooled ? "pool " : "", run.cost);
+        if (run.tasks != r.plan.sequence.size()) std::printf(" (%zu contours)", run.tasks);
+      }
+      std::printf(" (%s kept)\n", r.runs[r.chosen_run].pooled ? "the pool" : ("run " + std::to_string(r.chosen_run + 1)).c_str());
     }
     std::fflush(stdout);
     sum_wall += wall;
@@ -392,6 +397,8 @@ int main(int argc, char** argv) {
       a.bound_neighbours = std::atoll(value());
     } else if (s == "--runs") {
       a.runs = std::atoll(value());
+    } else if (s == "--pool") {
+      a.pool = true;
     } else if (s == "--refinements") {
       a.refinements = numbers<std::size_t>(value());
     } else if (s == "--samples") {
@@ -422,7 +429,7 @@ int main(int argc, char** argv) {
                    "usage: bench_plan [--threads N] [--seeds 1,2,…] [--stall N] [--entry-stall N] [--population N] [--time-limit S] "
                    "[--dense | --dense-only] [--dense-samples K] [--baselines] [--accelerations] [--sequencer contours|memetic] "
                    "[--sequencers] [--refine N] [--refinements 0,1,2 [--samples 100,200]] [--entry-rounds N] "
-                   "[--entry-alternatives A] [--refine-window W] [--refine-margin M] [--bound-neighbours N] [--runs N]\n");
+                   "[--entry-alternatives A] [--refine-window W] [--refine-margin M] [--bound-neighbours N] [--runs N] [--pool]\n");
       return 2;
     }
   }

@@ -185,6 +185,12 @@ LS_API ls_status ls_options_set_threads(ls_options* options, int64_t threads, ls
  * kept (--runs; default 1).
  */
 LS_API ls_status ls_options_set_runs(ls_options* options, int64_t runs, ls_error** error);
+/**
+ * With runs above 1: pools the runs (`pool` non-zero) — their plans' configurations added to the best run's
+ * instance, searched again, the pooled plan kept where it is better (--pool; default 0). A planner created with
+ * a pool and one run is refused (LS_INVALID_ARGUMENT).
+ */
+LS_API ls_status ls_options_set_pool_runs(ls_options* options, int pool, ls_error** error);
 /** Configurations per entry and exit point, 1 … 10000 (--samples). */
 LS_API ls_status ls_options_set_samples_per_point(ls_options* options, int64_t samples, ls_error** error);
 /** Draws per point before it is called unreachable, 1 … 10^7, at least the samples (--max-draws). */

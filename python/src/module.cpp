@@ -257,6 +257,7 @@ Result plan(const py::object& contours, const py::object& cell, std::uint64_t se
             std::int64_t stall, int population, std::int64_t iterations, double time_limit,
             const std::string& sequencer, std::int64_t search_stall, std::int64_t kicks, std::size_t chains,
             std::size_t refine, std::size_t entry_rounds, std::size_t entry_alternatives, std::size_t runs,
+            bool pool,
             const py::object& metric,
             const py::object& sampler, const std::optional<double>& deadline, const Cancel* cancel,
             const py::object& progress) {
@@ -290,6 +291,7 @@ Result plan(const py::object& contours, const py::object& cell, std::uint64_t se
   options.entry_choice.rounds = entry_rounds;
   options.entry_choice.alternatives = entry_alternatives;
   options.runs = runs;
+  options.pool_runs = pool;
   if (deadline && !(*deadline > 0)) throw py::value_error("plan: deadline must be positive (seconds; None for none)");
   // As the tool and the C API: contours with points far closer than the trajectory step are refused.
   io::check_point_spacing(in.contours, options.ladder.resolution, contours.is_none() ? "plateaus38" : "plan: contours",
@@ -735,12 +737,13 @@ void bind(py::module_& m) {
               d["tasks"] = run.tasks;
               d["cost"] = run.cost;
               d["seconds"] = run.seconds;
+              d["pooled"] = run.pooled;
               l.append(d);
             }
             return l;
           },
           "runs= (several independent runs): each run's seed, status, contours planned, cost (NaN without a plan) "
-          "and seconds, in order; empty for one run")
+          "and seconds, in order (with pool=, the pool last, pooled True); empty for one run")
       .def_property_readonly("chosen_run", [](const Result& r) { return r.result.chosen_run; },
                              "The run whose plan this is (runs=)")
       .def_property_readonly(
@@ -796,7 +799,7 @@ void bind(py::module_& m) {
         py::arg("search_stall") = d.contour_search.stall, py::arg("kicks") = d.contour_search.kicks,
         py::arg("chains") = d.contour_search.chains,
         py::arg("refine") = d.refinement.rounds, py::arg("entry_rounds") = d.entry_choice.rounds,
-        py::arg("entry_alternatives") = d.entry_choice.alternatives, py::arg("runs") = d.runs,
+        py::arg("entry_alternatives") = d.entry_choice.alternatives, py::arg("runs") = d.runs, py::arg("pool") = d.pool_runs,
         py::arg("metric") = "auto", py::arg("sampler") = py::none(),
         py::arg("deadline") = py::none(), py::arg("cancel") = py::none(), py::arg("progress") = py::none(),
         "Plans contours on a cell (paths, or Contour objects and a Cell; neither: the built-in plateaus38, as "

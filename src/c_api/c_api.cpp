@@ -384,6 +384,10 @@ ls_status ls_options_set_runs(ls_options* options, int64_t runs, ls_error** erro
   });
 }
 
+ls_status ls_options_set_pool_runs(ls_options* options, int pool, ls_error** error) {
+  return set_option("ls_options_set_pool_runs", options, error, [&](ls_options& o) { o.plan.pool_runs = pool != 0; });
+}
+
 ls_status ls_options_set_threads(ls_options* options, int64_t threads, ls_error** error) {
   return set_option("ls_options_set_threads", options, error, [&](ls_options& o) {
     o.plan.threads = static_cast<unsigned>(require_range(threads, 0, 1024, "threads"));

@@ -58,7 +58,7 @@ class ProgressPrinter {
   void operator()(const sequencing::PlanProgress& p) {
     if (quiet_) return;
     const auto step = static_cast<int>(p.step);
-    if (step != step_ || p.run != last_.run) {
+    if (step != step_ || p.run != last_.run || p.pool != last_.pool) {
       finish();
       step_ = step;
       start_ = Clock::now();
@@ -88,7 +88,10 @@ class ProgressPrinter {
     std::string bar(static_cast<std::size_t>(filled), '#');
     bar.resize(kWidth, '.');
     if (lead) std::fputc(lead, stderr);
-    if (last_.run > 0) std::fprintf(stderr, "run %zu: ", last_.run + 1);
+    if (last_.pool)
+      std::fprintf(stderr, "pool: ");
+    else if (last_.run > 0)
+      std::fprintf(stderr, "run %zu: ", last_.run + 1);
     const char* clear = tty_ ? "\033[K" : "";
     if (last_.step == sequencing::Step::kSolve) {
       std::fprintf(stderr, "[%d/5] %-15s generation %zu  %5.2f s  %s%s", step_ + 1, sequencing::to_string(last_.step),
@@ -182,11 +185,21 @@ void print_summary(const sequencing::PlanResult& r, double wall) {
                 r.entry_choice.rounds, r.entry_choice.rounds == 1 ? "" : "s", r.entry_choice.kept, r.entry_choice.tried,
                 r.entry_choice.moved, r.entry_choice.before, r.entry_choice.after, r.entry_choice.seconds);
   if (!r.runs.empty()) {
-    std::printf("  runs              %zu, the plan is run %zu's (seed %llu); objective per run:", r.runs.size(),
-                r.chosen_run + 1, static_cast<unsigned long long>(r.runs[r.chosen_run].seed));
+    const auto& kept = r.runs[r.chosen_run];
+    const std::size_t made = static_cast<std::size_t>(
+        std::count_if(r.runs.begin(), r.runs.end(), [](const sequencing::RunSummary& s) { return !s.pooled; }));
+    if (kept.pooled)
+      std::printf("  runs              %zu, the plan is their pool's (the best run's instance, seed %llu); objective per run:",
+                  made, static_cast<unsigned long long>(kept.seed));
+    else
+      std::printf("  runs              %zu, the plan is run %zu's (seed %llu); objective per run:", made,
+                  r.chosen_run + 1, static_cast<unsigned long long>(kept.seed));
     for (const auto& run : r.runs) {
+      if (run.pooled) std::printf(" | pool");
       if (run.tasks == 0)
         std::printf(" %s", sequencing::to_string(run.status));
+      else if (run.tasks != kept.tasks)
+        std::printf(" %.4f (%zu contours)", run.cost, run.tasks);
       else
         std::printf(" %.4f", run.cost);
     }
@@ -222,6 +235,8 @@ int run_plan(PlanArgs& a) {
   if (a.options.max_draws_per_point < a.options.samples_per_point)
     throw Error("plan: --max-draws (" + std::to_string(a.options.max_draws_per_point) + ") must be at least --samples (" +
                 std::to_string(a.options.samples_per_point) + ")");
+  if (a.options.pool_runs && a.options.runs < 2)
+    throw Error("plan: --pool needs --runs of at least 2 (one run has nothing to pool)");
   if (a.options.runs > 1 && (!a.export_gtsp.empty() || !a.import_tour.empty()))
     throw Error("plan: --runs " + std::to_string(a.options.runs) + " cannot go with --export-gtsp or --import-tour: " +
                 "an E-GTSP and its tour are one run's (export or import with --runs 1 and the run's --seed)");
@@ -385,6 +400,9 @@ Command add_plan_command(CLI::App& app) {
                   "plan is kept (1 … 64)")
       ->check(CLI::Range(std::size_t{1}, std::size_t{64}))
       ->capture_default_str();
+  sub->add_flag("--pool", a.options.pool_runs,
+                "With --runs above 1: pool the runs — their plans' configurations added to the best run's instance, "
+                "searched again; the pooled plan is kept where it is better");
   sub->add_option("--threads", a.options.threads, "Worker threads (0: all cores)")
       ->check(CLI::Range(0u, 1024u))
       ->capture_default_str();

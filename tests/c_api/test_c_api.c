@@ -173,6 +173,7 @@ static void test_options(void) {
   EXPECT_INVALID(ls_options_set_resolution(NULL, 1e-3, &error));
   EXPECT_INVALID(ls_options_set_interpolation_tolerance(NULL, 1e-5, &error));
   EXPECT_INVALID(ls_options_set_skip_unreachable(NULL, 1, &error));
+  EXPECT_INVALID(ls_options_set_pool_runs(NULL, 1, &error));
   EXPECT_INVALID(ls_options_set_metric(NULL, LS_METRIC_AUTO, &error));
 
   ls_options* o = NULL;
@@ -254,6 +255,18 @@ static void test_options(void) {
   EXPECT(ls_options_set_runs(o, 0, &error), LS_INVALID_ARGUMENT, "runs");
   EXPECT(ls_options_set_runs(o, 65, &error), LS_INVALID_ARGUMENT, "runs");
   EXPECT_OK(ls_options_set_runs(o, 1, &error));
+  {
+    ls_options* pool = NULL; /* the defaults (one run) and a pool: nothing to pool */
+    EXPECT_OK(ls_options_create(&pool, &error));
+    EXPECT_OK(ls_options_set_pool_runs(pool, 1, &error));
+    EXPECT(ls_planner_create_builtin("sheet", pool, &planner, &error), LS_INVALID_ARGUMENT, "pool_runs");
+    CHECK(planner == NULL);
+    EXPECT_OK(ls_options_set_runs(pool, 2, &error));
+    EXPECT_OK(ls_planner_create_builtin("sheet", pool, &planner, &error));
+    ls_planner_free(planner);
+    planner = NULL;
+    ls_options_free(pool);
+  }
   EXPECT(ls_options_set_sequencer(o, (ls_sequencer)7, &error), LS_INVALID_ARGUMENT, "LS_SEQUENCER_MEMETIC");
   EXPECT_OK(ls_options_set_sequencer(o, LS_SEQUENCER_MEMETIC, &error)); /* its own limits apply */
   EXPECT_OK(ls_options_set_stall(o, 0, &error));

@@ -77,3 +77,12 @@ def test_runs_keep_the_best(sheet):
     assert r.check().ok
     with pytest.raises(laserseq.Error, match="runs must lie in"):
         laserseq.plan(contours, cell, runs=65, **options)
+    # The pool: after the same runs, kept only where better; one run has nothing to pool.
+    pooled = laserseq.plan(contours, cell, runs=3, pool=True, **options)
+    assert pooled.ok, pooled.message
+    assert [run["cost"] for run in pooled.runs[:3]] == costs and pooled.runs[3]["pooled"]
+    assert not any(run["pooled"] for run in pooled.runs[:3])
+    assert pooled.runs[pooled.chosen_run]["cost"] == min(costs + [pooled.runs[3]["cost"]])
+    assert pooled.check().ok
+    with pytest.raises(laserseq.Error, match="pool_runs needs runs"):
+        laserseq.plan(contours, cell, pool=True, **options)

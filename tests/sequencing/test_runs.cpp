@@ -1,7 +1,9 @@
 // PlanOptions::runs, independent runs of the whole pipeline: the result is the best run's plan, and that plan
 // is the one a single run with that run's seed gives (the oracle: each run planned alone); the same plan on
 // any thread count; a cancellation during a later run keeps the best checked plan so far and says so; an
-// exception of the user's code in a later run is the result; bad values are named.
+// exception of the user's code in a later run is the result; bad values are named. With pool_runs: the runs
+// are those without it, the pool is planned after them and kept only where it is better; a cancellation or
+// an exception in the pool is handled as in a run.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -131,7 +133,94 @@ TEST(Runs, AnExceptionInALaterRunIsTheResult) {
   }
 }
 
+ls::PlanOptions pool_options(std::size_t runs, unsigned threads = 1) {
+  ls::PlanOptions o = runs_options(runs, threads);
+  o.pool_runs = true;
+  return o;
+}
+
+TEST(Runs, ThePoolFollowsTheRunsAndIsKeptOnlyWhereBetter) {
+  const Sheet& s = sheet();
+  const ls::PlanResult runs = CellPlanning(s.cell, s.w.contours, runs_options(3)).plan();
+  ASSERT_TRUE(runs.ok()) << runs.message;
+  for (const unsigned threads : {1u, 2u}) {
+    const ls::PlanResult r = CellPlanning(s.cell, s.w.contours, pool_options(3, threads)).plan();
+    ASSERT_TRUE(r.ok()) << r.message;
+    ASSERT_EQ(r.runs.size(), 4u);
+    double least = INFINITY;
+    for (std::size_t j = 0; j < 3; ++j) {  // the runs are the runs without the pool
+      EXPECT_FALSE(r.runs[j].pooled);
+      EXPECT_EQ(r.runs[j].seed, runs.runs[j].seed);
+      EXPECT_EQ(r.runs[j].cost, runs.runs[j].cost) << "run " << j;
+      least = std::min(least, r.runs[j].cost);
+    }
+    const ls::RunSummary& pool = r.runs[3];
+    EXPECT_TRUE(pool.pooled);
+    EXPECT_EQ(pool.seed, runs.runs[runs.chosen_run].seed);  // on the best run's instance
+    EXPECT_EQ(pool.status, ls::PlanStatus::kOk);
+    EXPECT_EQ(pool.tasks, r.plan.sequence.size());
+    EXPECT_EQ(r.tour_cost, std::min(least, pool.cost));
+    if (pool.cost < least) {
+      EXPECT_EQ(r.chosen_run, 3u);
+      EXPECT_EQ(r.plan.solver.stats.at("pooled"), 1.0);
+    } else {
+      EXPECT_EQ(r.chosen_run, runs.chosen_run);
+      laserseq::testing::expect_same_plan(r.plan, runs.plan);
+    }
+    EXPECT_EQ(r.plan.solver.stats.at("runs"), 3.0);
+    const auto check = ls::check_plan(r.plan, s.w.contours, s.cell);
+    EXPECT_TRUE(check.ok()) << check.summary();
+  }
+}
+
+TEST(Runs, ACancellationOrAnExceptionInThePoolIsHandledAsInARun) {
+  const Sheet& s = sheet();
+  for (const unsigned threads : {1u, 2u}) {
+    std::stop_source cancel;
+    ls::PlanControl control;
+    control.stop = laserseq::StopCondition(cancel.get_token());
+    control.progress = [&](const ls::PlanProgress& p) {
+      if (p.pool) {  // the pool reports as the run after the last
+        EXPECT_EQ(p.run, 3u);
+        cancel.request_stop();
+      }
+    };
+    const ls::PlanResult r = CellPlanning(s.cell, s.w.contours, pool_options(3, threads)).plan(control);
+    EXPECT_EQ(r.status, ls::PlanStatus::kCancelled) << r.message;
+    ASSERT_TRUE(r.has_plan()) << r.message;
+    EXPECT_TRUE(r.plan.complete);
+    ASSERT_EQ(r.runs.size(), 4u);
+    EXPECT_LT(r.chosen_run, 3u);
+    EXPECT_NE(r.message.find("cancelled during the pool of the runs; the plan is run "), std::string::npos)
+        << r.message;
+    const auto check = ls::check_plan(r.plan, s.w.contours, s.cell);
+    EXPECT_TRUE(check.ok()) << check.summary();
+
+    ls::PlanControl throwing;
+    throwing.progress = [&](const ls::PlanProgress& p) {
+      if (p.pool) throw std::runtime_error("the test's callback refuses");
+    };
+    const ls::PlanResult e = CellPlanning(s.cell, s.w.contours, pool_options(3, threads)).plan(throwing);
+    EXPECT_EQ(e.status, ls::PlanStatus::kError) << e.message;
+    EXPECT_EQ(e.message.rfind("the pool of the 3 runs: ", 0), 0u) << e.message;
+    EXPECT_NE(e.message.find("the test's callback refuses"), std::string::npos) << e.message;
+    EXPECT_EQ(e.chosen_run, 3u);
+  }
+}
+
 TEST(Runs, BadValuesAreNamed) {
+  {
+    ls::PlanOptions o;
+    o.pool_runs = true;
+    try {
+      o.validate();
+      FAIL() << "no error for a pool of one run";
+    } catch (const laserseq::Error& e) {
+      EXPECT_NE(std::string(e.what()).find("pool_runs needs runs of at least 2"), std::string::npos) << e.what();
+    }
+    o.runs = 2;
+    EXPECT_NO_THROW(o.validate());
+  }
   for (const std::size_t runs : {std::size_t{0}, std::size_t{65}}) {
     ls::PlanOptions o;
     o.runs = runs;

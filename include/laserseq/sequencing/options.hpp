@@ -60,7 +60,8 @@ struct PlanProgress {
   std::size_t done = 0;            ///< units done
   std::size_t total = 0;           ///< units in the step
   std::string_view detail;         ///< e.g. "contour c07" or "best 0.7333"
-  std::size_t run = 0;             ///< the run, from 0 (PlanOptions::runs)
+  std::size_t run = 0;             ///< the run, from 0 (PlanOptions::runs); the pool: `runs`
+  bool pool = false;               ///< the pool of the runs reports (PlanOptions::pool_runs)
 };
 
 /// Progress callback of the pipeline (see PlanProgress).
@@ -315,6 +316,13 @@ struct PlanOptions {
   /// refinement rounds, window 4 and margin 0, it goes 0.0162 → 0.0115 s with 3 runs and 0.0103 s with 5
   /// (mean 0.1762 → 0.1531 s; 58.9 s a plan against 11.7 s for one run). 1 … 64.
   std::size_t runs = 1;
+  /// With several runs: pool them. The kept run's prepared instance gets the entry and exit configurations
+  /// of every run's plan (where that run processed the contour from the same entry point), its ladders are
+  /// built again, and it is searched (steps 4b–5) from the kept plan's order; the pooled plan is kept where it
+  /// beats every run's (docs/design.md, "Several runs"). On plateaus38, seeds 1–10, with 3 refinement rounds,
+  /// window 4 and margin 0: 3 pooled runs give a mean of 0.1229 s and a standard deviation of 0.0078 s in
+  /// 48 s a plan, against 0.1531 s and 0.0103 s in 59 s for 5 runs without the pool. Needs runs >= 2.
+  bool pool_runs = false;
   unsigned threads = 0;    ///< worker threads of steps 2 and 3; 0 = hardware concurrency
 
   /// Throws laserseq::Error naming `where` and the field for a value out of range.
@@ -346,6 +354,7 @@ struct PlanOptions {
     ladder.validate(std::string(where) + ".ladder");
     bound.validate(std::string(where) + ".bound");
     if (runs < 1 || runs > 64) fail("runs must lie in [1, 64]");
+    if (pool_runs && runs < 2) fail("pool_runs needs runs of at least 2 (one run has nothing to pool)");
   }
 };
 

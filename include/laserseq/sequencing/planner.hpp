@@ -447,12 +447,16 @@ class Planner {
   // copied). The best plan is kept (better_run); a run that fails with kError ends the runs with its result
   // (an exception of the user's code is never dropped); an interruption ends them, and the best plan so far
   // is the result, its status saying so. A prepared instance that failed (an unreachable contour, …) is the
-  // result as it is, with no further run. The step times are summed over the runs.
+  // result as it is, with no further run. With PlanOptions::pool_runs the runs are then pooled (pool). The
+  // step times are summed over the runs.
   PlanResult solve_with(const PreparedType& given, const PlanControl& control, const StopCondition& search) const {
     PlanResult best = solve_run(given, control, search);
     if (options_.runs <= 1 || given.status != PlanStatus::kOk) return best;
     std::vector<RunSummary> runs{run_summary(best, given.seed)};
     std::size_t chosen = 0;
+    std::optional<PreparedType> chosen_prepared;  // the kept run's instance (empty: run 0's, `given`)
+    std::vector<std::vector<PooledTask>> plans;   // PlanOptions::pool_runs: every run's plan
+    if (options_.pool_runs) plans.push_back(pooled_tasks(best.plan));
     StepTimes times = best.times;
     Interruption stopped = best.interrupted;
     std::optional<Step> stopped_in = best.interrupted_in;
@@ -465,20 +469,13 @@ class Planner {
         stopped_run = j + 1;
         break;
       }
-      Planner run = *this;
-      run.options_.runs = 1;
-      run.options_.seed = run_seed(given.seed, j);
-      PlanControl within = control;  // the same stop; the progress says which run
-      if (control.progress)
-        within.progress = [&control, j](const PlanProgress& p) {
-          PlanProgress q = p;
-          q.run = j;
-          control.progress(q);
-        };
-      const PreparedType p = run.prepare_with(given.input, within, search);
+      const Planner run = with_seed(run_seed(given.seed, j));
+      const PlanControl within = run_control(control, j);
+      PreparedType p = run.prepare_with(given.input, within, search);
       PlanResult r = p.status == PlanStatus::kOk ? run.solve_run(p, within, search) : run.unplanned(p);
       runs.push_back(run_summary(r, run.options_.seed));
       for (std::size_t k = 0; k < times.seconds.size(); ++k) times.seconds[k] += r.times.seconds[k];
+      if (options_.pool_runs) plans.push_back(pooled_tasks(r.plan));
       if (r.interrupted != Interruption::kNone) {
         stopped = r.interrupted;
         stopped_in = r.interrupted_in;
@@ -492,24 +489,190 @@ class Planner {
       } else if (better_run(r, best)) {
         best = std::move(r);
         chosen = j;
+        if (options_.pool_runs) chosen_prepared = std::move(p);
+      }
+    }
+    // The pool: only after every run finished with the kept one complete.
+    if (options_.pool_runs && stopped == Interruption::kNone && best.status == PlanStatus::kOk) {
+      const PreparedType& base = chosen_prepared ? *chosen_prepared : given;
+      const Planner pooler = with_seed(base.seed);
+      const PlanControl within = run_control(control, options_.runs, true);
+      PlanResult r = pooler.pool(base, plans, best.plan, within, search);
+      runs.push_back(run_summary(r, base.seed));
+      runs.back().pooled = true;
+      for (std::size_t k = 0; k < times.seconds.size(); ++k) times.seconds[k] += r.times.seconds[k];
+      if (r.interrupted != Interruption::kNone) {
+        stopped = r.interrupted;
+        stopped_in = r.interrupted_in;
+        stopped_run = runs.size();
+      }
+      if (r.status == PlanStatus::kError) {
+        r.message = "the pool of the " + std::to_string(options_.runs) + " runs: " + r.message;
+        best = std::move(r);
+        chosen = runs.size() - 1;
+      } else if (better_run(r, best)) {
+        best = std::move(r);
+        chosen = runs.size() - 1;
       }
     }
     best.times = times;
     best.runs = std::move(runs);
     best.chosen_run = chosen;
     auto& st = best.plan.solver.stats;
-    st["runs"] = static_cast<double>(best.runs.size());
+    st["runs"] = static_cast<double>(options_.runs);
     st["run_chosen"] = static_cast<double>(chosen);
+    if (best.runs[chosen].pooled) st["pooled"] = 1;
     // A later run interrupted: the kept plan is checked, but not every run asked for was made.
     if (stopped != Interruption::kNone && best.interrupted == Interruption::kNone && best.status == PlanStatus::kOk) {
       best.interrupted = stopped;
       best.interrupted_in = stopped_in;
       best.status = status_of(stopped);
-      best.message = stopped_message(stopped) +
-                     " during run " + std::to_string(stopped_run) + " of " + std::to_string(options_.runs) +
-                     "; the plan is run " + std::to_string(chosen + 1) + "'s, the best checked one by then";
+      const std::string during = stopped_run > options_.runs
+                                     ? "the pool of the runs"
+                                     : "run " + std::to_string(stopped_run) + " of " + std::to_string(options_.runs);
+      best.message = stopped_message(stopped) + " during " + during + "; the plan is run " +
+                     std::to_string(chosen + 1) + "'s, the best checked one by then";
     }
     return best;
+  }
+
+  // A copy of this planner for one run: `seed`, a single run.
+  Planner with_seed(std::uint64_t seed) const {
+    Planner run = *this;
+    run.options_.runs = 1;
+    run.options_.pool_runs = false;
+    run.options_.seed = seed;
+    return run;
+  }
+
+  // `control` for run j, or the pool (the same stop; the progress says which run).
+  static PlanControl run_control(const PlanControl& control, std::size_t j, bool pool = false) {
+    PlanControl within = control;
+    if (control.progress)
+      within.progress = [&control, j, pool](const PlanProgress& p) {
+        PlanProgress q = p;
+        q.run = j;
+        q.pool = pool;
+        control.progress(q);
+      };
+    return within;
+  }
+
+  // What the pool takes from a task of a run's plan.
+  struct PooledTask {
+    std::string contour;
+    bool reverse = false;
+    double entry_sigma = 0;
+    Config entry, exit;
+  };
+
+  static std::vector<PooledTask> pooled_tasks(const io::PlanDescription& plan) {
+    std::vector<PooledTask> out;
+    out.reserve(plan.sequence.size());
+    for (const io::PlanTask& t : plan.sequence) {
+      if (t.entry.size() != Config::RowsAtCompileTime || t.exit.size() != Config::RowsAtCompileTime) continue;
+      out.push_back({t.contour, t.direction == geometry::Direction::kReverse, t.entry_sigma, Config(t.entry),
+                     Config(t.exit)});
+    }
+    return out;
+  }
+
+  // PlanOptions::pool_runs (on a planner with the seed of `base`, the kept run's prepared instance): `base`
+  // with the entry and exit configurations of the runs' `plans` added to its sets — of a closed contour
+  // only where its plan started at `base`'s entry point (the configurations hold there alone) — and the
+  // ladders of the contours that got some built again (the same seeds; a contour whose new connectivity
+  // was stopped or lost every pair keeps what it had); then its E-GTSP and bound, and steps 4b–5 as a run,
+  // the first search from the order of `kept`, the kept run's plan.
+  PlanResult pool(const PreparedType& base, const std::vector<std::vector<PooledTask>>& plans,
+                  const io::PlanDescription& kept, const PlanControl& control, const StopCondition& search) const {
+    const std::size_t m = base.input.size();
+    PreparedType next = base;
+    next.times = {};
+    PlanResult r = base_result(next);
+    std::map<std::string, std::size_t> index;
+    for (const int c : next.planned) index.emplace(next.input[static_cast<std::size_t>(c)].id(), static_cast<std::size_t>(c));
+    auto add = [](std::vector<Config>& set, const Config& q) {
+      for (const Config& have : set)
+        if (have == q) return false;
+      set.push_back(q);
+      return true;
+    };
+    std::vector<char> plain(m, 0), checked(m, 0);
+    for (const auto& plan : plans)
+      for (const PooledTask& t : plan) {
+        const auto it = index.find(t.contour);
+        if (it == index.end()) continue;
+        const std::size_t c = it->second;
+        if (next.input[c].closed() && t.entry_sigma != base.entry_points.sigma[c]) continue;
+        auto& a = next.configurations.a[c];
+        auto& b = next.configurations.b[c];
+        const bool new_entry = add(t.reverse ? b : a, t.entry);
+        const bool new_exit = add(t.reverse ? a : b, t.exit);
+        if (new_entry || new_exit) (next.contours[c].checked_while_processing ? checked : plain)[c] = 1;
+      }
+    auto t0 = Clock::now();
+    const auto counted = [&](std::size_t done, std::size_t total) {
+      progress(control, Step::kConnectivity, done, total,
+               "pool: connectivity " + std::to_string(done) + "/" + std::to_string(total));
+    };
+    auto any = [](const std::vector<char>& mask) { return std::find(mask.begin(), mask.end(), 1) != mask.end(); };
+    if (!guarded(r, Step::kConnectivity, [&] {
+          if (any(plain))
+            connect_again(*builder_, next.input, next.processed, next.configurations, next.connectivity, plain, search,
+                          counted);
+          if (any(checked))
+            connect_again(*checked_builder_, next.input, next.processed, next.configurations, next.connectivity,
+                          checked, search, counted);
+        }))
+      return r;
+    for (std::size_t c = 0; c < m; ++c) {
+      if (!plain[c] && !checked[c]) continue;
+      if (next.connectivity.finished[c] && next.connectivity.reasons[c].empty()) {
+        summarise_connectivity(next, c);
+        continue;
+      }
+      next.configurations.a[c] = base.configurations.a[c];
+      next.configurations.b[c] = base.configurations.b[c];
+      next.connectivity.forward[c] = base.connectivity.forward[c];
+      next.connectivity.backward[c] = base.connectivity.backward[c];
+      next.connectivity.finished[c] = base.connectivity.finished[c];
+      next.connectivity.reasons[c] = base.connectivity.reasons[c];
+    }
+    next.times.at(Step::kConnectivity) = seconds_since(t0);
+    if (const Interruption why = search.check(); why != Interruption::kNone) {
+      r.times = next.times;
+      interrupted(r, why, Step::kConnectivity);
+      r.status = status_of(why);
+      r.message = stopped_message(why) + " while the runs were pooled";
+      return r;
+    }
+    t0 = Clock::now();
+    if (!guarded(r, Step::kSolve, [&] {
+          next.graph = build_config_graph(metric_, next.input, next.planned, next.configurations, next.connectivity,
+                                          options_.threads, control.stop);
+          if (next.graph) {
+            next.identity = instance_identity(*next.graph, metric_.name());
+            next.bound = bound_of(*next.graph, search);
+          }
+        })) {
+      r.times = next.times;
+      return r;
+    }
+    next.times.at(Step::kSolve) = seconds_since(t0);
+    if (!next.graph) {
+      r.times = next.times;
+      interrupted(r, control.stop.check(), Step::kSolve);
+      r.status = status_of(r.interrupted);
+      r.message = std::string("stopped while the pooled E-GTSP was built (") + to_string(r.interrupted) + ")";
+      return r;
+    }
+    // The first search from the kept plan's order; the result reports step 1's.
+    next.entry_points.order.clear();
+    for (const io::PlanTask& t : kept.sequence)
+      if (const auto it = index.find(t.contour); it != index.end()) next.entry_points.order.push_back(it->second);
+    PlanResult out = solve_run(next, control, search);
+    out.entry_points = base.entry_points;
+    return out;
   }
 
   // Of two runs' results, whether `a`'s plan is better than `b`'s: a plan against none, then the complete

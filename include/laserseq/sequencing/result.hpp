@@ -173,6 +173,9 @@ struct RunSummary {
   /// Its plan's objective (PlanResult::tour_cost); NaN without a plan.
   double cost = std::numeric_limits<double>::quiet_NaN();
   double seconds = 0;                     ///< its steps' wall time (StepTimes::total)
+  /// The pool of the runs before it (PlanOptions::pool_runs: their plans' configurations added to the kept
+  /// run's instance, searched again), not a run of its own seed; `seed` is the kept run's.
+  bool pooled = false;
 };
 
 /// The result of a planning run. Plain data.
