@@ -98,6 +98,18 @@ laserseq::sequencing::PlanOptions options_of(const Args& a, std::uint64_t seed, 
   return o;
 }
 
+// PlanOptions::runs: every run's objective (the pool marked), and which one was kept; nothing for one run.
+void print_runs(const laserseq::sequencing::PlanResult& r, const char* lead) {
+  if (r.runs.size() < 2) return;
+  std::printf("%s", lead);
+  for (const auto& run : r.runs) {
+    std::printf(" %s%.4f", run.pooled ? "pool " : "", run.cost);
+    if (run.tasks != r.plan.sequence.size()) std::printf(" (%zu contours)", run.tasks);
+  }
+  const std::string kept = r.runs[r.chosen_run].pooled ? "the pool" : "run " + std::to_string(r.chosen_run + 1);
+  std::printf(" (%s kept)\n", kept.c_str());
+}
+
 // The dense variant: 380 contours on plateaus38's footprint.
 laserseq::geometry::Workpiece dense_workpiece() {
   laserseq::geometry::PlateausOptions d;
@@ -127,14 +139,7 @@ void seed_table(laserseq::geometry::Workpiece w, const Args& a) {
                 r.times.seconds[3], r.times.seconds[4], wall, r.plan.metrics.intertask_time, r.tour_cost,
                 r.bound.value, 100.0 * r.bound.gap(r.tour_cost), static_cast<long long>(r.solver.iterations),
                 ok ? "ok" : "FAIL");
-    if (r.runs.size() > 1) {
-      std::printf("%5s runs:", "");
-      for (const auto& run : r.runs) {
-        std::printf(" %s%.4f", run.pooled ? "pool " : "", run.cost);
-        if (run.tasks != r.plan.sequence.size()) std::printf(" (%zu contours)", run.tasks);
-      }
-      std::printf(" (%s kept)\n", r.runs[r.chosen_run].pooled ? "the pool" : ("run " + std::to_string(r.chosen_run + 1)).c_str());
-    }
+    print_runs(r, "      runs:");
     std::fflush(stdout);
     sum_wall += wall;
     sum_inter += r.plan.metrics.intertask_time;
@@ -194,6 +199,7 @@ void run(const char* name, laserseq::geometry::Workpiece w, const Args& a, std::
   }
   std::printf("ladders            %zu: %zu layers, %zu nodes, %zu edges tested, %.1f ms per ladder (one thread)\n",
               ladders, layers, nodes, edges, ladders ? 1e3 * ladder_s / static_cast<double>(ladders) : 0.0);
+  print_runs(r, "runs              ");
   std::printf("skipped            %zu\n", r.plan.skipped.size());
   for (const auto& sk : r.plan.skipped) std::printf("  %s: %s\n", sk.contour.c_str(), sk.reason.c_str());
   std::printf("solver             %s, %lld %s, best after %.3f s of %.3f s (%s)\n", r.plan.solver.name.c_str(),

@@ -747,6 +747,20 @@ void bind(py::module_& m) {
       .def_property_readonly("chosen_run", [](const Result& r) { return r.result.chosen_run; },
                              "The run whose plan this is (runs=)")
       .def_property_readonly(
+          "pool",
+          [](const Result& r) {
+            const auto& f = r.result.pool;
+            py::dict d;
+            d["configurations"] = f.configurations;
+            d["other_points"] = f.other_points;
+            d["contours"] = f.contours;
+            d["kept_as_were"] = f.kept_as_were;
+            d["seconds"] = f.seconds;
+            return d;
+          },
+          "pool= : configurations of the runs' plans added to the kept run's instance, those left out (another "
+          "entry point), contours connected again and of them those that kept their connectivity, seconds")
+      .def_property_readonly(
           "entry_choice",
           [](const Result& r) {
             const auto& f = r.result.entry_choice;

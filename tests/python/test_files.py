@@ -84,5 +84,6 @@ def test_runs_keep_the_best(sheet):
     assert not any(run["pooled"] for run in pooled.runs[:3])
     assert pooled.runs[pooled.chosen_run]["cost"] == min(costs + [pooled.runs[3]["cost"]])
     assert pooled.check().ok
+    assert pooled.pool["configurations"] > 0 and pooled.pool["contours"] > 0
     with pytest.raises(laserseq.Error, match="pool_runs needs runs"):
         laserseq.plan(contours, cell, pool=True, **options)

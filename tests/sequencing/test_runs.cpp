@@ -168,9 +168,41 @@ TEST(Runs, ThePoolFollowsTheRunsAndIsKeptOnlyWhereBetter) {
       laserseq::testing::expect_same_plan(r.plan, runs.plan);
     }
     EXPECT_EQ(r.plan.solver.stats.at("runs"), 3.0);
+    // It added the other runs' configurations and connected those contours again.
+    EXPECT_GT(r.pool.configurations, 0u);
+    EXPECT_GT(r.pool.contours, 0u);
+    EXPECT_LE(r.pool.kept_as_were, r.pool.contours);
+    EXPECT_NEAR(r.pool.seconds, pool.seconds, 1e-9);
     const auto check = ls::check_plan(r.plan, s.w.contours, s.cell);
     EXPECT_TRUE(check.ok()) << check.summary();
   }
+}
+
+// With steps 4b and 4c in the runs and the pool: configurations of a closed contour that a run started
+// elsewhere are left out, and the plan's entry points are the result's (the checker follows them).
+TEST(Runs, ThePoolWithEntryChoiceKeepsEachConfigurationAtItsPoint) {
+  const Sheet& s = sheet();
+  ls::PlanOptions o = pool_options(2);
+  o.seed = 2;
+  o.entry_choice.rounds = 2;
+  o.entry_choice.alternatives = 4;
+  o.refinement.rounds = 1;
+  const ls::PlanResult r = CellPlanning(s.cell, s.w.contours, o).plan();
+  ASSERT_TRUE(r.ok()) << r.message;
+  ASSERT_EQ(r.runs.size(), 3u);
+  // On this part (seed 2) the runs' step 4b moved entry points, and the pool's plan is kept.
+  EXPECT_GT(r.pool.other_points, 0u);
+  EXPECT_EQ(r.chosen_run, 2u);
+  for (const auto& t : r.plan.sequence) {
+    std::size_t c = 0;
+    while (c < s.w.contours.size() && s.w.contours[c].id() != t.contour) ++c;
+    ASSERT_LT(c, s.w.contours.size());
+    if (!s.w.contours[c].closed()) continue;
+    EXPECT_EQ(t.entry_sigma, r.entry_points.sigma[c]) << t.contour;
+    EXPECT_EQ(t.entry_sigma, r.contours[c].entry_sigma) << t.contour;
+  }
+  const auto check = ls::check_plan(r.plan, s.w.contours, s.cell);
+  EXPECT_TRUE(check.ok()) << check.summary();
 }
 
 TEST(Runs, ACancellationOrAnExceptionInThePoolIsHandledAsInARun) {

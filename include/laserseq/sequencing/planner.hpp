@@ -456,6 +456,7 @@ class Planner {
     std::size_t chosen = 0;
     std::optional<PreparedType> chosen_prepared;  // the kept run's instance (empty: run 0's, `given`)
     std::vector<std::vector<PooledTask>> plans;   // PlanOptions::pool_runs: every run's plan
+    PoolSummary pool_summary;
     if (options_.pool_runs) plans.push_back(pooled_tasks(best.plan));
     StepTimes times = best.times;
     Interruption stopped = best.interrupted;
@@ -492,12 +493,13 @@ class Planner {
         if (options_.pool_runs) chosen_prepared = std::move(p);
       }
     }
-    // The pool: only after every run finished with the kept one complete.
+    // The pool: only after every run finished, the kept one ok.
     if (options_.pool_runs && stopped == Interruption::kNone && best.status == PlanStatus::kOk) {
       const PreparedType& base = chosen_prepared ? *chosen_prepared : given;
       const Planner pooler = with_seed(base.seed);
       const PlanControl within = run_control(control, options_.runs, true);
       PlanResult r = pooler.pool(base, plans, best.plan, within, search);
+      pool_summary = r.pool;
       runs.push_back(run_summary(r, base.seed));
       runs.back().pooled = true;
       for (std::size_t k = 0; k < times.seconds.size(); ++k) times.seconds[k] += r.times.seconds[k];
@@ -516,10 +518,12 @@ class Planner {
       }
     }
     best.times = times;
+    best.pool = pool_summary;
     best.runs = std::move(runs);
     best.chosen_run = chosen;
     auto& st = best.plan.solver.stats;
-    st["runs"] = static_cast<double>(options_.runs);
+    st["runs"] = static_cast<double>(std::count_if(best.runs.begin(), best.runs.end(),
+                                                    [](const RunSummary& s) { return !s.pooled; }));
     st["run_chosen"] = static_cast<double>(chosen);
     if (best.runs[chosen].pooled) st["pooled"] = 1;
     // A later run interrupted: the kept plan is checked, but not every run asked for was made.
@@ -603,11 +607,15 @@ class Planner {
         const auto it = index.find(t.contour);
         if (it == index.end()) continue;
         const std::size_t c = it->second;
-        if (next.input[c].closed() && t.entry_sigma != base.entry_points.sigma[c]) continue;
+        if (next.input[c].closed() && t.entry_sigma != base.entry_points.sigma[c]) {
+          r.pool.other_points += 2;
+          continue;
+        }
         auto& a = next.configurations.a[c];
         auto& b = next.configurations.b[c];
         const bool new_entry = add(t.reverse ? b : a, t.entry);
         const bool new_exit = add(t.reverse ? a : b, t.exit);
+        r.pool.configurations += static_cast<std::size_t>(new_entry) + static_cast<std::size_t>(new_exit);
         if (new_entry || new_exit) (next.contours[c].checked_while_processing ? checked : plain)[c] = 1;
       }
     auto t0 = Clock::now();
@@ -616,6 +624,13 @@ class Planner {
                "pool: connectivity " + std::to_string(done) + "/" + std::to_string(total));
     };
     auto any = [](const std::vector<char>& mask) { return std::find(mask.begin(), mask.end(), 1) != mask.end(); };
+    // A pool that ends early: its times so far.
+    auto ended = [&](Step step, Clock::time_point since) {
+      next.times.at(step) += seconds_since(since);
+      r.times = next.times;
+      r.pool.seconds = r.times.total();
+      return r;
+    };
     if (!guarded(r, Step::kConnectivity, [&] {
           if (any(plain))
             connect_again(*builder_, next.input, next.processed, next.configurations, next.connectivity, plain, search,
@@ -624,13 +639,15 @@ class Planner {
             connect_again(*checked_builder_, next.input, next.processed, next.configurations, next.connectivity,
                           checked, search, counted);
         }))
-      return r;
+      return ended(Step::kConnectivity, t0);
     for (std::size_t c = 0; c < m; ++c) {
       if (!plain[c] && !checked[c]) continue;
+      ++r.pool.contours;
       if (next.connectivity.finished[c] && next.connectivity.reasons[c].empty()) {
         summarise_connectivity(next, c);
         continue;
       }
+      ++r.pool.kept_as_were;
       next.configurations.a[c] = base.configurations.a[c];
       next.configurations.b[c] = base.configurations.b[c];
       next.connectivity.forward[c] = base.connectivity.forward[c];
@@ -638,14 +655,13 @@ class Planner {
       next.connectivity.finished[c] = base.connectivity.finished[c];
       next.connectivity.reasons[c] = base.connectivity.reasons[c];
     }
-    next.times.at(Step::kConnectivity) = seconds_since(t0);
     if (const Interruption why = search.check(); why != Interruption::kNone) {
-      r.times = next.times;
       interrupted(r, why, Step::kConnectivity);
       r.status = status_of(why);
       r.message = stopped_message(why) + " while the runs were pooled";
-      return r;
+      return ended(Step::kConnectivity, t0);
     }
+    next.times.at(Step::kConnectivity) = seconds_since(t0);
     t0 = Clock::now();
     if (!guarded(r, Step::kSolve, [&] {
           next.graph = build_config_graph(metric_, next.input, next.planned, next.configurations, next.connectivity,
@@ -654,24 +670,23 @@ class Planner {
             next.identity = instance_identity(*next.graph, metric_.name());
             next.bound = bound_of(*next.graph, search);
           }
-        })) {
-      r.times = next.times;
-      return r;
-    }
-    next.times.at(Step::kSolve) = seconds_since(t0);
+        }))
+      return ended(Step::kSolve, t0);
     if (!next.graph) {
-      r.times = next.times;
       interrupted(r, control.stop.check(), Step::kSolve);
       r.status = status_of(r.interrupted);
       r.message = std::string("stopped while the pooled E-GTSP was built (") + to_string(r.interrupted) + ")";
-      return r;
+      return ended(Step::kSolve, t0);
     }
+    next.times.at(Step::kSolve) = seconds_since(t0);
     // The first search from the kept plan's order; the result reports step 1's.
     next.entry_points.order.clear();
     for (const io::PlanTask& t : kept.sequence)
       if (const auto it = index.find(t.contour); it != index.end()) next.entry_points.order.push_back(it->second);
-    PlanResult out = solve_run(next, control, search);
-    out.entry_points = base.entry_points;
+    PlanResult out = solve_run(next, control, search, &base);
+    out.entry_points.order = base.entry_points.order;
+    out.pool = r.pool;
+    out.pool.seconds = out.times.total();
     return out;
   }
 
@@ -697,8 +712,10 @@ class Planner {
     return s;
   }
 
-  // One run (steps 4 and 5) on `given`.
-  PlanResult solve_run(const PreparedType& given, const PlanControl& control, const StopCondition& search) const {
+  // One run (steps 4 and 5) on `given`. `pooled_from` (the pool): the instance whose sets `given`'s extend
+  // with the runs' configurations, which verification then treats as step 4c's.
+  PlanResult solve_run(const PreparedType& given, const PlanControl& control, const StopCondition& search,
+                       const PreparedType* pooled_from = nullptr) const {
     if (given.status != PlanStatus::kOk) return unplanned(given);
     // 4b and 4c. The entry points chosen again, then the refinement, each from the last one's tour: the
     // instance of the last kept round (then its tour is solved already) or `given`.
@@ -729,6 +746,7 @@ class Planner {
     }
     // What step 4c's configurations extend: a refined pair that fails verification goes (without_refined).
     const PreparedType& sampled = chosen ? *chosen : given;
+    const SetSizes sampled_sizes = sizes_before(sampled, given, pooled_from);
     const PreparedType& p = refined ? *refined : sampled;
     gtsp::SolverOptions so = start_options(p, *p.graph, p.planned, search, control);
     ContourSearchLimits search_limits = options_.contour_search;
@@ -813,8 +831,8 @@ class Planner {
       // A trajectory from or to a refined configuration (step 4c) that fails: the contour's refined
       // configurations go — every pair that uses one — instead of a strike against the contour, whose sampled
       // configurations stay.
-      if (refined && !last && !extra_round) {
-        graph = without_refined(sampled, graph, attempt.tour, failures, unsmoothed, r.verification.pairs_removed);
+      if ((refined || pooled_from) && !last && !extra_round) {
+        graph = without_refined(sampled_sizes, graph, attempt.tour, failures, unsmoothed, r.verification.pairs_removed);
         if (failures.pairs.empty() && unsmoothed.empty() && failures.moves.empty()) {
           so.warm_start = sol.tour;
           continue;
@@ -1254,19 +1272,40 @@ class Planner {
     return true;
   }
 
+  // Per contour, the sizes of the configuration sets before step 4c (and the pool) extended them.
+  struct SetSizes {
+    std::vector<std::size_t> a, b;
+  };
+
+  // The sets of `sampled` (the instance step 4c extends), less what the pool added to `given` where
+  // `pooled_from` is the instance it extended (a contour step 4b moved has sets of its own).
+  static SetSizes sizes_before(const PreparedType& sampled, const PreparedType& given, const PreparedType* pooled_from) {
+    SetSizes out;
+    const std::size_t m = sampled.configurations.a.size();
+    out.a.resize(m);
+    out.b.resize(m);
+    for (std::size_t c = 0; c < m; ++c) {
+      out.a[c] = sampled.configurations.a[c].size();
+      out.b[c] = sampled.configurations.b[c].size();
+      if (!pooled_from || sampled.entry_points.sigma[c] != given.entry_points.sigma[c]) continue;
+      out.a[c] = std::min(out.a[c], pooled_from->configurations.a[c].size());
+      out.b[c] = std::min(out.b[c], pooled_from->configurations.b[c].size());
+    }
+    return out;
+  }
+
   // The E-GTSP `g` without the pairs of the contours whose failing pairs (in `failures` or `unsmoothed`, of
   // `tour`) use a configuration that step 4c added to `given`'s sets: all the pairs of such a contour that
   // use a refined configuration go (counted in `removed`); those failures are taken out of `failures` and
   // `unsmoothed`, the others stay.
-  static std::shared_ptr<const Graph> without_refined(const PreparedType& given, std::shared_ptr<const Graph> graph,
+  static std::shared_ptr<const Graph> without_refined(const SetSizes& given, std::shared_ptr<const Graph> graph,
                                                       std::span<const int> tour, Failures& failures,
                                                       UnsmoothedTasks& unsmoothed, std::size_t& removed) {
     const Graph& g = *graph;
     auto sampled = [&](int v) {
       const auto s = static_cast<std::size_t>(v);
       const auto c = static_cast<std::size_t>(g.contour[s]);
-      const auto& set = g.end[s] == End::kA ? given.configurations.a[c] : given.configurations.b[c];
-      return static_cast<std::size_t>(g.local[s]) < set.size();
+      return static_cast<std::size_t>(g.local[s]) < (g.end[s] == End::kA ? given.a[c] : given.b[c]);
     };
     std::vector<char> drop(g.open.size(), 0);
     auto refined_pair = [&](int e, int x) {
@@ -1283,7 +1322,7 @@ class Planner {
     auto copy = std::make_shared<Graph>(g);
     for (std::size_t c = 0; c < drop.size(); ++c) {
       if (!drop[c]) continue;
-      const std::size_t na = given.configurations.a[c].size(), nb = given.configurations.b[c].size();
+      const std::size_t na = given.a[c], nb = given.b[c];
       auto clear = [&](ReachBits& rb, std::size_t entries, std::size_t exits) {
         for (std::size_t e = 0; e < rb.entries; ++e)
           for (std::size_t x = 0; x < rb.exits; ++x)

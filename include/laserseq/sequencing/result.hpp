@@ -178,6 +178,16 @@ struct RunSummary {
   bool pooled = false;
 };
 
+/// The pool of the runs (PlanOptions::pool_runs): what it added to the kept run's instance.
+struct PoolSummary {
+  std::size_t configurations = 0;  ///< configurations of the runs' plans added to the kept run's sets
+  /// Configurations not added: their run processed the closed contour from another entry point.
+  std::size_t other_points = 0;
+  std::size_t contours = 0;        ///< contours connected again (they got configurations)
+  std::size_t kept_as_were = 0;    ///< of them, those whose new connectivity was stopped or lost every pair
+  double seconds = 0;              ///< wall time of the pool (its steps' times, StepTimes::total)
+};
+
 /// The result of a planning run. Plain data.
 struct PlanResult {
   PlanStatus status = PlanStatus::kOk;  ///< how it ended
@@ -209,6 +219,9 @@ struct PlanResult {
   /// `chosen_run`'s — its plan, tour, bound and summaries — with `times` summed over the runs.
   std::vector<RunSummary> runs;
   std::size_t chosen_run = 0;            ///< the run whose plan this is
+  /// PlanOptions::pool_runs: what the pool added (zero when there was none), whether or not its plan was
+  /// kept (then runs.back().pooled, and chosen_run names it).
+  PoolSummary pool;
   sampling::SamplingStats sampling;      ///< step 2 in all
   EntryPoints entry_points;              ///< step 1
   Interruption interrupted = Interruption::kNone;  ///< what stopped the run early, if anything
