@@ -586,7 +586,11 @@ class Planner {
   // only where its plan started at `base`'s entry point (the configurations hold there alone) — and the
   // ladders of the contours that got some built again (the same seeds; a contour whose new connectivity
   // was stopped or lost every pair keeps what it had); then its E-GTSP and bound, and steps 4b–5 as a run,
-  // the first search from the order of `kept`, the kept run's plan.
+  // the first search from the order of `kept`, the kept run's plan. Verification treats the added
+  // configurations as sampled ones (a failing pair goes alone, a strike against its contour): treated as step
+  // 4c's (every pair of a failing contour that uses one out) the plans were worse with accelerations
+  // (plateaus38 seeds 1–3: 5.2799 / 5.8816 / 5.1551 s against 4.1266 / 5.1876 / 4.5639 s) and speed-only
+  // too (docs/design.md, "Several runs").
   PlanResult pool(const PreparedType& base, const std::vector<std::vector<PooledTask>>& plans,
                   const io::PlanDescription& kept, const PlanControl& control, const StopCondition& search) const {
     const std::size_t m = base.input.size();
@@ -683,7 +687,7 @@ class Planner {
     next.entry_points.order.clear();
     for (const io::PlanTask& t : kept.sequence)
       if (const auto it = index.find(t.contour); it != index.end()) next.entry_points.order.push_back(it->second);
-    PlanResult out = solve_run(next, control, search, &base);
+    PlanResult out = solve_run(next, control, search);
     out.entry_points.order = base.entry_points.order;
     out.pool = r.pool;
     out.pool.seconds = out.times.total();
@@ -712,10 +716,8 @@ class Planner {
     return s;
   }
 
-  // One run (steps 4 and 5) on `given`. `pooled_from` (the pool): the instance whose sets `given`'s extend
-  // with the runs' configurations, which verification then treats as step 4c's.
-  PlanResult solve_run(const PreparedType& given, const PlanControl& control, const StopCondition& search,
-                       const PreparedType* pooled_from = nullptr) const {
+  // One run (steps 4 and 5) on `given`.
+  PlanResult solve_run(const PreparedType& given, const PlanControl& control, const StopCondition& search) const {
     if (given.status != PlanStatus::kOk) return unplanned(given);
     // 4b and 4c. The entry points chosen again, then the refinement, each from the last one's tour: the
     // instance of the last kept round (then its tour is solved already) or `given`.
@@ -746,7 +748,6 @@ class Planner {
     }
     // What step 4c's configurations extend: a refined pair that fails verification goes (without_refined).
     const PreparedType& sampled = chosen ? *chosen : given;
-    const SetSizes sampled_sizes = sizes_before(sampled, given, pooled_from);
     const PreparedType& p = refined ? *refined : sampled;
     gtsp::SolverOptions so = start_options(p, *p.graph, p.planned, search, control);
     ContourSearchLimits search_limits = options_.contour_search;
@@ -831,8 +832,8 @@ class Planner {
       // A trajectory from or to a refined configuration (step 4c) that fails: the contour's refined
       // configurations go — every pair that uses one — instead of a strike against the contour, whose sampled
       // configurations stay.
-      if ((refined || pooled_from) && !last && !extra_round) {
-        graph = without_refined(sampled_sizes, graph, attempt.tour, failures, unsmoothed, r.verification.pairs_removed);
+      if (refined && !last && !extra_round) {
+        graph = without_refined(sampled, graph, attempt.tour, failures, unsmoothed, r.verification.pairs_removed);
         if (failures.pairs.empty() && unsmoothed.empty() && failures.moves.empty()) {
           so.warm_start = sol.tour;
           continue;
@@ -1272,40 +1273,19 @@ class Planner {
     return true;
   }
 
-  // Per contour, the sizes of the configuration sets before step 4c (and the pool) extended them.
-  struct SetSizes {
-    std::vector<std::size_t> a, b;
-  };
-
-  // The sets of `sampled` (the instance step 4c extends), less what the pool added to `given` where
-  // `pooled_from` is the instance it extended (a contour step 4b moved has sets of its own).
-  static SetSizes sizes_before(const PreparedType& sampled, const PreparedType& given, const PreparedType* pooled_from) {
-    SetSizes out;
-    const std::size_t m = sampled.configurations.a.size();
-    out.a.resize(m);
-    out.b.resize(m);
-    for (std::size_t c = 0; c < m; ++c) {
-      out.a[c] = sampled.configurations.a[c].size();
-      out.b[c] = sampled.configurations.b[c].size();
-      if (!pooled_from || sampled.entry_points.sigma[c] != given.entry_points.sigma[c]) continue;
-      out.a[c] = std::min(out.a[c], pooled_from->configurations.a[c].size());
-      out.b[c] = std::min(out.b[c], pooled_from->configurations.b[c].size());
-    }
-    return out;
-  }
-
   // The E-GTSP `g` without the pairs of the contours whose failing pairs (in `failures` or `unsmoothed`, of
   // `tour`) use a configuration that step 4c added to `given`'s sets: all the pairs of such a contour that
   // use a refined configuration go (counted in `removed`); those failures are taken out of `failures` and
   // `unsmoothed`, the others stay.
-  static std::shared_ptr<const Graph> without_refined(const SetSizes& given, std::shared_ptr<const Graph> graph,
+  static std::shared_ptr<const Graph> without_refined(const PreparedType& given, std::shared_ptr<const Graph> graph,
                                                       std::span<const int> tour, Failures& failures,
                                                       UnsmoothedTasks& unsmoothed, std::size_t& removed) {
     const Graph& g = *graph;
     auto sampled = [&](int v) {
       const auto s = static_cast<std::size_t>(v);
       const auto c = static_cast<std::size_t>(g.contour[s]);
-      return static_cast<std::size_t>(g.local[s]) < (g.end[s] == End::kA ? given.a[c] : given.b[c]);
+      const auto& set = g.end[s] == End::kA ? given.configurations.a[c] : given.configurations.b[c];
+      return static_cast<std::size_t>(g.local[s]) < set.size();
     };
     std::vector<char> drop(g.open.size(), 0);
     auto refined_pair = [&](int e, int x) {
@@ -1322,7 +1302,7 @@ class Planner {
     auto copy = std::make_shared<Graph>(g);
     for (std::size_t c = 0; c < drop.size(); ++c) {
       if (!drop[c]) continue;
-      const std::size_t na = given.a[c], nb = given.b[c];
+      const std::size_t na = given.configurations.a[c].size(), nb = given.configurations.b[c].size();
       auto clear = [&](ReachBits& rb, std::size_t entries, std::size_t exits) {
         for (std::size_t e = 0; e < rb.entries; ++e)
           for (std::size_t x = 0; x < rb.exits; ++x)
