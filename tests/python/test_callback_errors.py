@@ -114,3 +114,33 @@ def test_the_module_works_after_errors(sheet):
     r = laserseq.plan(contours, cell, sampler=Uniform, **QUICK)
     assert r.ok, r.message
     assert r.check().ok
+
+
+def test_metric_exception_in_a_later_run_or_the_pool(sheet):
+    # runs= and pool=: the Python metric is called by run 1, run 2 and the pool (copies of the planner sharing
+    # it); raised in run 2 or in the pool, it still comes back from plan().
+    contours, cell = sheet
+    options = dict(QUICK, threads=2, refine=1, runs=2, pool=True)
+    calls = [0]
+
+    def counting(a, b):
+        calls[0] += 1
+        return float(np.max(np.abs(b - a)))
+
+    counting.monotone = True
+
+    def count(**changes):
+        calls[0] = 0
+        r = laserseq.plan(contours, cell, metric=counting, **dict(options, **changes))
+        assert r.ok, r.message
+        return r, calls[0]
+
+    _, in_run_1 = count(runs=1, pool=False)
+    _, in_runs = count(pool=False)
+    pooled, in_all = count()
+    assert len(pooled.runs) == 3 and pooled.runs[2]["pooled"]
+    assert pooled.check().ok
+    assert in_run_1 < in_runs < in_all  # run 2 and the pool call it too
+    for n in (in_run_1 + (in_runs - in_run_1) // 2, in_runs + (in_all - in_runs) // 2):  # run 2, the pool
+        with pytest.raises(Boom, match="metric gave up after %d calls" % n):
+            laserseq.plan(contours, cell, metric=raising_metric_after(n), **options)
