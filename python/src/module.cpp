@@ -755,11 +755,10 @@ void bind(py::module_& m) {
             d["other_points"] = f.other_points;
             d["contours"] = f.contours;
             d["kept_as_were"] = f.kept_as_were;
-            d["seconds"] = f.seconds;
             return d;
           },
           "pool= : configurations of the runs' plans added to the kept run's instance, those left out (another "
-          "entry point), contours connected again and of them those that kept their connectivity, seconds")
+          "entry point), contours connected again and of them those that kept their old connectivity (its seconds: runs[-1])")
       .def_property_readonly(
           "entry_choice",
           [](const Result& r) {

@@ -205,10 +205,11 @@ void print_summary(const sequencing::PlanResult& r, double wall) {
     }
     std::printf("\n");
   }
-  if (r.pool.contours > 0 || r.pool.configurations > 0)
+  if (!r.runs.empty() && r.runs.back().pooled)
     std::printf("  pool              +%zu configurations of the runs' plans on %zu contours (%zu kept their old "
                 "connectivity, the new one lost every pair; %zu left out, at other entry points), %.3f s\n",
-                r.pool.configurations, r.pool.contours, r.pool.kept_as_were, r.pool.other_points, r.pool.seconds);
+                r.pool.configurations, r.pool.contours, r.pool.kept_as_were, r.pool.other_points,
+                r.runs.back().seconds);
   if (r.refinement.rounds > 0)
     std::printf("  refinement        %zu round%s (%zu kept), %zu of %zu moves shortened (to %.4f if all connected), "
                 "+%zu configurations, objective %.4f -> %.4f, %.3f s\n",

@@ -172,7 +172,6 @@ TEST(Runs, ThePoolFollowsTheRunsAndIsKeptOnlyWhereBetter) {
     EXPECT_GT(r.pool.configurations, 0u);
     EXPECT_GT(r.pool.contours, 0u);
     EXPECT_LE(r.pool.kept_as_were, r.pool.contours);
-    EXPECT_NEAR(r.pool.seconds, pool.seconds, 1e-9);
     const auto check = ls::check_plan(r.plan, s.w.contours, s.cell);
     EXPECT_TRUE(check.ok()) << check.summary();
   }

@@ -462,6 +462,22 @@ class Planner {
     Interruption stopped = best.interrupted;
     std::optional<Step> stopped_in = best.interrupted_in;
     std::size_t stopped_run = 0;  // the run interrupted, from 1
+    // Run `at`'s result (listed already): its times added, its interruption noted; kept when it failed with
+    // kError (its message prefixed with `which`) or is better. True when it is the better plan.
+    auto take = [&](PlanResult& r, std::size_t at, const std::string& which) {
+      for (std::size_t k = 0; k < times.seconds.size(); ++k) times.seconds[k] += r.times.seconds[k];
+      if (r.interrupted != Interruption::kNone) {
+        stopped = r.interrupted;
+        stopped_in = r.interrupted_in;
+        stopped_run = at + 1;
+      }
+      const bool error = r.status == PlanStatus::kError;
+      if (error) r.message = which + ": " + r.message;
+      if (!error && !better_run(r, best)) return false;
+      best = std::move(r);
+      chosen = at;
+      return !error;
+    };
     for (std::size_t j = 1; j < options_.runs && best.status != PlanStatus::kError && stopped == Interruption::kNone;
          ++j) {
       if (const Interruption why = search.check(); why != Interruption::kNone) {
@@ -475,23 +491,11 @@ class Planner {
       PreparedType p = run.prepare_with(given.input, within, search);
       PlanResult r = p.status == PlanStatus::kOk ? run.solve_run(p, within, search) : run.unplanned(p);
       runs.push_back(run_summary(r, run.options_.seed));
-      for (std::size_t k = 0; k < times.seconds.size(); ++k) times.seconds[k] += r.times.seconds[k];
       if (options_.pool_runs) plans.push_back(pooled_tasks(r.plan));
-      if (r.interrupted != Interruption::kNone) {
-        stopped = r.interrupted;
-        stopped_in = r.interrupted_in;
-        stopped_run = j + 1;
-      }
-      if (r.status == PlanStatus::kError) {  // ends the runs (the loop's condition)
-        r.message = "run " + std::to_string(j + 1) + " of " + std::to_string(options_.runs) + " (seed " +
-                    std::to_string(run.options_.seed) + "): " + r.message;
-        best = std::move(r);
-        chosen = j;
-      } else if (better_run(r, best)) {
-        best = std::move(r);
-        chosen = j;
-        if (options_.pool_runs) chosen_prepared = std::move(p);
-      }
+      // A kError ends the runs (the loop's condition).
+      const std::string which = "run " + std::to_string(j + 1) + " of " + std::to_string(options_.runs) + " (seed " +
+                                std::to_string(run.options_.seed) + ")";
+      if (take(r, j, which) && options_.pool_runs) chosen_prepared = std::move(p);
     }
     // The pool: only after every run finished, the kept one ok.
     if (options_.pool_runs && stopped == Interruption::kNone && best.status == PlanStatus::kOk) {
@@ -502,20 +506,7 @@ class Planner {
       pool_summary = r.pool;
       runs.push_back(run_summary(r, base.seed));
       runs.back().pooled = true;
-      for (std::size_t k = 0; k < times.seconds.size(); ++k) times.seconds[k] += r.times.seconds[k];
-      if (r.interrupted != Interruption::kNone) {
-        stopped = r.interrupted;
-        stopped_in = r.interrupted_in;
-        stopped_run = runs.size();
-      }
-      if (r.status == PlanStatus::kError) {
-        r.message = "the pool of the " + std::to_string(options_.runs) + " runs: " + r.message;
-        best = std::move(r);
-        chosen = runs.size() - 1;
-      } else if (better_run(r, best)) {
-        best = std::move(r);
-        chosen = runs.size() - 1;
-      }
+      take(r, runs.size() - 1, "the pool of the " + std::to_string(options_.runs) + " runs");
     }
     best.times = times;
     best.pool = pool_summary;
@@ -573,11 +564,9 @@ class Planner {
   static std::vector<PooledTask> pooled_tasks(const io::PlanDescription& plan) {
     std::vector<PooledTask> out;
     out.reserve(plan.sequence.size());
-    for (const io::PlanTask& t : plan.sequence) {
-      if (t.entry.size() != Config::RowsAtCompileTime || t.exit.size() != Config::RowsAtCompileTime) continue;
+    for (const io::PlanTask& t : plan.sequence)  // decoded from this system's configurations
       out.push_back({t.contour, t.direction == geometry::Direction::kReverse, t.entry_sigma, Config(t.entry),
                      Config(t.exit)});
-    }
     return out;
   }
 
@@ -605,7 +594,7 @@ class Planner {
       set.push_back(q);
       return true;
     };
-    std::vector<char> plain(m, 0), checked(m, 0);
+    std::vector<char> extended(m, 0);
     for (const auto& plan : plans)
       for (const PooledTask& t : plan) {
         const auto it = index.find(t.contour);
@@ -620,45 +609,24 @@ class Planner {
         const bool new_entry = add(t.reverse ? b : a, t.entry);
         const bool new_exit = add(t.reverse ? a : b, t.exit);
         r.pool.configurations += static_cast<std::size_t>(new_entry) + static_cast<std::size_t>(new_exit);
-        if (new_entry || new_exit) (next.contours[c].checked_while_processing ? checked : plain)[c] = 1;
+        if (new_entry || new_exit) extended[c] = 1;
       }
     auto t0 = Clock::now();
     const auto counted = [&](std::size_t done, std::size_t total) {
       progress(control, Step::kConnectivity, done, total,
                "pool: connectivity " + std::to_string(done) + "/" + std::to_string(total));
     };
-    auto any = [](const std::vector<char>& mask) { return std::find(mask.begin(), mask.end(), 1) != mask.end(); };
     // A pool that ends early: its times so far.
     auto ended = [&](Step step, Clock::time_point since) {
       next.times.at(step) += seconds_since(since);
       r.times = next.times;
-      r.pool.seconds = r.times.total();
       return r;
     };
     if (!guarded(r, Step::kConnectivity, [&] {
-          if (any(plain))
-            connect_again(*builder_, next.input, next.processed, next.configurations, next.connectivity, plain, search,
-                          counted);
-          if (any(checked))
-            connect_again(*checked_builder_, next.input, next.processed, next.configurations, next.connectivity,
-                          checked, search, counted);
+          r.pool.kept_as_were = connect_extended(next, base, extended, search, counted);
         }))
       return ended(Step::kConnectivity, t0);
-    for (std::size_t c = 0; c < m; ++c) {
-      if (!plain[c] && !checked[c]) continue;
-      ++r.pool.contours;
-      if (next.connectivity.finished[c] && next.connectivity.reasons[c].empty()) {
-        summarise_connectivity(next, c);
-        continue;
-      }
-      ++r.pool.kept_as_were;
-      next.configurations.a[c] = base.configurations.a[c];
-      next.configurations.b[c] = base.configurations.b[c];
-      next.connectivity.forward[c] = base.connectivity.forward[c];
-      next.connectivity.backward[c] = base.connectivity.backward[c];
-      next.connectivity.finished[c] = base.connectivity.finished[c];
-      next.connectivity.reasons[c] = base.connectivity.reasons[c];
-    }
+    r.pool.contours = static_cast<std::size_t>(std::count(extended.begin(), extended.end(), 1));
     if (const Interruption why = search.check(); why != Interruption::kNone) {
       interrupted(r, why, Step::kConnectivity);
       r.status = status_of(why);
@@ -667,15 +635,7 @@ class Planner {
     }
     next.times.at(Step::kConnectivity) = seconds_since(t0);
     t0 = Clock::now();
-    if (!guarded(r, Step::kSolve, [&] {
-          next.graph = build_config_graph(metric_, next.input, next.planned, next.configurations, next.connectivity,
-                                          options_.threads, control.stop);
-          if (next.graph) {
-            next.identity = instance_identity(*next.graph, metric_.name());
-            next.bound = bound_of(*next.graph, search);
-          }
-        }))
-      return ended(Step::kSolve, t0);
+    if (!guarded(r, Step::kSolve, [&] { build_graph(next, control, search); })) return ended(Step::kSolve, t0);
     if (!next.graph) {
       interrupted(r, control.stop.check(), Step::kSolve);
       r.status = status_of(r.interrupted);
@@ -690,7 +650,6 @@ class Planner {
     PlanResult out = solve_run(next, control, search);
     out.entry_points.order = base.entry_points.order;
     out.pool = r.pool;
-    out.pool.seconds = out.times.total();
     return out;
   }
 
@@ -952,11 +911,8 @@ class Planner {
   template <class Warm>
   gtsp::Solution search_again(PreparedType& next, const PlanControl& control, const StopCondition& search,
                               Warm&& warm) const {
-    next.graph = build_config_graph(metric_, next.input, next.planned, next.configurations, next.connectivity,
-                                    options_.threads, control.stop);
+    build_graph(next, control, search);
     if (!next.graph) return {};
-    next.identity = instance_identity(*next.graph, metric_.name());
-    next.bound = bound_of(*next.graph, search);
     gtsp::SolverOptions again = config_solver_options(options_, *next.graph, search);
     again.warm_start = warm(*next.graph);
     again.progress = solve_progress(control);
@@ -1210,7 +1166,7 @@ class Planner {
       // The configurations added, the contours that got some connected again.
       t0 = Clock::now();
       PreparedType next = *cur;
-      std::vector<char> plain(m, 0), checked(m, 0);
+      std::vector<char> extended(m, 0);
       for (const int ci : next.planned) {
         const auto c = static_cast<std::size_t>(ci);
         if (more.a[c].empty() && more.b[c].empty()) continue;
@@ -1218,37 +1174,15 @@ class Planner {
         auto& b = next.configurations.b[c];
         a.insert(a.end(), more.a[c].begin(), more.a[c].end());
         b.insert(b.end(), more.b[c].begin(), more.b[c].end());
-        (next.contours[c].checked_while_processing ? checked : plain)[c] = 1;
+        extended[c] = 1;
       }
       // Within step 4 (a callback sees the steps in order): the ladders built again, counted.
       const auto counted = [&](std::size_t done, std::size_t total) {
         progress(control, Step::kSolve, done, total,
                  "refinement: connectivity " + std::to_string(done) + "/" + std::to_string(total));
       };
-      auto any = [](const std::vector<char>& mask) { return std::find(mask.begin(), mask.end(), 1) != mask.end(); };
-      if (!guarded(r, Step::kConnectivity, [&] {
-            if (any(plain))
-              connect_again(*builder_, next.input, next.processed, next.configurations, next.connectivity, plain,
-                            search, counted);
-            if (any(checked))
-              connect_again(*checked_builder_, next.input, next.processed, next.configurations, next.connectivity,
-                            checked, search, counted);
-          }))
+      if (!guarded(r, Step::kConnectivity, [&] { connect_extended(next, *cur, extended, search, counted); }))
         return false;
-      // A contour whose new connectivity was stopped or lost every pair keeps what it had.
-      for (std::size_t c = 0; c < m; ++c) {
-        if (!plain[c] && !checked[c]) continue;
-        if (next.connectivity.finished[c] && next.connectivity.reasons[c].empty()) {
-          summarise_connectivity(next, c);
-          continue;
-        }
-        next.configurations.a[c] = cur->configurations.a[c];
-        next.configurations.b[c] = cur->configurations.b[c];
-        next.connectivity.forward[c] = cur->connectivity.forward[c];
-        next.connectivity.backward[c] = cur->connectivity.backward[c];
-        next.connectivity.finished[c] = cur->connectivity.finished[c];
-        next.connectivity.reasons[c] = cur->connectivity.reasons[c];
-      }
       r.times.at(Step::kConnectivity) += seconds_since(t0);
       if (search.check() != Interruption::kNone) break;
 
@@ -1575,6 +1509,50 @@ class Planner {
       conn.reasons[c] = std::move(fresh.reasons[c]);
     }
     drop_too_fast(conn, configs, processed, &mask);
+  }
+
+  // The contours marked in `extended`, whose configuration sets in `next` extend those of `before`, connected
+  // again with the builder each was built with (every filter for one rebuilt in step 3b); a contour whose new
+  // connectivity was stopped or lost every pair gets `before`'s sets and connectivity back. Returns how many
+  // did.
+  std::size_t connect_extended(PreparedType& next, const PreparedType& before, const std::vector<char>& extended,
+                               const StopCondition& stop,
+                               const std::function<void(std::size_t, std::size_t)>& counted) const {
+    const std::size_t m = extended.size();
+    std::vector<char> plain(m, 0), checked(m, 0);
+    for (std::size_t c = 0; c < m; ++c)
+      if (extended[c]) (next.contours[c].checked_while_processing ? checked : plain)[c] = 1;
+    auto any = [](const std::vector<char>& mask) { return std::find(mask.begin(), mask.end(), 1) != mask.end(); };
+    if (any(plain))
+      connect_again(*builder_, next.input, next.processed, next.configurations, next.connectivity, plain, stop, counted);
+    if (any(checked))
+      connect_again(*checked_builder_, next.input, next.processed, next.configurations, next.connectivity, checked,
+                    stop, counted);
+    std::size_t restored = 0;
+    for (std::size_t c = 0; c < m; ++c) {
+      if (!extended[c]) continue;
+      if (next.connectivity.finished[c] && next.connectivity.reasons[c].empty()) {
+        summarise_connectivity(next, c);
+        continue;
+      }
+      ++restored;
+      next.configurations.a[c] = before.configurations.a[c];
+      next.configurations.b[c] = before.configurations.b[c];
+      next.connectivity.forward[c] = before.connectivity.forward[c];
+      next.connectivity.backward[c] = before.connectivity.backward[c];
+      next.connectivity.finished[c] = before.connectivity.finished[c];
+      next.connectivity.reasons[c] = before.connectivity.reasons[c];
+    }
+    return restored;
+  }
+
+  // `next`'s E-GTSP, identity and bound (the graph stays null when the hard stop cut its build).
+  void build_graph(PreparedType& next, const PlanControl& control, const StopCondition& search) const {
+    next.graph = build_config_graph(metric_, next.input, next.planned, next.configurations, next.connectivity,
+                                    options_.threads, control.stop);
+    if (!next.graph) return;
+    next.identity = instance_identity(*next.graph, metric_.name());
+    next.bound = bound_of(*next.graph, search);
   }
 
   // With acceleration limits: removes from `conn` (the contours marked in `only`, or all) the reachable pairs

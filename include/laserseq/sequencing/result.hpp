@@ -178,14 +178,14 @@ struct RunSummary {
   bool pooled = false;
 };
 
-/// The pool of the runs (PlanOptions::pool_runs): what it added to the kept run's instance.
+/// The pool of the runs (PlanOptions::pool_runs): what it added to the kept run's instance (its time and
+/// plan are its RunSummary's, PlanResult::runs.back()).
 struct PoolSummary {
   std::size_t configurations = 0;  ///< configurations of the runs' plans added to the kept run's sets
   /// Configurations not added: their run processed the closed contour from another entry point.
   std::size_t other_points = 0;
   std::size_t contours = 0;        ///< contours connected again (they got configurations)
   std::size_t kept_as_were = 0;    ///< of them, those whose new connectivity was stopped or lost every pair
-  double seconds = 0;              ///< wall time of the pool (its steps' times, StepTimes::total)
 };
 
 /// The result of a planning run. Plain data.
