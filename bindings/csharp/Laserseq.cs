@@ -132,6 +132,8 @@ internal static class Native {
   [DllImport(Lib, CallingConvention = Cdecl)]
   internal static extern Status ls_options_set_pool_runs(IntPtr o, int v, out IntPtr e);
   [DllImport(Lib, CallingConvention = Cdecl)]
+  internal static extern Status ls_options_set_entry_joint(IntPtr o, int v, out IntPtr e);
+  [DllImport(Lib, CallingConvention = Cdecl)]
   internal static extern Status ls_options_set_entry_choice(IntPtr o, long rounds, long alternatives, out IntPtr e);
   [DllImport(Lib, CallingConvention = Cdecl)]
   internal static extern Status ls_options_set_iterations(IntPtr o, long v, out IntPtr e);
@@ -285,6 +287,9 @@ public sealed class Options : IDisposable {
   public long Runs { set { Set<long>(Native.ls_options_set_runs, value); } }
   /// <summary>With Runs above 1: the runs pooled, the pooled plan kept where better (--pool).</summary>
   public bool PoolRuns { set { Set<int>(Native.ls_options_set_pool_runs, value ? 1 : 0); } }
+  /// <summary>Step 4b: true, every contour's entry points in one E-GTSP the search chooses from; false, per contour
+  /// the cheapest between its neighbours in the tour (--entry-mode joint|greedy).</summary>
+  public bool EntryJoint { set { Set<int>(Native.ls_options_set_entry_joint, value ? 1 : 0); } }
   /// <summary>Step 4b: rounds of choosing closed contours' entry points again, and the other points tried per
   /// contour and round (--entry-rounds, --entry-alternatives).</summary>
   public void EntryChoice(long rounds, long alternatives) {

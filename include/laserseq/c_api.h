@@ -220,6 +220,11 @@ LS_API ls_status ls_options_set_chains(ls_options* options, int64_t chains, ls_e
 LS_API ls_status ls_options_set_entry_choice(ls_options* options, int64_t rounds, int64_t alternatives,
                                              ls_error** error);
 /**
+ * Step 4b: non-zero, every contour's entry points side by side in one E-GTSP that the search chooses from
+ * (--entry-mode joint); 0, per contour the cheapest between its neighbours in the tour (--entry-mode greedy).
+ */
+LS_API ls_status ls_options_set_entry_joint(ls_options* options, int joint, ls_error** error);
+/**
  * Step 4c: rounds of refining the tour's configurations within their redundancy, connecting them and searching
  * again, 0 … 64; 0 none (--refine; default 2).
  */

@@ -179,11 +179,15 @@ void print_summary(const sequencing::PlanResult& r, double wall) {
               r.plan.solver.name.c_str(), static_cast<long long>(r.solver.iterations),
               r.plan.solver.name == "memetic" ? "generations" : "kicks", r.solver.time_to_best, r.solver.time_total,
               gtsp::to_string(r.solver.stop_reason), r.verification.rounds, r.verification.rounds == 1 ? "" : "s");
-  if (r.entry_choice.rounds > 0)
-    std::printf("  entry points      %zu round%s (%zu kept), %zu contour trials, %zu entry points moved, objective %.4f "
-                "-> %.4f, %.3f s\n",
+  if (r.entry_choice.rounds > 0) {
+    const std::string joint = r.entry_choice.candidates > 0
+                                  ? ", joint: " + std::to_string(r.entry_choice.candidates) + " entry points in its last E-GTSP"
+                                  : std::string();
+    std::printf("  entry points      %zu round%s (%zu kept), %zu contour trials%s, %zu entry points moved, objective "
+                "%.4f -> %.4f, %.3f s\n",
                 r.entry_choice.rounds, r.entry_choice.rounds == 1 ? "" : "s", r.entry_choice.kept, r.entry_choice.tried,
-                r.entry_choice.moved, r.entry_choice.before, r.entry_choice.after, r.entry_choice.seconds);
+                joint.c_str(), r.entry_choice.moved, r.entry_choice.before, r.entry_choice.after, r.entry_choice.seconds);
+  }
   if (!r.runs.empty()) {
     const auto& kept = r.runs[r.chosen_run];
     const std::size_t made = static_cast<std::size_t>(
@@ -442,6 +446,12 @@ Command add_plan_command(CLI::App& app) {
                   "with the neighbours' robot poses held there; 0 … 64)")
       ->check(CLI::Range(std::size_t{0}, std::size_t{64}))
       ->capture_default_str();
+  sub->add_option_function<std::string>(
+         "--entry-mode", [&a](const std::string& v) { a.options.entry_choice.joint = v == "joint"; },
+         "Entry choice: joint (every contour's entry points side by side in one E-GTSP, the search chooses) or "
+         "greedy (per contour the cheapest between its neighbours in the tour, then the search)")
+      ->check(CLI::IsMember({"joint", "greedy"}))
+      ->default_str(sequencing::PlanOptions{}.entry_choice.joint ? "joint" : "greedy");
   sub->add_option("--refine", a.options.refinement.rounds,
                   "Rounds of refining the tour's configurations within their redundancy, connecting them and "
                   "searching again (0: none; 0 … 64)")

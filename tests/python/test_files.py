@@ -61,6 +61,15 @@ def test_entry_choice_from_files(tmp_path, sheet):
     assert r.check().ok
     with pytest.raises(laserseq.Error, match="entry_choice: alternatives"):
         laserseq.plan(tmp_path / "contours.json", tmp_path / "cell.json", **dict(options, entry_alternatives=65))
+    # Both modes: the joint one reports the entry points of its last E-GTSP, the greedy one none.
+    for mode in ("joint", "greedy"):
+        m = laserseq.plan(tmp_path / "contours.json", tmp_path / "cell.json", **dict(options, entry_mode=mode))
+        assert m.ok, m.message
+        assert (m.entry_choice["candidates"] > 0) == (mode == "joint")
+        assert m.entry_choice["after"] <= m.entry_choice["before"]
+        assert m.check().ok
+    with pytest.raises(ValueError, match="entry_mode"):
+        laserseq.plan(contours, cell, **dict(options, entry_mode="both"))
 
 
 def test_runs_keep_the_best(sheet):

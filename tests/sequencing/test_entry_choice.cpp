@@ -3,7 +3,8 @@
 // own cost, `held_configurations` against forward kinematics and the incidence recomputed, the alternatives'
 // σ spread and new in every round — and through the pipeline: the plan passes the independent checker at
 // the entry points it chose, costs no more than step 1's points give, and is the same on 1 and 2 threads;
-// bad options are named.
+// bad options are named. The joint choice (EntryChoiceOptions::joint): its block-diagonal reachability by
+// brute force, its graph builder against the connectivity's, and its plan checked and the same on 1 and 2 threads.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -18,6 +19,8 @@
 #include <optional>
 #include <set>
 #include <string>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "sequencing/plan_compare.hpp"
@@ -158,12 +161,14 @@ TEST(EntryChoice, PipelinePlanIsCheckedAtItsEntryPointsNoWorseAndReproducible) {
   ASSERT_TRUE(base.ok()) << base.message;
   EXPECT_EQ(base.entry_choice.rounds, 0u);
 
-  const auto o = small_options(2);
+  auto o = small_options(2);
+  o.entry_choice.joint = false;  // the greedy choice (the joint one: the test below)
   const ls::PlanResult r = CellPlanning(s.cell, s.w.contours, o).plan();
   ASSERT_TRUE(r.ok()) << r.message;
   EXPECT_GE(r.entry_choice.rounds, 1u);
   EXPECT_LE(r.entry_choice.kept, r.entry_choice.rounds);
   EXPECT_GT(r.entry_choice.tried, 0u);
+  EXPECT_EQ(r.entry_choice.candidates, 0u);  // no joint E-GTSP
   EXPECT_LE(r.tour_cost, base.tour_cost + 1e-12);
   if (base.verification.rounds == 1) {
     EXPECT_NEAR(r.entry_choice.before, base.tour_cost, 1e-12);  // its first search is the plain run's
@@ -208,6 +213,115 @@ TEST(EntryChoice, PipelinePlanIsCheckedAtItsEntryPointsNoWorseAndReproducible) {
   EXPECT_LE(r3.tour_cost, r.tour_cost + 1e-12);
   const auto check3 = ls::check_plan(r3.plan, s.w.contours, s.cell);
   EXPECT_TRUE(check3.ok()) << check3.summary();
+}
+
+TEST(EntryChoice, BlockDiagonalReachabilityByBruteForce) {
+  laserseq::Rng rng(5);
+  for (int trial = 0; trial < 100; ++trial) {
+    std::vector<ls::ReachBits> blocks(1 + rng.below(4));
+    for (auto& b : blocks) {
+      b.entries = rng.below(5);  // an empty block too
+      b.exits = 1 + rng.below(5);
+      b.bits.resize(b.entries * b.exits);
+      for (auto& x : b.bits) x = rng.below(2) ? 1 : 0;
+    }
+    const ls::ReachBits d = ls::block_diagonal(blocks);
+    // Each entry and exit of d by brute force: which block it is in, at which index.
+    std::vector<std::pair<std::size_t, std::size_t>> entry, exit;
+    for (std::size_t k = 0; k < blocks.size(); ++k) {
+      for (std::size_t e = 0; e < blocks[k].entries; ++e) entry.emplace_back(k, e);
+      for (std::size_t x = 0; x < blocks[k].exits; ++x) exit.emplace_back(k, x);
+    }
+    ASSERT_EQ(d.entries, entry.size());
+    ASSERT_EQ(d.exits, exit.size());
+    ASSERT_EQ(d.bits.size(), d.entries * d.exits);
+    for (std::size_t e = 0; e < d.entries; ++e)
+      for (std::size_t x = 0; x < d.exits; ++x) {
+        const bool want = entry[e].first == exit[x].first && blocks[entry[e].first](entry[e].second, exit[x].second);
+        EXPECT_EQ(d(e, x), want) << "trial " << trial << " entry " << e << " exit " << x;
+      }
+  }
+}
+
+TEST(EntryChoice, GraphFromReachabilityIsTheConnectivitysGraph) {
+  const Sheet& s = sheet();
+  CellPlanning planning(s.cell, s.w.contours, small_options(0));
+  const auto p = planning.prepare();
+  ASSERT_EQ(p.status, ls::PlanStatus::kOk) << p.message;
+  const auto& metric = p.graph->metric;
+  const auto& conn = p.connectivity;
+  const auto g = ls::build_config_graph_from<std::decay_t<decltype(metric)>>(
+      metric, std::span<const laserseq::geometry::Contour>(p.input), std::span<const int>(p.planned),
+      p.configurations.a, p.configurations.b,
+      [&](std::size_t c) {
+        return std::pair<ls::ReachBits, ls::ReachBits>{
+            ls::reach_bits(conn.forward[c]->matrix()),
+            p.input[c].closed() ? ls::ReachBits{} : ls::reach_bits(conn.backward[c]->matrix())};
+      },
+      1);
+  ASSERT_TRUE(g);
+  ASSERT_EQ(g->node_count(), p.graph->node_count());
+  EXPECT_EQ(g->clusters, p.graph->clusters);
+  EXPECT_EQ(g->penalty, p.graph->penalty);
+  laserseq::Rng rng(2);
+  for (int k = 0; k < 20000; ++k) {
+    const int i = static_cast<int>(rng.below(static_cast<std::uint64_t>(g->node_count())));
+    const int j = static_cast<int>(rng.below(static_cast<std::uint64_t>(g->node_count())));
+    if (i != j) {
+      ASSERT_EQ(g->cost(i, j), p.graph->cost(i, j)) << i << " → " << j;
+    }
+  }
+  // Sets and reachability that do not match are refused, naming the contour.
+  const int c0 = p.planned.front();
+  try {
+    (void)ls::build_config_graph_from<std::decay_t<decltype(metric)>>(
+        metric, std::span<const laserseq::geometry::Contour>(p.input), std::span<const int>(p.planned),
+        p.configurations.a, p.configurations.b,
+        [&](std::size_t) { return std::pair<ls::ReachBits, ls::ReachBits>{}; }, 1);
+    FAIL() << "no error";
+  } catch (const laserseq::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("contour " + std::to_string(c0)), std::string::npos) << e.what();
+  }
+}
+
+TEST(EntryChoice, JointChoiceIsCheckedAtItsEntryPointsAndReproducible) {
+  const Sheet& s = sheet();
+  const auto o = small_options(2);  // the joint choice is the default
+  ASSERT_TRUE(o.entry_choice.joint);
+  const ls::PlanResult r = CellPlanning(s.cell, s.w.contours, o).plan();
+  ASSERT_TRUE(r.ok()) << r.message;
+  ASSERT_GE(r.entry_choice.kept, 1u);
+  EXPECT_LT(r.entry_choice.after, r.entry_choice.before);
+  EXPECT_LE(r.tour_cost, r.entry_choice.before + 1e-12);
+  // The last round's E-GTSP held, per contour tried, its present point and up to `alternatives` others.
+  EXPECT_GT(r.entry_choice.candidates, 0u);
+  EXPECT_LE(r.entry_choice.candidates, r.entry_choice.tried * (o.entry_choice.alternatives + 1));
+  EXPECT_GE(r.entry_choice.moved, 1u);
+  std::size_t closed = 0;
+  for (const auto& t : r.plan.sequence) {
+    std::size_t c = 0;
+    while (c < s.w.contours.size() && s.w.contours[c].id() != t.contour) ++c;
+    ASSERT_LT(c, s.w.contours.size());
+    if (!s.w.contours[c].closed()) continue;
+    ++closed;
+    EXPECT_EQ(t.entry_sigma, r.entry_points.sigma[c]);
+    EXPECT_EQ(t.entry_sigma, r.contours[c].entry_sigma);
+  }
+  EXPECT_GE(closed, r.entry_choice.moved);
+  // The independent checker: the spot on the contour from the entry points the search chose, every limit.
+  const auto check = ls::check_plan(r.plan, s.w.contours, s.cell);
+  EXPECT_TRUE(check.ok()) << check.summary();
+  ASSERT_TRUE(r.bound.computed());
+  EXPECT_LE(r.bound.value, r.tour_cost + 1e-9);
+
+  // Two threads: the same plan.
+  auto o2 = o;
+  o2.threads = 2;
+  const ls::PlanResult r2 = CellPlanning(s.cell, s.w.contours, o2).plan();
+  ASSERT_TRUE(r2.ok()) << r2.message;
+  laserseq::testing::expect_same_plan(r.plan, r2.plan);
+  EXPECT_EQ(r.entry_choice.after, r2.entry_choice.after);
+  EXPECT_EQ(r.entry_choice.candidates, r2.entry_choice.candidates);
 }
 
 TEST(EntryChoice, BadOptionsAreNamed) {

@@ -117,9 +117,9 @@ laserseq_add_cli_test(cli_plan_import_refined_tour 1 "sheet-refined\\.tour: the 
   plan --contours ${sheet}/contours.json --cell ${sheet}/cell.json ${small_sizes} --seed 3
   --import-tour ${plandir}/sheet-refined.tour)
 set_tests_properties(cli_plan_import_refined_tour PROPERTIES FIXTURES_REQUIRED refined_tour TIMEOUT 300)
-# Step 4b, the entry points chosen again: its summary line, and a plan that the checker passes (the spot on
+# Step 4b, the entry points chosen again (jointly, the default): its summary line, and a plan that the checker passes (the spot on
 # the contours from the entry points the plan says).
-laserseq_add_cli_test(cli_plan_entry_choice 0 "entry points +1 round \\(1 kept\\).*check: plan OK"
+laserseq_add_cli_test(cli_plan_entry_choice 0 "entry points +1 round \\(1 kept\\), [0-9]+ contour trials, joint: [0-9]+ entry points in its last E-GTSP.*check: plan OK"
   plan --contours ${sheet}/contours.json --cell ${sheet}/cell.json ${small_sizes} --seed 3 --refine 0
   --entry-rounds 1 --entry-alternatives 4 --out ${plandir}/sheet-entry-plan.json --svg ${plandir}/sheet-entry-plan.svg)
 set_tests_properties(cli_plan_entry_choice PROPERTIES TIMEOUT 300)
@@ -133,6 +133,8 @@ laserseq_add_cli_test(cli_plan_pool_one_run 1 "--pool needs --runs of at least 2
   plan --contours ${sheet}/contours.json --cell ${sheet}/cell.json --pool)
 laserseq_add_cli_test(cli_plan_entry_choice_bad 1 "--entry-alternatives: Value 65 not in range"
   plan --contours ${sheet}/contours.json --cell ${sheet}/cell.json --entry-alternatives 65)
+laserseq_add_cli_test(cli_plan_entry_mode_bad 1 "--entry-mode: both not in \\{joint,greedy\\}"
+  plan --contours ${sheet}/contours.json --cell ${sheet}/cell.json --entry-mode both)
 # The tour of seed 3 imported into a run of seed 4: its NAME carries the other instance's identity.
 laserseq_add_cli_test(cli_plan_import_tour_other_instance 1 "sheet\\.tour: the tour is of another E-GTSP"
   plan --contours ${sheet}/contours.json --cell ${sheet}/cell.json ${small_sizes} --seed 4

@@ -18,6 +18,7 @@
 #include <memory>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "laserseq/core/detail/parallel.hpp"
@@ -35,17 +36,17 @@
 
 namespace laserseq::sequencing {
 
-/// The configuration E-GTSP over the contours `planned` (indices into `input`, each with configurations
-/// and a finished connectivity), their configurations and connectivity, under `metric` (see transform.hpp
-/// for the nodes, clusters and costs). The penalty's bound takes O(n) metric evaluations for a metric that
-/// declares kMonotone, else every exit → entry pair on `threads` workers. Returns null when `stop` stopped
-/// that bound; throws laserseq::Error when the metric gives a negative or non-finite value.
-template <class Metric, class System>
-std::shared_ptr<const ConfigGraph<typename System::Config, Metric>> build_config_graph(
+/// The configuration E-GTSP over the contours `planned` (indices into `input`) with their configuration
+/// sets `a` and `b` (per contour, as ConfigurationSets lays them out) and `reach(c)`, contour c's reachability
+/// as a pair of ReachBits (from end A; from end B, used for an open contour only): what build_config_graph
+/// does with a connectivity's matrices, and step 4b with several entry points' sets side by side (their
+/// reachability block-diagonal). The penalty as in build_config_graph. Returns null when `stop` stopped
+/// the penalty's bound; throws laserseq::Error when the metric gives a negative or non-finite value.
+template <class Metric, class Config, class Reach>
+std::shared_ptr<const ConfigGraph<Config, Metric>> build_config_graph_from(
     const Metric& metric, std::span<const geometry::Contour> input, std::span<const int> planned,
-    const ConfigurationSets<typename System::Config>& configs, const ConnectivitySet<System>& connectivity,
+    const std::vector<std::vector<Config>>& a, const std::vector<std::vector<Config>>& b, Reach&& reach,
     unsigned threads, const StopCondition& stop = {}) {
-  using Config = typename System::Config;
   auto g = std::make_shared<ConfigGraph<Config, Metric>>(metric);
   const std::size_t m = input.size();
   g->open.assign(m, false);
@@ -53,11 +54,13 @@ std::shared_ptr<const ConfigGraph<typename System::Config, Metric>> build_config
   g->from_b.resize(m);
   for (const int ci : planned) {
     const auto c = static_cast<std::size_t>(ci);
-    if (c >= m || !connectivity.forward[c] || !connectivity.finished[c])
-      throw Error("build_config_graph: contour " + std::to_string(ci) + " has no finished connectivity");
     const bool open = !input[c].closed();
-    g->add_contour(ci, open, reach_bits(connectivity.forward[c]->matrix()),
-                   open ? reach_bits(connectivity.backward[c]->matrix()) : ReachBits{}, configs.a[c], configs.b[c]);
+    auto [ra, rb] = reach(c);
+    if (ra.entries != a[c].size() || ra.exits != b[c].size() ||
+        (open && (rb.entries != b[c].size() || rb.exits != a[c].size())))
+      throw Error("build_config_graph: contour " + std::to_string(ci) +
+                  "'s reachability does not match its configuration sets");
+    g->add_contour(ci, open, std::move(ra), open ? std::move(rb) : ReachBits{}, a[c], b[c]);
   }
   g->add_free_node();
 
@@ -106,6 +109,33 @@ std::shared_ptr<const ConfigGraph<typename System::Config, Metric>> build_config
   }
   g->penalty = static_cast<double>(planned.size() + 1) * g->max_metric + 1.0;
   return g;
+}
+
+/// The configuration E-GTSP over the contours `planned` (indices into `input`, each with configurations
+/// and a finished connectivity), their configurations and connectivity, under `metric` (see transform.hpp
+/// for the nodes, clusters and costs). The penalty's bound takes O(n) metric evaluations for a metric that
+/// declares kMonotone, else every exit → entry pair on `threads` workers. Returns null when `stop` stopped
+/// that bound; throws laserseq::Error when the metric gives a negative or non-finite value.
+template <class Metric, class System>
+std::shared_ptr<const ConfigGraph<typename System::Config, Metric>> build_config_graph(
+    const Metric& metric, std::span<const geometry::Contour> input, std::span<const int> planned,
+    const ConfigurationSets<typename System::Config>& configs, const ConnectivitySet<System>& connectivity,
+    unsigned threads, const StopCondition& stop = {}) {
+  const std::size_t m = input.size();
+  for (const int ci : planned) {
+    const auto c = static_cast<std::size_t>(ci);
+    if (c >= m || !connectivity.forward[c] || !connectivity.finished[c] ||
+        (!input[c].closed() && !connectivity.backward[c]))
+      throw Error("build_config_graph: contour " + std::to_string(ci) + " has no finished connectivity");
+  }
+  return build_config_graph_from(
+      metric, input, planned, configs.a, configs.b,
+      [&](std::size_t c) {
+        return std::pair<ReachBits, ReachBits>{
+            reach_bits(connectivity.forward[c]->matrix()),
+            input[c].closed() ? ReachBits{} : reach_bits(connectivity.backward[c]->matrix())};
+      },
+      threads, stop);
 }
 
 /// A first tour in the order of step 1's Cartesian tour (`order`, contour indices): the free node, then

@@ -223,6 +223,14 @@ struct EntryChoiceOptions {
   /// Entry points tried per closed contour and round besides its present one (each costs a sampling and a
   /// connectivity build of the contours tried). 0: only the present one, with the neighbours' poses held.
   std::size_t alternatives = 3;
+  /// How a round chooses. true (the default): every variant of every contour tried goes into one E-GTSP side
+  /// by side (a contour's sets are its variants' sets one after another, its reachability block-diagonal: a
+  /// pair never mixes two entry points), which the search solves from the tour's order; each contour is then
+  /// planned at the variant its tour takes. The search sees every contour's candidates at once, so it can
+  /// move the order and neighbours together. false: per contour, the variant whose best pair is cheapest
+  /// between its neighbours in the tour, taken greedily by gain (no two neighbours in the tour), then the
+  /// search (docs/design.md, "Step 4b", measures the two).
+  bool joint = true;
 
   /// Throws laserseq::Error naming `where` and the field for a value out of range.
   void validate(std::string_view where = "EntryChoiceOptions") const {

@@ -945,15 +945,6 @@ class Planner {
       ConfigurationSets<Config> configs;
       ConnectivitySet<System> conn;
     };
-    // Per contour the best variant so far.
-    struct Winner {
-      double cost = std::numeric_limits<double>::infinity();
-      double sigma = 0;
-      std::optional<geometry::Contour> path;
-      std::vector<Config> a, b;
-      std::optional<connectivity::ContourConnectivity<System>> forward;
-      bool checked = false;
-    };
     auto any = [](const std::vector<char>& mask) { return std::find(mask.begin(), mask.end(), 1) != mask.end(); };
     for (std::size_t round = 0; round < eo.rounds; ++round) {
       if (search.check() != Interruption::kNone || !(best.cost < cur->graph->penalty)) break;
@@ -975,7 +966,8 @@ class Planner {
       if (!any(tried)) break;
       ++summary.rounds;
       summary.tried += static_cast<std::size_t>(std::count(tried.begin(), tried.end(), 1));
-      std::vector<Winner> win(m);
+      std::vector<EntryVariant> win(m);                // greedy: per contour the best variant so far
+      std::vector<std::vector<EntryVariant>> blocks(m);  // joint: per contour every variant built
       for (std::size_t v = 0; v <= eo.alternatives; ++v) {
         auto t0 = Clock::now();
         Variant var{cur->processed, {}, {}};
@@ -1053,6 +1045,12 @@ class Planner {
         for (std::size_t c = 0; c < m; ++c) {
           if (!(plain[c] || checked[c]) || !var.conn.finished[c] || !var.conn.reasons[c].empty() || !var.conn.forward[c])
             continue;
+          if (eo.joint) {
+            blocks[c].push_back(EntryVariant{0, sigma[c], var.processed.forward[c], std::move(var.configs.a[c]),
+                                             std::move(var.configs.b[c]), std::move(var.conn.forward[c]),
+                                             checked[c] != 0, v == 0});
+            continue;
+          }
           const auto& f = *var.conn.forward[c];
           double cost = 0;
           if (!guarded(r, Step::kSolve, [&] {
@@ -1062,7 +1060,7 @@ class Planner {
                                   nb.before[c], nb.after[c]);
               }))
             return false;
-          Winner& w = win[c];
+          EntryVariant& w = win[c];
           if (!(cost < w.cost)) continue;
           w.cost = cost;
           w.sigma = sigma[c];
@@ -1074,52 +1072,54 @@ class Planner {
         }
       }
       if (search.check() != Interruption::kNone) break;
-      // The winners that gain, greedily by gain, no two neighbours in the tour.
-      std::vector<std::size_t> gainers;
-      for (std::size_t c = 0; c < m; ++c)
-        if (tried[c] && win[c].cost < now[c] * (1 - 1e-9)) gainers.push_back(c);
-      std::stable_sort(gainers.begin(), gainers.end(), [&](std::size_t x, std::size_t y) {
-        return now[x] - win[x].cost > now[y] - win[y].cost;
-      });
-      std::vector<char> taken(m, 0);
-      auto neighbour_taken = [&](std::size_t c) {
-        const int at = nb.position[c];
-        for (const int d : {at - 1, at + 1})
-          if (d >= 0 && d < static_cast<int>(nb.order.size()) && taken[static_cast<std::size_t>(nb.order[static_cast<std::size_t>(d)])])
-            return true;
-        return false;
-      };
       PreparedType next = *cur;
       std::size_t moved = 0;
-      for (const std::size_t c : gainers) {
-        if (neighbour_taken(c)) continue;
-        taken[c] = 1;
-        Winner& w = win[c];
-        if (w.sigma != next.entry_points.sigma[c]) ++moved;
-        next.entry_points.sigma[c] = w.sigma;
-        next.contours[c].entry_sigma = w.sigma;
-        next.processed.forward[c] = *w.path;
-        next.processed.backward[c] = std::move(*w.path);
-        next.configurations.a[c] = std::move(w.a);
-        next.configurations.b[c] = std::move(w.b);
-        next.connectivity.forward[c] = std::move(w.forward);
-        next.connectivity.finished[c] = 1;
-        next.connectivity.reasons[c].clear();
-        if (w.checked) next.contours[c].checked_while_processing = true;
-        summarise_connectivity(next, c);
-      }
-      if (!any(taken)) break;
-
-      // Its E-GTSP, bound and search from the tour's order.
-      const auto t0 = Clock::now();
       gtsp::Solution sol;
       const std::vector<std::size_t> order(nb.order.begin(), nb.order.end());
-      if (!guarded(r, Step::kSolve, [&] {
-            sol = search_again(next, control, search,
-                               [&](const Graph& g) { return ordered_warm_start(g, next.planned, order, m); });
-          }))
-        return false;
-      r.times.at(Step::kSolve) += seconds_since(t0);
+      if (eo.joint) {
+        // Every variant of every contour tried in one E-GTSP, searched from the tour's order.
+        for (std::size_t c = 0; c < m; ++c)
+          if (!blocks[c].empty() && !blocks[c].front().present)  // the present sets failed to connect again
+            blocks[c].insert(blocks[c].begin(),
+                             EntryVariant{0, cur->entry_points.sigma[c], cur->processed.forward[c],
+                                          cur->configurations.a[c], cur->configurations.b[c],
+                                          cur->connectivity.forward[c], cur->contours[c].checked_while_processing, true});
+        if (!joint_choice(*cur, blocks, order, best.cost, control, search, r, next, sol, moved)) return false;
+        summary.candidates = 0;
+        for (const auto& bl : blocks) summary.candidates += bl.size();
+      } else {
+        // The winners that gain, greedily by gain, no two neighbours in the tour.
+        std::vector<std::size_t> gainers;
+        for (std::size_t c = 0; c < m; ++c)
+          if (tried[c] && win[c].cost < now[c] * (1 - 1e-9)) gainers.push_back(c);
+        std::stable_sort(gainers.begin(), gainers.end(), [&](std::size_t x, std::size_t y) {
+          return now[x] - win[x].cost > now[y] - win[y].cost;
+        });
+        std::vector<char> taken(m, 0);
+        auto neighbour_taken = [&](std::size_t c) {
+          const int at = nb.position[c];
+          for (const int d : {at - 1, at + 1})
+            if (d >= 0 && d < static_cast<int>(nb.order.size()) &&
+                taken[static_cast<std::size_t>(nb.order[static_cast<std::size_t>(d)])])
+              return true;
+          return false;
+        };
+        for (const std::size_t c : gainers) {
+          if (neighbour_taken(c)) continue;
+          taken[c] = 1;
+          if (commit_variant(next, c, std::move(win[c]))) ++moved;
+        }
+        if (!any(taken)) break;
+
+        // Its E-GTSP, bound and search from the tour's order.
+        const auto t0 = Clock::now();
+        if (!guarded(r, Step::kSolve, [&] {
+              sol = search_again(next, control, search,
+                                 [&](const Graph& g) { return ordered_warm_start(g, next.planned, order, m); });
+            }))
+          return false;
+        r.times.at(Step::kSolve) += seconds_since(t0);
+      }
       if (!next.graph || !(sol.cost < best.cost * (1 - 1e-9))) break;
       best = std::move(sol);
       summary.after = best.cost;
@@ -1130,6 +1130,118 @@ class Planner {
     }
     summary.seconds = seconds_since(rounds_start);
     return true;
+  }
+
+  // One variant of a closed contour in step 4b: where it is entered, the contour processed from there, its
+  // configuration sets and connectivity; `cost` is what the greedy choice judged it by (its two moves in the
+  // tour), `present` marks the contour's present point.
+  struct EntryVariant {
+    double cost = std::numeric_limits<double>::infinity();
+    double sigma = 0;
+    std::optional<geometry::Contour> path;
+    std::vector<Config> a, b;
+    std::optional<connectivity::ContourConnectivity<System>> forward;
+    bool checked = false;
+    bool present = false;
+  };
+
+  // Contour c of `next` planned from variant `w`; true when that moves its entry point.
+  static bool commit_variant(PreparedType& next, std::size_t c, EntryVariant&& w) {
+    const bool moved = w.sigma != next.entry_points.sigma[c];
+    next.entry_points.sigma[c] = w.sigma;
+    next.contours[c].entry_sigma = w.sigma;
+    next.processed.forward[c] = *w.path;
+    next.processed.backward[c] = std::move(*w.path);
+    next.configurations.a[c] = std::move(w.a);
+    next.configurations.b[c] = std::move(w.b);
+    next.connectivity.forward[c] = std::move(w.forward);
+    next.connectivity.finished[c] = 1;
+    next.connectivity.reasons[c].clear();
+    if (w.checked) next.contours[c].checked_while_processing = true;
+    summarise_connectivity(next, c);
+    return moved;
+  }
+
+  // Step 4b's joint round (EntryChoiceOptions::joint): the variants in `blocks` (per contour; none: its present
+  // sets) side by side in one E-GTSP — a contour's sets its variants' one after another, its reachability
+  // block-diagonal, so that no pair mixes two entry points — searched from `order`. When its tour costs less than
+  // `bar`, `next` (a copy of `cur`) gets per contour the variant the tour takes (`moved` counts those at another
+  // point), its E-GTSP, identity and bound, and `sol` the same tour in that E-GTSP; otherwise next.graph stays
+  // null. False when the run ends (`r` says why).
+  bool joint_choice(const PreparedType& cur, std::vector<std::vector<EntryVariant>>& blocks,
+                    std::span<const std::size_t> order, double bar, const PlanControl& control,
+                    const StopCondition& search, PlanResult& r, PreparedType& next, gtsp::Solution& sol,
+                    std::size_t& moved) const {
+    const std::size_t m = cur.input.size();
+    next.graph.reset();
+    std::vector<std::vector<Config>> a = cur.configurations.a, b = cur.configurations.b;
+    std::vector<std::vector<std::size_t>> start_a(m), start_b(m);  // where each variant's sets begin
+    for (std::size_t c = 0; c < m; ++c) {
+      if (blocks[c].empty()) continue;
+      a[c].clear();
+      b[c].clear();
+      for (const EntryVariant& v : blocks[c]) {
+        start_a[c].push_back(a[c].size());
+        start_b[c].push_back(b[c].size());
+        a[c].insert(a[c].end(), v.a.begin(), v.a.end());
+        b[c].insert(b[c].end(), v.b.begin(), v.b.end());
+      }
+    }
+    auto reach = [&](std::size_t c) {
+      if (blocks[c].empty()) {
+        const auto& bw = cur.connectivity.backward[c];
+        return std::pair<ReachBits, ReachBits>{reach_bits(cur.connectivity.forward[c]->matrix()),
+                                               cur.input[c].closed() || !bw ? ReachBits{} : reach_bits(bw->matrix())};
+      }
+      std::vector<ReachBits> each;
+      for (const EntryVariant& v : blocks[c]) each.push_back(reach_bits(v.forward->matrix()));
+      ReachBits rb = block_diagonal(each);
+      return std::pair<ReachBits, ReachBits>{std::move(rb), ReachBits{}};
+    };
+    const auto t0 = Clock::now();
+    std::shared_ptr<const Graph> joint;
+    if (!guarded(r, Step::kSolve, [&] {
+          joint = build_config_graph_from<GraphMetric>(metric_, std::span<const geometry::Contour>(cur.input),
+                                                       std::span<const int>(cur.planned), a, b, reach,
+                                                       options_.threads, control.stop);
+          if (!joint) return;
+          gtsp::SolverOptions so = config_solver_options(options_, *joint, search);
+          so.warm_start = ordered_warm_start(*joint, cur.planned, order, m);
+          so.progress = solve_progress(control);
+          sol = solve_sequence(joint, options_.sequencer, so, options_.contour_search, options_.threads);
+        }))
+      return false;
+    r.times.at(Step::kSolve) += seconds_since(t0);
+    if (!joint || !(sol.cost < bar * (1 - 1e-9))) return true;
+
+    // Per contour the variant its tour takes: the block of its entry configuration.
+    std::vector<std::size_t> taken(m, 0);
+    for (const int v : sol.tour) {
+      const auto s = static_cast<std::size_t>(v);
+      const int ci = joint->contour[s];
+      if (ci < 0 || joint->role[s] != NodeRole::kEntry || blocks[static_cast<std::size_t>(ci)].empty()) continue;
+      const auto& st = start_a[static_cast<std::size_t>(ci)];
+      const auto at = std::upper_bound(st.begin(), st.end(), static_cast<std::size_t>(joint->local[s]));
+      taken[static_cast<std::size_t>(ci)] = static_cast<std::size_t>(at - st.begin()) - 1;
+    }
+    for (std::size_t c = 0; c < m; ++c)
+      if (!blocks[c].empty() && commit_variant(next, c, std::move(blocks[c][taken[c]]))) ++moved;
+    if (!guarded(r, Step::kSolve, [&] { build_graph(next, control, search); })) return false;
+    if (!next.graph) return true;
+    // The tour in the chosen variants' E-GTSP: a node's index in its set less where its variant began.
+    return guarded(r, Step::kSolve, [&] {
+      sol.tour = same_nodes(*joint, *next.graph, sol.tour, [&](const Graph& g, std::size_t s) {
+        const auto c = static_cast<std::size_t>(g.contour[s]);
+        if (g.contour[s] < 0 || blocks[c].empty()) return g.local[s];
+        const auto& st = g.end[s] == End::kA ? start_a[c] : start_b[c];
+        return g.local[s] - static_cast<int>(st[taken[c]]);
+      });
+      const double cost = sol.tour.empty() ? std::numeric_limits<double>::infinity()
+                                           : gtsp::tour_cost(make_instance(next.graph), sol.tour);
+      if (!(std::abs(cost - sol.cost) <= 1e-9 * std::max(1.0, sol.cost)))
+        throw Error("step 4b's joint tour did not carry over to the entry points it chose (a defect)");
+      sol.cost = cost;
+    });
   }
 
   // Step 4c (PlanOptions::refinement): from `best`, a solution of `given`'s E-GTSP, per round refines the tour's
@@ -1254,17 +1366,21 @@ class Planner {
   // `tour` of `from` as the same nodes of `to` (whose configuration sets extend those of `from`: a node is
   // known by its contour, role, end and index in its set).
   static std::vector<int> same_nodes(const Graph& from, const Graph& to, std::span<const int> tour) {
+    return same_nodes(from, to, tour, [](const Graph& g, std::size_t s) { return g.local[s]; });
+  }
+  // The same, a node of `from` known by `local(from, node)` as its index in its set of `to`.
+  template <class Local>
+  static std::vector<int> same_nodes(const Graph& from, const Graph& to, std::span<const int> tour, Local&& local) {
     std::map<std::tuple<int, int, int, int>, int> index;
-    auto key = [](const Graph& g, int v) {
+    auto key = [](const Graph& g, int v, int at) {
       const auto s = static_cast<std::size_t>(v);
-      return std::tuple<int, int, int, int>{g.contour[s], static_cast<int>(g.role[s]), static_cast<int>(g.end[s]),
-                                            g.local[s]};
+      return std::tuple<int, int, int, int>{g.contour[s], static_cast<int>(g.role[s]), static_cast<int>(g.end[s]), at};
     };
-    for (int v = 0; v < to.node_count(); ++v) index.emplace(key(to, v), v);
+    for (int v = 0; v < to.node_count(); ++v) index.emplace(key(to, v, to.local[static_cast<std::size_t>(v)]), v);
     std::vector<int> out;
     out.reserve(tour.size());
     for (const int v : tour) {
-      const auto it = index.find(key(from, v));
+      const auto it = index.find(key(from, v, local(from, static_cast<std::size_t>(v))));
       if (it == index.end()) return {};  // not the same sets: no warm start
       out.push_back(it->second);
     }
@@ -1651,6 +1767,7 @@ class Planner {
       st["entry_choice_rounds"] = static_cast<double>(r.entry_choice.rounds);
       st["entry_choice_rounds_kept"] = static_cast<double>(r.entry_choice.kept);
       st["entry_choice_moved"] = static_cast<double>(r.entry_choice.moved);
+      if (r.entry_choice.candidates > 0) st["entry_choice_candidates"] = static_cast<double>(r.entry_choice.candidates);
       st["entry_choice_before"] = r.entry_choice.before;
       st["entry_choice_after"] = r.entry_choice.after;
     }

@@ -141,6 +141,9 @@ struct EntryChoiceSummary {
   std::size_t kept = 0;      ///< rounds whose search lowered the tour's cost (their instance is planned)
   std::size_t tried = 0;     ///< contours tried, summed over the rounds
   std::size_t moved = 0;     ///< contours whose entry point the kept rounds changed
+  /// EntryChoiceOptions::joint: the variants (entry points with their sets) in the last round's E-GTSP, summed
+  /// over its contours; 0 otherwise.
+  std::size_t candidates = 0;
   /// The tour's cost before the first round; NaN when no round ran.
   double before = std::numeric_limits<double>::quiet_NaN();
   /// The tour's cost after the last kept round's search; NaN when no round ran.

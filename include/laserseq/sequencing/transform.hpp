@@ -65,6 +65,26 @@ inline ReachBits reach_bits(const connectivity::Reachability& r) {
   return b;
 }
 
+/// Several entries × exits matrices side by side on the diagonal: block k's entries and exits follow block
+/// k − 1's, and an entry reaches only exits of its own block (what step 4b's joint choice gives a contour with
+/// its entry points' sets one after another: no pair mixes two entry points).
+inline ReachBits block_diagonal(std::span<const ReachBits> blocks) {
+  ReachBits d;
+  for (const ReachBits& b : blocks) {
+    d.entries += b.entries;
+    d.exits += b.exits;
+  }
+  d.bits.assign(d.entries * d.exits, 0);
+  std::size_t e0 = 0, x0 = 0;
+  for (const ReachBits& b : blocks) {
+    for (std::size_t e = 0; e < b.entries; ++e)
+      for (std::size_t x = 0; x < b.exits; ++x) d.bits[(e0 + e) * d.exits + x0 + x] = b(e, x) ? 1 : 0;
+    e0 += b.entries;
+    x0 += b.exits;
+  }
+  return d;
+}
+
 /// The nodes of the configuration E-GTSP and what their costs are computed from. Immutable once built;
 /// shared by the cost function's copies. Thread-safe to read.
 template <class Config, class Metric>
