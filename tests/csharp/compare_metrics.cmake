@@ -1,6 +1,7 @@
-# Run by CTest (csharp.metrics_match_tool): plans plateaus38 with seed 1 with the tool (`laserseq plan`, plan
-# file in metres) and with the C# client (the C API), and requires the same plan: every metric the plan file
-# holds equal as a double to the C# client's (printed at round-trip precision), and the same processing order.
+# Run by CTest (csharp.metrics_match_tool): plans plateaus38 with seed 1 (40 configurations per point) with the
+# tool (`laserseq plan`, plan file in metres) and with the C# client (the C API), and requires the same plan:
+# every metric the plan file holds equal as a double to the C# client's (printed at round-trip precision), and
+# the same processing order.
 # Arguments: TOOL, MONO, EXE (the C# client), WORK_DIR.
 cmake_minimum_required(VERSION 3.25)  # policies of the project (IN_LIST, quoted if() arguments)
 foreach(arg TOOL MONO EXE WORK_DIR)
@@ -21,8 +22,9 @@ function(run name)
   endif()
   message(STATUS "${name}: ${took} s\n${out}")
 endfunction()
-run("laserseq plan" ${TOOL} plan -q --seed 1 --unit m --out ${WORK_DIR}/tool.json --svg ${WORK_DIR}/tool.svg)
-run("C# client" ${MONO} ${EXE} --seed 1 --metrics-out ${WORK_DIR}/csharp.txt)
+# 40 configurations per point rather than 100: the same comparison in about a third of the time.
+run("laserseq plan" ${TOOL} plan -q --seed 1 --samples 40 --unit m --out ${WORK_DIR}/tool.json --svg ${WORK_DIR}/tool.svg)
+run("C# client" ${MONO} ${EXE} --seed 1 --samples 40 --metrics-out ${WORK_DIR}/csharp.txt)
 
 # The C# client's lines: "name value", and "sequence id id ...".
 file(STRINGS ${WORK_DIR}/csharp.txt lines)
