@@ -109,7 +109,11 @@ void print_runs(const laserseq::sequencing::PlanResult& r, const char* lead) {
     if (run.tasks != r.plan.sequence.size()) std::printf(" (%zu contours)", run.tasks);
   }
   const std::string kept = r.runs[r.chosen_run].pooled ? "the pool" : "run " + std::to_string(r.chosen_run + 1);
-  std::printf(" (%s kept)\n", kept.c_str());
+  std::printf(" (%s kept", kept.c_str());
+  if (r.runs.back().pooled && r.pool.points > 0)
+    std::printf("; the pool put %zu other entry points beside the kept run's, %zu contours planned there",
+                r.pool.points, r.pool.moved);
+  std::printf(")\n");
 }
 
 // The dense variant: 380 contours on plateaus38's footprint.

@@ -756,12 +756,15 @@ void bind(py::module_& m) {
             py::dict d;
             d["configurations"] = f.configurations;
             d["other_points"] = f.other_points;
+            d["points"] = f.points;
+            d["moved"] = f.moved;
             d["contours"] = f.contours;
             d["kept_as_were"] = f.kept_as_were;
             return d;
           },
-          "pool= : configurations of the runs' plans added to the kept run's instance, those left out (another "
-          "entry point), contours connected again and of them those that kept their old connectivity (its seconds: runs[-1])")
+          "pool= : configurations of the runs' plans added to the kept run's instance, those at other entry "
+          "points, those points (each beside the kept one in the pooled E-GTSP) and the contours planned there, "
+          "contours connected again and of them those that kept their old connectivity (its seconds: runs[-1])")
       .def_property_readonly(
           "entry_choice",
           [](const Result& r) {

@@ -211,9 +211,10 @@ void print_summary(const sequencing::PlanResult& r, double wall) {
   }
   if (!r.runs.empty() && r.runs.back().pooled)
     std::printf("  pool              +%zu configurations of the runs' plans on %zu contours (%zu kept their old "
-                "connectivity, the new one lost every pair; %zu left out, at other entry points), %.3f s\n",
-                r.pool.configurations, r.pool.contours, r.pool.kept_as_were, r.pool.other_points,
-                r.runs.back().seconds);
+                "connectivity, the new one lost every pair); %zu at %zu other entry points, %zu contours planned "
+                "there; %.3f s\n",
+                r.pool.configurations, r.pool.contours, r.pool.kept_as_were, r.pool.other_points, r.pool.points,
+                r.pool.moved, r.runs.back().seconds);
   if (r.refinement.rounds > 0)
     std::printf("  refinement        %zu round%s (%zu kept), %zu of %zu moves shortened (to %.4f if all connected), "
                 "+%zu configurations, objective %.4f -> %.4f, %.3f s\n",

@@ -177,8 +177,9 @@ TEST(Runs, ThePoolFollowsTheRunsAndIsKeptOnlyWhereBetter) {
   }
 }
 
-// With steps 4b and 4c in the runs and the pool: configurations of a closed contour that a run started
-// elsewhere are left out, and the plan's entry points are the result's (the checker follows them).
+// With steps 4b and 4c in the runs and the pool: the entry points of a closed contour that a run started
+// elsewhere go beside the kept run's point, and the plan's entry points are the result's (the checker
+// follows them).
 TEST(Runs, ThePoolWithEntryChoiceKeepsEachConfigurationAtItsPoint) {
   const Sheet& s = sheet();
   ls::PlanOptions o = pool_options(2);
@@ -191,6 +192,8 @@ TEST(Runs, ThePoolWithEntryChoiceKeepsEachConfigurationAtItsPoint) {
   ASSERT_EQ(r.runs.size(), 3u);
   // On this part (seed 2) the runs' step 4b moved entry points, and the pool's plan is kept.
   EXPECT_GT(r.pool.other_points, 0u);
+  EXPECT_GT(r.pool.points, 0u);
+  EXPECT_LE(r.pool.points, r.pool.other_points);
   EXPECT_EQ(r.chosen_run, 2u);
   for (const auto& t : r.plan.sequence) {
     std::size_t c = 0;
@@ -202,6 +205,15 @@ TEST(Runs, ThePoolWithEntryChoiceKeepsEachConfigurationAtItsPoint) {
   }
   const auto check = ls::check_plan(r.plan, s.w.contours, s.cell);
   EXPECT_TRUE(check.ok()) << check.summary();
+  EXPECT_LE(r.pool.moved, r.pool.points);
+  EXPECT_GE(r.pool.moved, 1u);  // on this part a contour is planned at another run's point
+  // The other points sampled, connected and searched with the kept one: the same plan on two threads.
+  o.threads = 2;
+  const ls::PlanResult r2 = CellPlanning(s.cell, s.w.contours, o).plan();
+  ASSERT_TRUE(r2.ok()) << r2.message;
+  laserseq::testing::expect_same_plan(r.plan, r2.plan);
+  EXPECT_EQ(r.pool.points, r2.pool.points);
+  EXPECT_EQ(r.pool.moved, r2.pool.moved);
 }
 
 TEST(Runs, ACancellationOrAnExceptionInThePoolIsHandledAsInARun) {

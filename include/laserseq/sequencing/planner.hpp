@@ -595,13 +595,16 @@ class Planner {
       return true;
     };
     std::vector<char> extended(m, 0);
+    // Per closed contour, the runs' other entry points with their configurations there (entries, exits).
+    std::vector<std::map<double, std::pair<std::vector<Config>, std::vector<Config>>>> elsewhere(m);
     for (const auto& plan : plans)
       for (const PooledTask& t : plan) {
         const auto it = index.find(t.contour);
         if (it == index.end()) continue;
         const std::size_t c = it->second;
         if (next.input[c].closed() && t.entry_sigma != base.entry_points.sigma[c]) {
-          r.pool.other_points += 2;
+          auto& at = elsewhere[c][t.entry_sigma];
+          r.pool.other_points += static_cast<std::size_t>(add(at.first, t.entry)) + static_cast<std::size_t>(add(at.second, t.exit));
           continue;
         }
         auto& a = next.configurations.a[c];
@@ -634,19 +637,101 @@ class Planner {
       return ended(Step::kConnectivity, t0);
     }
     next.times.at(Step::kConnectivity) = seconds_since(t0);
+    // The kept plan's order: the first search's start.
+    std::vector<std::size_t> order;
+    for (const io::PlanTask& t : kept.sequence)
+      if (const auto it = index.find(t.contour); it != index.end()) order.push_back(it->second);
+
+    // The runs' other entry points, each sampled (K draws, as a step-4b alternative) and given the runs'
+    // configurations there, connected with the contour's builder; then every contour's points side by side in
+    // one E-GTSP (joint_choice), and each contour planned at the point its tour takes.
+    bool built = false;     // next's E-GTSP built (by joint_choice)
+    std::size_t depth = 0;  // the most other points of one contour
+    for (const auto& e : elsewhere) depth = std::max(depth, e.size());
+    if (depth > 0) {
+      std::vector<std::vector<EntryVariant>> blocks(m);
+      for (std::size_t v = 0; v < depth; ++v) {
+        t0 = Clock::now();
+        Variant var{next.processed, {}, {}};
+        std::vector<char> only(m, 0);
+        std::vector<double> sigma(m, 0.0);
+        for (std::size_t c = 0; c < m; ++c) {
+          if (elsewhere[c].size() <= v) continue;
+          only[c] = 1;
+          sigma[c] = std::next(elsewhere[c].begin(), static_cast<std::ptrdiff_t>(v))->first;
+          var.processed.forward[c] = next.input[c].rotated_start(sigma[c]).resampled(options_.ladder.resolution, 0.0);
+          var.processed.backward[c] = var.processed.forward[c];
+        }
+        PlanOptions so = options_;
+        so.seed = Rng::split(Rng::split(options_.seed, 10), v);
+        if (!guarded(r, Step::kConfigurations, [&] {
+              var.configs = sample_configurations<Policy>(*system_, filters_, next.input, var.processed, so, reference_,
+                                                          search, {}, only);
+            }))
+          return ended(Step::kConfigurations, t0);
+        next.times.at(Step::kConfigurations) += seconds_since(t0);
+        t0 = Clock::now();
+        std::vector<char> plain(m, 0), checked(m, 0);
+        for (std::size_t c = 0; c < m; ++c) {
+          if (!only[c] || !var.configs.finished[c]) continue;
+          const auto& [entries, exits] = std::next(elsewhere[c].begin(), static_cast<std::ptrdiff_t>(v))->second;
+          for (const Config& q : entries) add(var.configs.a[c], q);
+          for (const Config& q : exits) add(var.configs.b[c], q);
+          (next.contours[c].checked_while_processing ? checked : plain)[c] = 1;
+        }
+        if (!guarded(r, Step::kConnectivity,
+                     [&] { connect_variant(next.input, var, plain, checked, true, search, counted); }))
+          return ended(Step::kConnectivity, t0);
+        next.times.at(Step::kConnectivity) += seconds_since(t0);
+        if (const Interruption why = search.check(); why != Interruption::kNone) {
+          interrupted(r, why, Step::kConnectivity);
+          r.status = status_of(why);
+          r.message = stopped_message(why) + " while the runs were pooled";
+          r.times = next.times;
+          return r;
+        }
+        for (std::size_t c = 0; c < m; ++c) {
+          if (!(plain[c] || checked[c]) || !var.conn.finished[c] || !var.conn.reasons[c].empty() || !var.conn.forward[c])
+            continue;
+          if (blocks[c].empty())  // the kept run's point first
+            blocks[c].push_back(EntryVariant{0, next.entry_points.sigma[c], next.processed.forward[c],
+                                             next.configurations.a[c], next.configurations.b[c],
+                                             next.connectivity.forward[c], next.contours[c].checked_while_processing,
+                                             true});
+          blocks[c].push_back(EntryVariant{0, sigma[c], var.processed.forward[c], std::move(var.configs.a[c]),
+                                           std::move(var.configs.b[c]), std::move(var.conn.forward[c]),
+                                           checked[c] != 0, false});
+          ++r.pool.points;
+        }
+      }
+      if (r.pool.points > 0) {
+        t0 = Clock::now();
+        PreparedType chosen = next;
+        gtsp::Solution sol;
+        if (!joint_choice(next, blocks, order, std::numeric_limits<double>::infinity(), control, search, r, chosen,
+                          sol, r.pool.moved))
+          return ended(Step::kSolve, t0);
+        next.times.at(Step::kSolve) += seconds_since(t0);
+        if (chosen.graph) {  // its E-GTSP is built; its search's order is the first search's start
+          chosen.times = next.times;
+          next = std::move(chosen);
+          const auto nb = tour_neighbours(*next.graph, sol.tour, m);
+          order.assign(nb.order.begin(), nb.order.end());
+          built = true;
+        }
+      }
+    }
     t0 = Clock::now();
-    if (!guarded(r, Step::kSolve, [&] { build_graph(next, control, search); })) return ended(Step::kSolve, t0);
+    if (!built && !guarded(r, Step::kSolve, [&] { build_graph(next, control, search); })) return ended(Step::kSolve, t0);
     if (!next.graph) {
       interrupted(r, control.stop.check(), Step::kSolve);
       r.status = status_of(r.interrupted);
       r.message = std::string("stopped while the pooled E-GTSP was built (") + to_string(r.interrupted) + ")";
       return ended(Step::kSolve, t0);
     }
-    next.times.at(Step::kSolve) = seconds_since(t0);
-    // The first search from the kept plan's order; the result reports step 1's.
-    next.entry_points.order.clear();
-    for (const io::PlanTask& t : kept.sequence)
-      if (const auto it = index.find(t.contour); it != index.end()) next.entry_points.order.push_back(it->second);
+    next.times.at(Step::kSolve) += seconds_since(t0);
+    // The first search from that order; the result reports step 1's.
+    next.entry_points.order = order;
     PlanResult out = solve_run(next, control, search);
     out.entry_points.order = base.entry_points.order;
     out.pool = r.pool;
@@ -939,12 +1024,6 @@ class Planner {
     summary.before = summary.after = best.cost;
     const std::size_t m = given.input.size();
     const PreparedType* cur = &given;
-    // What one variant of the contours tried gives.
-    struct Variant {
-      ProcessedContours processed;
-      ConfigurationSets<Config> configs;
-      ConnectivitySet<System> conn;
-    };
     auto any = [](const std::vector<char>& mask) { return std::find(mask.begin(), mask.end(), 1) != mask.end(); };
     for (std::size_t round = 0; round < eo.rounds; ++round) {
       if (search.check() != Interruption::kNone || !(best.cost < cur->graph->penalty)) break;
@@ -1009,35 +1088,12 @@ class Planner {
           var.configs.b[c].insert(var.configs.b[c].end(), held.begin(), held.end());
           (cur->contours[c].checked_while_processing ? checked : plain)[c] = 1;
         }
-        var.conn.forward.resize(m);
-        var.conn.backward.resize(m);
-        var.conn.reasons.assign(m, {});
-        var.conn.finished.assign(m, 0);
         const auto counted = [&](std::size_t done, std::size_t total) {
           progress(control, Step::kSolve, done, total,
                    "entry points: connectivity " + std::to_string(done) + "/" + std::to_string(total));
         };
-        if (!guarded(r, Step::kConnectivity, [&] {
-              if (any(plain)) {
-                connect_again(*builder_, cur->input, var.processed, var.configs, var.conn, plain, search, counted);
-                // Step 3b's probe: a contour whose trajectories fail the plan's checks is built with every filter.
-                std::vector<char> redo(m, 0);
-                if (options_.probe_pairs > 0)
-                  for (std::size_t c = 0; c < m; ++c)
-                    if (plain[c] && var.conn.finished[c] && v > 0 &&
-                        !probe_trajectories(var.conn, c, filters_, options_.probe_pairs).empty())
-                      redo[c] = 1;
-                if (any(redo)) connect_again(*checked_builder_, cur->input, var.processed, var.configs, var.conn, redo, search);
-                for (std::size_t c = 0; c < m; ++c)
-                  if (redo[c]) checked[c] = 1;
-              }
-              if (any(checked)) {
-                std::vector<char> rest = checked;
-                for (std::size_t c = 0; c < m; ++c)
-                  if (plain[c]) rest[c] = 0;  // built above already
-                if (any(rest)) connect_again(*checked_builder_, cur->input, var.processed, var.configs, var.conn, rest, search);
-              }
-            }))
+        if (!guarded(r, Step::kConnectivity,
+                     [&] { connect_variant(cur->input, var, plain, checked, v > 0, search, counted); }))
           return false;
         r.times.at(Step::kConnectivity) += seconds_since(t0);
         if (search.check() != Interruption::kNone) break;
@@ -1130,6 +1186,44 @@ class Planner {
     }
     summary.seconds = seconds_since(rounds_start);
     return true;
+  }
+
+  // What one variant of the contours (step 4b's alternative, the pool's other entry points) gives.
+  struct Variant {
+    ProcessedContours processed;
+    ConfigurationSets<Config> configs;
+    ConnectivitySet<System> conn;
+  };
+
+  // `var`'s connectivity for the contours marked in `plain` (the ladder's filters; with `probe`, as step 3b,
+  // a contour whose trajectories fail the plan's checks is built again with every filter and marked in
+  // `checked`) and in `checked` (every filter).
+  template <class Counted>
+  void connect_variant(const std::vector<geometry::Contour>& input, Variant& var, const std::vector<char>& plain,
+                       std::vector<char>& checked, bool probe, const StopCondition& search, Counted&& counted) const {
+    const std::size_t m = input.size();
+    auto any = [](const std::vector<char>& mask) { return std::find(mask.begin(), mask.end(), 1) != mask.end(); };
+    var.conn.forward.resize(m);
+    var.conn.backward.resize(m);
+    var.conn.reasons.assign(m, {});
+    var.conn.finished.assign(m, 0);
+    if (any(plain)) {
+      connect_again(*builder_, input, var.processed, var.configs, var.conn, plain, search, counted);
+      std::vector<char> redo(m, 0);
+      if (probe && options_.probe_pairs > 0)
+        for (std::size_t c = 0; c < m; ++c)
+          if (plain[c] && var.conn.finished[c] && !probe_trajectories(var.conn, c, filters_, options_.probe_pairs).empty())
+            redo[c] = 1;
+      if (any(redo)) connect_again(*checked_builder_, input, var.processed, var.configs, var.conn, redo, search);
+      for (std::size_t c = 0; c < m; ++c)
+        if (redo[c]) checked[c] = 1;
+    }
+    if (any(checked)) {
+      std::vector<char> rest = checked;
+      for (std::size_t c = 0; c < m; ++c)
+        if (plain[c]) rest[c] = 0;  // built above already
+      if (any(rest)) connect_again(*checked_builder_, input, var.processed, var.configs, var.conn, rest, search);
+    }
   }
 
   // One variant of a closed contour in step 4b: where it is entered, the contour processed from there, its

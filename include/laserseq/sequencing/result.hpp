@@ -185,8 +185,11 @@ struct RunSummary {
 /// plan are its RunSummary's, PlanResult::runs.back()).
 struct PoolSummary {
   std::size_t configurations = 0;  ///< configurations of the runs' plans added to the kept run's sets
-  /// Configurations not added: their run processed the closed contour from another entry point.
+  /// Configurations of the runs' plans at another entry point of a closed contour than the kept run's (they
+  /// hold there alone): each such point goes into the pooled E-GTSP beside the kept one (`points`).
   std::size_t other_points = 0;
+  std::size_t points = 0;          ///< those other entry points, each sampled and connected there
+  std::size_t moved = 0;           ///< contours the pooled search planned at one of them
   std::size_t contours = 0;        ///< contours connected again (they got configurations)
   std::size_t kept_as_were = 0;    ///< of them, those whose new connectivity was stopped or lost every pair
 };
