@@ -775,6 +775,7 @@ void bind(py::module_& m) {
             d["tried"] = f.tried;
             d["moved"] = f.moved;
             d["candidates"] = f.candidates;
+            d["undone"] = f.undone;
             d["before"] = f.before;
             d["after"] = f.after;
             d["seconds"] = f.seconds;

@@ -184,9 +184,12 @@ void print_summary(const sequencing::PlanResult& r, double wall) {
                                   ? ", joint: " + std::to_string(r.entry_choice.candidates) + " entry points in its last E-GTSP"
                                   : std::string();
     std::printf("  entry points      %zu round%s (%zu kept), %zu contour trials%s, %zu entry points moved, objective "
-                "%.4f -> %.4f, %.3f s\n",
+                "%.4f -> %.4f, %.3f s%s\n",
                 r.entry_choice.rounds, r.entry_choice.rounds == 1 ? "" : "s", r.entry_choice.kept, r.entry_choice.tried,
-                joint.c_str(), r.entry_choice.moved, r.entry_choice.before, r.entry_choice.after, r.entry_choice.seconds);
+                joint.c_str(), r.entry_choice.moved, r.entry_choice.before, r.entry_choice.after, r.entry_choice.seconds,
+                r.entry_choice.undone ? "; undone: a moved contour failed its checks there, and the plan at step 1's "
+                                        "points planned more"
+                                      : "");
   }
   if (!r.runs.empty()) {
     const auto& kept = r.runs[r.chosen_run];

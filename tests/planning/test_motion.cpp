@@ -2,7 +2,8 @@
 // cell's accelerations every intertask move takes its synchronised rest-to-rest time (the closed form of
 // sequencing/motion.hpp), the E-GTSP minimises exactly that time, every processing trajectory passes the
 // checker's acceleration limits; the per-joint objective stays an option; a contour too fast for the robot's
-// accelerations is named with that reason and the rest is planned.
+// accelerations is named with that reason and the rest is planned; a contour step 4b moved to a point where it
+// fails is planned at its first point.
 
 #include <gtest/gtest.h>
 
@@ -22,6 +23,8 @@
 #include <numbers>
 #include <string>
 #include <vector>
+
+#include "sequencing/plan_compare.hpp"
 
 namespace {
 
@@ -275,6 +278,26 @@ TEST(MotionPlan, AContourWhoseSmoothedPathsKeepFailingIsLeftOutAndTheRestPlanned
       ++struck;
   EXPECT_GE(struck, 1u);
   EXPECT_EQ(r.plan.sequence.size() + r.plan.skipped.size(), w.contours.size());
+  EXPECT_TRUE(sq::check_plan(r.plan, w.contours, cell).ok());
+}
+
+TEST(MotionPlan, AContourTheEntryChoiceMovedAndLostThereIsPlannedAtItsFirstPoint) {
+  // The pipe with accelerations and step 4b: a contour moved to another entry point whose smoothed paths
+  // fail there would be left out; the run without 4b plans it, so that plan is the result (undone).
+  const auto w = laserseq::geometry::make_pipe_workpiece();
+  const auto cell = laserseq::io::with_default_accelerations(laserseq::io::example_cell(w));
+  auto options = small();
+  options.skip_unreachable = true;
+  const sq::PlanResult plain = CellPlanning(cell, w.contours, options).plan();
+  ASSERT_TRUE(plain.ok()) << plain.message;
+  options.entry_choice.rounds = 1;
+  const sq::PlanResult r = CellPlanning(cell, w.contours, options).plan();
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_GE(r.plan.sequence.size(), plain.plan.sequence.size());
+  ASSERT_TRUE(r.entry_choice.undone);  // on this part the moved contour fails there
+  EXPECT_GE(r.entry_choice.moved, 1u);
+  laserseq::testing::expect_same_plan(r.plan, plain.plan);
+  EXPECT_EQ(r.plan.solver.stats.at("entry_choice_undone"), 1.0);
   EXPECT_TRUE(sq::check_plan(r.plan, w.contours, cell).ok());
 }
 

@@ -760,8 +760,40 @@ class Planner {
     return s;
   }
 
-  // One run (steps 4 and 5) on `given`.
+  // One run (steps 4 and 5) on `given`. With step 4b, a plan that leaves out a contour whose entry point 4b
+  // moved (its trajectories failed the checks there, e.g. its smoothed paths with acceleration limits) is set
+  // against the same run without step 4b, and the better by the runs' rule (better_run: more contours, then
+  // the lower cost) is the result, r.entry_choice.undone saying so: a contour that plans at step 1's point is
+  // not lost to a point chosen on the ladder's filters. An exception in that run is the result.
   PlanResult solve_run(const PreparedType& given, const PlanControl& control, const StopCondition& search) const {
+    PlanResult r = solve_once(given, control, search);
+    if (options_.entry_choice.rounds == 0 || r.status != PlanStatus::kOk || !r.has_plan()) return r;
+    std::map<std::string, std::size_t> index;
+    for (const int c : given.planned) index.emplace(given.input[static_cast<std::size_t>(c)].id(), static_cast<std::size_t>(c));
+    bool lost = false;
+    for (const io::SkippedContour& s : r.plan.skipped)
+      if (const auto it = index.find(s.contour); it != index.end())
+        lost = lost || r.contours[it->second].entry_sigma != given.entry_points.sigma[it->second];
+    if (!lost) return r;
+    Planner plain = *this;
+    plain.options_.entry_choice.rounds = 0;
+    PlanResult alt = plain.solve_once(given, control, search);
+    const bool take = alt.status == PlanStatus::kError || better_run(alt, r);
+    PlanResult& out = take ? alt : r;
+    const PlanResult& other = take ? r : alt;
+    // Both runs' step 4-5 times (each result holds steps 1-3's of `given` already).
+    for (std::size_t k = 0; k < out.times.seconds.size(); ++k)
+      out.times.seconds[k] += other.times.seconds[k] - given.times.seconds[k];
+    if (take) {
+      out.entry_choice = r.entry_choice;
+      out.entry_choice.undone = alt.status != PlanStatus::kError;
+      if (out.entry_choice.undone) out.plan.solver.stats["entry_choice_undone"] = 1;
+    }
+    return out;
+  }
+
+  // solve_run without the comparison.
+  PlanResult solve_once(const PreparedType& given, const PlanControl& control, const StopCondition& search) const {
     if (given.status != PlanStatus::kOk) return unplanned(given);
     // 4b and 4c. The entry points chosen again, then the refinement, each from the last one's tour: the
     // instance of the last kept round (then its tour is solved already) or `given`.

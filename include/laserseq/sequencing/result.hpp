@@ -144,6 +144,10 @@ struct EntryChoiceSummary {
   /// EntryChoiceOptions::joint: the variants (entry points with their sets) in the last round's E-GTSP, summed
   /// over its contours; 0 otherwise.
   std::size_t candidates = 0;
+  /// The run's plan left out a contour whose entry point the rounds moved (its trajectories failed the checks
+  /// there), and the same run without step 4b planned more contours (or as many at a lower cost): that plan
+  /// is the result, at step 1's entry points; the figures above are the rounds' all the same.
+  bool undone = false;
   /// The tour's cost before the first round; NaN when no round ran.
   double before = std::numeric_limits<double>::quiet_NaN();
   /// The tour's cost after the last kept round's search; NaN when no round ran.
