@@ -155,6 +155,36 @@ TEST(EntryChoice, NeighboursAndHeldPosesOfASolvedTour) {
   EXPECT_GT(held_any, 0u);
 }
 
+// What every plan of step 4b must be: each closed contour of the plan started at the result's entry point
+// (`entry_points.sigma` and `contours[c].entry_sigma`), the plan passing the independent checker from those
+// points (the spot on the contour, every limit), its bound below it, and the same plan on two threads (`o`
+// on one). Returns how many closed contours the plan has.
+std::size_t expect_checked_at_its_points_and_reproducible(const ls::PlanOptions& o, const ls::PlanResult& r) {
+  const Sheet& s = sheet();
+  std::size_t closed = 0;
+  for (const auto& t : r.plan.sequence) {
+    std::size_t c = 0;
+    while (c < s.w.contours.size() && s.w.contours[c].id() != t.contour) ++c;
+    EXPECT_LT(c, s.w.contours.size()) << t.contour;
+    if (c >= s.w.contours.size() || !s.w.contours[c].closed()) continue;
+    ++closed;
+    EXPECT_EQ(t.entry_sigma, r.entry_points.sigma[c]) << t.contour;
+    EXPECT_EQ(t.entry_sigma, r.contours[c].entry_sigma) << t.contour;
+  }
+  const auto check = ls::check_plan(r.plan, s.w.contours, s.cell);
+  EXPECT_TRUE(check.ok()) << check.summary();
+  EXPECT_TRUE(r.bound.computed());
+  EXPECT_LE(r.bound.value, r.tour_cost + 1e-9);
+  auto o2 = o;
+  o2.threads = 2;
+  const ls::PlanResult r2 = CellPlanning(s.cell, s.w.contours, o2).plan();
+  EXPECT_TRUE(r2.ok()) << r2.message;
+  laserseq::testing::expect_same_plan(r.plan, r2.plan);
+  EXPECT_EQ(r.entry_choice.after, r2.entry_choice.after);
+  EXPECT_EQ(r.entry_choice.candidates, r2.entry_choice.candidates);
+  return closed;
+}
+
 TEST(EntryChoice, PipelinePlanIsCheckedAtItsEntryPointsNoWorseAndReproducible) {
   const Sheet& s = sheet();
   const ls::PlanResult base = CellPlanning(s.cell, s.w.contours, small_options(0)).plan();
@@ -173,37 +203,18 @@ TEST(EntryChoice, PipelinePlanIsCheckedAtItsEntryPointsNoWorseAndReproducible) {
   if (base.verification.rounds == 1) {
     EXPECT_NEAR(r.entry_choice.before, base.tour_cost, 1e-12);  // its first search is the plain run's
   }
-  // The plan's entry points are the result's, and where the choice moved one it differs from step 1's.
+  // Where the choice moved an entry point the plan's differs from step 1's.
   std::size_t moved = 0;
-  for (const auto& t : r.plan.sequence) {
-    std::size_t c = 0;
-    while (c < s.w.contours.size() && s.w.contours[c].id() != t.contour) ++c;
-    ASSERT_LT(c, s.w.contours.size());
-    if (!s.w.contours[c].closed()) continue;
-    EXPECT_EQ(t.entry_sigma, r.entry_points.sigma[c]);
-    EXPECT_EQ(t.entry_sigma, r.contours[c].entry_sigma);
+  for (const auto& t : r.plan.sequence)
     for (const auto& b : base.plan.sequence)
       if (b.contour == t.contour && b.entry_sigma != t.entry_sigma) ++moved;
-  }
   // On this part (seed 3) a round is kept and moves an entry point: what is checked below is a moved plan.
   ASSERT_GE(r.entry_choice.kept, 1u);
   EXPECT_LT(r.entry_choice.after, r.entry_choice.before);
   EXPECT_GE(r.entry_choice.moved, 1u);
   EXPECT_GE(moved, 1u);  // contours of the plan whose entry point is not step 1's
   EXPECT_LE(moved, r.entry_choice.moved);
-  // The independent checker: the spot on the contour from the plan's entry points, every limit.
-  const auto check = ls::check_plan(r.plan, s.w.contours, s.cell);
-  EXPECT_TRUE(check.ok()) << check.summary();
-  ASSERT_TRUE(r.bound.computed());
-  EXPECT_LE(r.bound.value, r.tour_cost + 1e-9);
-
-  // Two threads: the same plan.
-  auto o2 = o;
-  o2.threads = 2;
-  const ls::PlanResult r2 = CellPlanning(s.cell, s.w.contours, o2).plan();
-  ASSERT_TRUE(r2.ok()) << r2.message;
-  laserseq::testing::expect_same_plan(r.plan, r2.plan);
-  EXPECT_EQ(r.entry_choice.after, r2.entry_choice.after);
+  expect_checked_at_its_points_and_reproducible(o, r);
 
   // With the refinement after it: still checked, and no worse than the choice alone.
   auto o3 = o;
@@ -297,31 +308,8 @@ TEST(EntryChoice, JointChoiceIsCheckedAtItsEntryPointsAndReproducible) {
   EXPECT_GT(r.entry_choice.candidates, 0u);
   EXPECT_LE(r.entry_choice.candidates, r.entry_choice.tried * (o.entry_choice.alternatives + 1));
   EXPECT_GE(r.entry_choice.moved, 1u);
-  std::size_t closed = 0;
-  for (const auto& t : r.plan.sequence) {
-    std::size_t c = 0;
-    while (c < s.w.contours.size() && s.w.contours[c].id() != t.contour) ++c;
-    ASSERT_LT(c, s.w.contours.size());
-    if (!s.w.contours[c].closed()) continue;
-    ++closed;
-    EXPECT_EQ(t.entry_sigma, r.entry_points.sigma[c]);
-    EXPECT_EQ(t.entry_sigma, r.contours[c].entry_sigma);
-  }
-  EXPECT_GE(closed, r.entry_choice.moved);
-  // The independent checker: the spot on the contour from the entry points the search chose, every limit.
-  const auto check = ls::check_plan(r.plan, s.w.contours, s.cell);
-  EXPECT_TRUE(check.ok()) << check.summary();
-  ASSERT_TRUE(r.bound.computed());
-  EXPECT_LE(r.bound.value, r.tour_cost + 1e-9);
-
-  // Two threads: the same plan.
-  auto o2 = o;
-  o2.threads = 2;
-  const ls::PlanResult r2 = CellPlanning(s.cell, s.w.contours, o2).plan();
-  ASSERT_TRUE(r2.ok()) << r2.message;
-  laserseq::testing::expect_same_plan(r.plan, r2.plan);
-  EXPECT_EQ(r.entry_choice.after, r2.entry_choice.after);
-  EXPECT_EQ(r.entry_choice.candidates, r2.entry_choice.candidates);
+  EXPECT_FALSE(r.entry_choice.undone);
+  EXPECT_GT(expect_checked_at_its_points_and_reproducible(o, r), 0u);
 }
 
 TEST(EntryChoice, BadOptionsAreNamed) {

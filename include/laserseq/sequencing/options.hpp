@@ -216,9 +216,9 @@ struct RefinementOptions {
 /// docs/design.md "Step 4b"). Plain data; check with `validate`.
 struct EntryChoiceOptions {
   /// Rounds of: per closed contour of the solved tour, `alternatives` other entry points tried (configurations
-  /// sampled there, the contour's connectivity built from it), the best of them for the contour's two moves
-  /// in the tour kept where it beats the present one, then the search again. The rounds stop early when one
-  /// does not lower the tour's cost. 0: step 1's entry points are kept.
+  /// sampled there, the contour's connectivity built from it), chosen as `joint` says (in one search, or the
+  /// best for the contour's two moves in the tour where it beats the present one, then the search again). The
+  /// rounds stop early when one does not lower the tour's cost. 0: step 1's entry points are kept.
   std::size_t rounds = 0;
   /// Entry points tried per closed contour and round besides its present one (each costs a sampling and a
   /// connectivity build of the contours tried). 0: only the present one, with the neighbours' poses held.

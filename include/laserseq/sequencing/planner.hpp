@@ -670,6 +670,13 @@ class Planner {
             }))
           return ended(Step::kConfigurations, t0);
         next.times.at(Step::kConfigurations) += seconds_since(t0);
+        if (const Interruption why = search.check(); why != Interruption::kNone) {
+          interrupted(r, why, Step::kConfigurations);
+          r.status = status_of(why);
+          r.message = stopped_message(why) + " while the runs were pooled";
+          r.times = next.times;
+          return r;
+        }
         t0 = Clock::now();
         std::vector<char> plain(m, 0), checked(m, 0);
         for (std::size_t c = 0; c < m; ++c) {
@@ -708,17 +715,21 @@ class Planner {
         t0 = Clock::now();
         PreparedType chosen = next;
         gtsp::Solution sol;
+        std::size_t moved = 0;
         if (!joint_choice(next, blocks, order, std::numeric_limits<double>::infinity(), control, search, r, chosen,
-                          sol, r.pool.moved))
+                          sol, moved))
           return ended(Step::kSolve, t0);
-        next.times.at(Step::kSolve) += seconds_since(t0);
         if (chosen.graph) {  // its E-GTSP is built; its search's order is the first search's start
+          r.pool.moved = moved;
+          TourNeighbours<Config> nb;
+          if (!guarded(r, Step::kSolve, [&] { nb = tour_neighbours(*chosen.graph, sol.tour, m); }))
+            return ended(Step::kSolve, t0);
+          order.assign(nb.order.begin(), nb.order.end());
           chosen.times = next.times;
           next = std::move(chosen);
-          const auto nb = tour_neighbours(*next.graph, sol.tour, m);
-          order.assign(nb.order.begin(), nb.order.end());
           built = true;
         }
+        next.times.at(Step::kSolve) += seconds_since(t0);
       }
     }
     t0 = Clock::now();
@@ -760,20 +771,27 @@ class Planner {
     return s;
   }
 
-  // One run (steps 4 and 5) on `given`. With step 4b, a plan that leaves out a contour whose entry point 4b
-  // moved (its trajectories failed the checks there, e.g. its smoothed paths with acceleration limits) is set
-  // against the same run without step 4b, and the better by the runs' rule (better_run: more contours, then
-  // the lower cost) is the result, r.entry_choice.undone saying so: a contour that plans at step 1's point is
-  // not lost to a point chosen on the ladder's filters. An exception in that run is the result.
+  // One run (steps 4 and 5) on `given`. With step 4b, a run whose plan leaves out a contour whose entry point
+  // 4b moved (its trajectories failed the checks there, e.g. its smoothed paths with acceleration limits), or
+  // that ends unreachable or infeasible after 4b moved entry points, is set against the same run without step
+  // 4b, and the better by the runs' rule (better_run: a plan, more contours, then the lower cost) is the
+  // result, r.entry_choice.undone saying so: a contour that plans at step 1's point is not lost to a point
+  // chosen on the ladder's filters. Not after a stop; an exception in that run is the result, and a stop in
+  // it is reported with the plan kept.
   PlanResult solve_run(const PreparedType& given, const PlanControl& control, const StopCondition& search) const {
     PlanResult r = solve_once(given, control, search);
-    if (options_.entry_choice.rounds == 0 || r.status != PlanStatus::kOk || !r.has_plan()) return r;
+    if (options_.entry_choice.rounds == 0 || given.status != PlanStatus::kOk || search.check() != Interruption::kNone)
+      return r;
     std::map<std::string, std::size_t> index;
     for (const int c : given.planned) index.emplace(given.input[static_cast<std::size_t>(c)].id(), static_cast<std::size_t>(c));
+    auto moved = [&](std::size_t c) { return r.contours[c].entry_sigma != given.entry_points.sigma[c]; };
     bool lost = false;
-    for (const io::SkippedContour& s : r.plan.skipped)
-      if (const auto it = index.find(s.contour); it != index.end())
-        lost = lost || r.contours[it->second].entry_sigma != given.entry_points.sigma[it->second];
+    if (r.status == PlanStatus::kOk) {
+      for (const io::SkippedContour& s : r.plan.skipped)
+        if (const auto it = index.find(s.contour); it != index.end()) lost = lost || moved(it->second);
+    } else if (r.status == PlanStatus::kUnreachable || r.status == PlanStatus::kInfeasible) {
+      for (const auto& [id, c] : index) lost = lost || moved(c);
+    }
     if (!lost) return r;
     Planner plain = *this;
     plain.options_.entry_choice.rounds = 0;
@@ -787,7 +805,13 @@ class Planner {
     if (take) {
       out.entry_choice = r.entry_choice;
       out.entry_choice.undone = alt.status != PlanStatus::kError;
-      if (out.entry_choice.undone) out.plan.solver.stats["entry_choice_undone"] = 1;
+      if (out.has_plan()) record_entry_choice(out);
+    } else if (alt.interrupted != Interruption::kNone && out.status == PlanStatus::kOk) {
+      out.interrupted = alt.interrupted;
+      out.interrupted_in = alt.interrupted_in;
+      out.status = status_of(alt.interrupted);
+      out.message = stopped_message(alt.interrupted) +
+                    " while the run was planned again without step 4b; the plan is the one with it";
     }
     return out;
   }
@@ -1040,13 +1064,14 @@ class Planner {
   // E-GTSP, per round every closed contour of the tour whose moves cost something is tried at `alternatives`
   // other entry points — per alternative the contours processed from there, configurations sampled there
   // (and the neighbours' robot poses held), their connectivity built with the filters they were built with
-  // (probed as in step 3b) — beside its present point with the held poses added. Per contour the variant
-  // whose best pair is cheapest between its neighbours in the tour wins, where it beats the present sets;
-  // the winners are taken greedily by gain, no two neighbours in the tour (each gain is measured against the
-  // other's configurations, so together they would not add up), which makes the tour's order, with the
-  // neighbours' configurations kept, cheaper by their gains. Then the E-GTSP, its bound and the search from
-  // the tour's order; a round whose search does not lower the cost ends the rounds, and its instance is
-  // dropped. `chosen` gets the instance of the last kept round (none kept: empty), `best` the last kept
+  // (probed as in step 3b) — beside its present point with the held poses added. Joint (the default): every
+  // variant of every contour in one E-GTSP, searched from the tour's order, each contour planned at the
+  // variant its tour takes (joint_choice). Greedy: per contour the variant whose best pair is cheapest between
+  // its neighbours in the tour wins, where it beats the present sets; the winners are taken greedily by gain,
+  // no two neighbours in the tour (each gain is measured against the other's configurations, so together they
+  // would not add up), which makes the tour's order, with the neighbours' configurations kept, cheaper by
+  // their gains; then the E-GTSP, its bound and the search from the tour's order. A round whose search does
+  // not lower the cost ends the rounds, and its instance is dropped. `chosen` gets the instance of the last kept round (none kept: empty), `best` the last kept
   // search's solution; `r` gets the times and r.entry_choice. False when the run ends (`r` says why).
   bool choose_entries(const PreparedType& given, const PlanControl& control, const StopCondition& search,
                       PlanResult& r, std::optional<PreparedType>& chosen, gtsp::Solution& best) const {
@@ -1291,7 +1316,7 @@ class Planner {
   // Step 4b's joint round (EntryChoiceOptions::joint): the variants in `blocks` (per contour; none: its present
   // sets) side by side in one E-GTSP — a contour's sets its variants' one after another, its reachability
   // block-diagonal, so that no pair mixes two entry points — searched from `order`. When its tour costs less than
-  // `bar`, `next` (a copy of `cur`) gets per contour the variant the tour takes (`moved` counts those at another
+  // `bar` (and the penalty: no forbidden pair), `next` (a copy of `cur`) gets per contour the variant the tour takes (`moved` counts those at another
   // point), its E-GTSP, identity and bound, and `sol` the same tour in that E-GTSP; otherwise next.graph stays
   // null. False when the run ends (`r` says why).
   bool joint_choice(const PreparedType& cur, std::vector<std::vector<EntryVariant>>& blocks,
@@ -1337,8 +1362,11 @@ class Planner {
           sol = solve_sequence(joint, options_.sequencer, so, options_.contour_search, options_.threads);
         }))
       return false;
-    r.times.at(Step::kSolve) += seconds_since(t0);
-    if (!joint || !(sol.cost < bar * (1 - 1e-9))) return true;
+    // A tour at the penalty uses a forbidden pair (its exit need not lie in its entry's block): not taken.
+    if (!joint || !(sol.cost < std::min(bar * (1 - 1e-9), joint->penalty))) {
+      r.times.at(Step::kSolve) += seconds_since(t0);
+      return true;
+    }
 
     // Per contour the variant its tour takes: the block of its entry configuration.
     std::vector<std::size_t> taken(m, 0);
@@ -1352,10 +1380,11 @@ class Planner {
     }
     for (std::size_t c = 0; c < m; ++c)
       if (!blocks[c].empty() && commit_variant(next, c, std::move(blocks[c][taken[c]]))) ++moved;
-    if (!guarded(r, Step::kSolve, [&] { build_graph(next, control, search); })) return false;
-    if (!next.graph) return true;
-    // The tour in the chosen variants' E-GTSP: a node's index in its set less where its variant began.
-    return guarded(r, Step::kSolve, [&] {
+    // Its E-GTSP, identity and bound; the tour in it: a node's index in its set less where its variant began,
+    // its cost checked. Timed with the search.
+    const bool ok = guarded(r, Step::kSolve, [&] {
+      build_graph(next, control, search);
+      if (!next.graph) return;
       sol.tour = same_nodes(*joint, *next.graph, sol.tour, [&](const Graph& g, std::size_t s) {
         const auto c = static_cast<std::size_t>(g.contour[s]);
         if (g.contour[s] < 0 || blocks[c].empty()) return g.local[s];
@@ -1368,6 +1397,8 @@ class Planner {
         throw Error("step 4b's joint tour did not carry over to the entry points it chose (a defect)");
       sol.cost = cost;
     });
+    r.times.at(Step::kSolve) += seconds_since(t0);
+    return ok;
   }
 
   // Step 4c (PlanOptions::refinement): from `best`, a solution of `given`'s E-GTSP, per round refines the tour's
@@ -1876,6 +1907,19 @@ class Planner {
   }
 
   // The run's typed figures as the plan file's solver record (the io boundary of the statistics).
+  // Step 4b's figures in the plan file's solver record.
+  static void record_entry_choice(PlanResult& r) {
+    if (r.entry_choice.rounds == 0) return;
+    auto& st = r.plan.solver.stats;
+    st["entry_choice_rounds"] = static_cast<double>(r.entry_choice.rounds);
+    st["entry_choice_rounds_kept"] = static_cast<double>(r.entry_choice.kept);
+    st["entry_choice_moved"] = static_cast<double>(r.entry_choice.moved);
+    if (r.entry_choice.candidates > 0) st["entry_choice_candidates"] = static_cast<double>(r.entry_choice.candidates);
+    st["entry_choice_before"] = r.entry_choice.before;
+    st["entry_choice_after"] = r.entry_choice.after;
+    if (r.entry_choice.undone) st["entry_choice_undone"] = 1;
+  }
+
   static void record_run(PlanResult& r) {
     auto& st = r.plan.solver.stats;
     st["iterations"] = static_cast<double>(r.solver.iterations);
@@ -1889,14 +1933,7 @@ class Planner {
     st["verification_rounds"] = static_cast<double>(r.verification.rounds);
     st["pairs_removed_by_verification"] = static_cast<double>(r.verification.pairs_removed);
     st["moves_forbidden_by_verification"] = static_cast<double>(r.verification.moves_forbidden);
-    if (r.entry_choice.rounds > 0) {
-      st["entry_choice_rounds"] = static_cast<double>(r.entry_choice.rounds);
-      st["entry_choice_rounds_kept"] = static_cast<double>(r.entry_choice.kept);
-      st["entry_choice_moved"] = static_cast<double>(r.entry_choice.moved);
-      if (r.entry_choice.candidates > 0) st["entry_choice_candidates"] = static_cast<double>(r.entry_choice.candidates);
-      st["entry_choice_before"] = r.entry_choice.before;
-      st["entry_choice_after"] = r.entry_choice.after;
-    }
+    record_entry_choice(r);
     if (r.refinement.rounds > 0) {
       st["refinement_rounds"] = static_cast<double>(r.refinement.rounds);
       st["refinement_rounds_kept"] = static_cast<double>(r.refinement.kept);

@@ -141,8 +141,8 @@ struct EntryChoiceSummary {
   std::size_t kept = 0;      ///< rounds whose search lowered the tour's cost (their instance is planned)
   std::size_t tried = 0;     ///< contours tried, summed over the rounds
   std::size_t moved = 0;     ///< contours whose entry point the kept rounds changed
-  /// EntryChoiceOptions::joint: the variants (entry points with their sets) in the last round's E-GTSP, summed
-  /// over its contours; 0 otherwise.
+  /// EntryChoiceOptions::joint: the variants (entry points with their sets) in the last joint E-GTSP built,
+  /// summed over its contours; 0 otherwise.
   std::size_t candidates = 0;
   /// The run's plan left out a contour whose entry point the rounds moved (its trajectories failed the checks
   /// there), and the same run without step 4b planned more contours (or as many at a lower cost): that plan
@@ -192,8 +192,12 @@ struct PoolSummary {
   /// Configurations of the runs' plans at another entry point of a closed contour than the kept run's (they
   /// hold there alone): each such point goes into the pooled E-GTSP beside the kept one (`points`).
   std::size_t other_points = 0;
-  std::size_t points = 0;          ///< those other entry points, each sampled and connected there
-  std::size_t moved = 0;           ///< contours the pooled search planned at one of them
+  /// Those other entry points that were sampled and connected there (a point whose contour found no pair
+  /// there is not counted), each beside the kept one in the pooled E-GTSP.
+  std::size_t points = 0;
+  /// Contours the pooled joint search chose one of them for (the pool's own step 4b and its verification
+  /// may still change a contour's point).
+  std::size_t moved = 0;
   std::size_t contours = 0;        ///< contours connected again (they got configurations)
   std::size_t kept_as_were = 0;    ///< of them, those whose new connectivity was stopped or lost every pair
 };
