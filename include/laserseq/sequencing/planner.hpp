@@ -645,6 +645,16 @@ class Planner {
     // The runs' other entry points, each sampled (K draws, as a step-4b alternative) and given the runs'
     // configurations there, connected with the contour's builder; then every contour's points side by side in
     // one E-GTSP (joint_choice), and each contour planned at the point its tour takes.
+    // A stop after `step`: the result says so, with the times so far.
+    auto stopped_after = [&](Step step) {
+      const Interruption why = search.check();
+      if (why == Interruption::kNone) return false;
+      interrupted(r, why, step);
+      r.status = status_of(why);
+      r.message = stopped_message(why) + " while the runs were pooled";
+      r.times = next.times;
+      return true;
+    };
     bool built = false;     // next's E-GTSP built (by joint_choice)
     std::size_t depth = 0;  // the most other points of one contour
     for (const auto& e : elsewhere) depth = std::max(depth, e.size());
@@ -670,13 +680,7 @@ class Planner {
             }))
           return ended(Step::kConfigurations, t0);
         next.times.at(Step::kConfigurations) += seconds_since(t0);
-        if (const Interruption why = search.check(); why != Interruption::kNone) {
-          interrupted(r, why, Step::kConfigurations);
-          r.status = status_of(why);
-          r.message = stopped_message(why) + " while the runs were pooled";
-          r.times = next.times;
-          return r;
-        }
+        if (stopped_after(Step::kConfigurations)) return r;
         t0 = Clock::now();
         std::vector<char> plain(m, 0), checked(m, 0);
         for (std::size_t c = 0; c < m; ++c) {
@@ -690,13 +694,7 @@ class Planner {
                      [&] { connect_variant(next.input, var, plain, checked, true, search, counted); }))
           return ended(Step::kConnectivity, t0);
         next.times.at(Step::kConnectivity) += seconds_since(t0);
-        if (const Interruption why = search.check(); why != Interruption::kNone) {
-          interrupted(r, why, Step::kConnectivity);
-          r.status = status_of(why);
-          r.message = stopped_message(why) + " while the runs were pooled";
-          r.times = next.times;
-          return r;
-        }
+        if (stopped_after(Step::kConnectivity)) return r;
         for (std::size_t c = 0; c < m; ++c) {
           if (!(plain[c] || checked[c]) || !var.conn.finished[c] || !var.conn.reasons[c].empty() || !var.conn.forward[c])
             continue;
