@@ -586,8 +586,7 @@ class Planner {
     PreparedType next = base;
     next.times = {};
     PlanResult r = base_result(next);
-    std::map<std::string, std::size_t> index;
-    for (const int c : next.planned) index.emplace(next.input[static_cast<std::size_t>(c)].id(), static_cast<std::size_t>(c));
+    const std::map<std::string, std::size_t> index = planned_index(next);
     auto add = [](std::vector<Config>& set, const Config& q) {
       for (const Config& have : set)
         if (have == q) return false;
@@ -669,8 +668,7 @@ class Planner {
           if (elsewhere[c].size() <= v) continue;
           only[c] = 1;
           sigma[c] = std::next(elsewhere[c].begin(), static_cast<std::ptrdiff_t>(v))->first;
-          var.processed.forward[c] = next.input[c].rotated_start(sigma[c]).resampled(options_.ladder.resolution, 0.0);
-          var.processed.backward[c] = var.processed.forward[c];
+          process_from(var, next.input, c, sigma[c]);
         }
         PlanOptions so = options_;
         so.seed = Rng::split(Rng::split(options_.seed, 10), v);
@@ -698,14 +696,8 @@ class Planner {
         for (std::size_t c = 0; c < m; ++c) {
           if (!(plain[c] || checked[c]) || !var.conn.finished[c] || !var.conn.reasons[c].empty() || !var.conn.forward[c])
             continue;
-          if (blocks[c].empty())  // the kept run's point first
-            blocks[c].push_back(EntryVariant{0, next.entry_points.sigma[c], next.processed.forward[c],
-                                             next.configurations.a[c], next.configurations.b[c],
-                                             next.connectivity.forward[c], next.contours[c].checked_while_processing,
-                                             true});
-          blocks[c].push_back(EntryVariant{0, sigma[c], var.processed.forward[c], std::move(var.configs.a[c]),
-                                           std::move(var.configs.b[c]), std::move(var.conn.forward[c]),
-                                           checked[c] != 0, false});
+          if (blocks[c].empty()) blocks[c].push_back(present_variant(next, c));  // the kept run's point first
+          blocks[c].push_back(take_variant(var, c, sigma[c], checked[c] != 0, false));
           ++r.pool.points;
         }
       }
@@ -780,8 +772,7 @@ class Planner {
     PlanResult r = solve_once(given, control, search);
     if (options_.entry_choice.rounds == 0 || given.status != PlanStatus::kOk || search.check() != Interruption::kNone)
       return r;
-    std::map<std::string, std::size_t> index;
-    for (const int c : given.planned) index.emplace(given.input[static_cast<std::size_t>(c)].id(), static_cast<std::size_t>(c));
+    const std::map<std::string, std::size_t> index = planned_index(given);
     auto moved = [&](std::size_t c) { return r.contours[c].entry_sigma != given.entry_points.sigma[c]; };
     bool lost = false;
     if (r.status == PlanStatus::kOk) {
@@ -1113,8 +1104,7 @@ class Planner {
           for (std::size_t c = 0; c < m; ++c) {
             if (!tried[c]) continue;
             sigma[c] = alternative_sigma(cur->entry_points.sigma[c], round, eo.alternatives, v - 1);
-            var.processed.forward[c] = cur->input[c].rotated_start(sigma[c]).resampled(options_.ladder.resolution, 0.0);
-            var.processed.backward[c] = var.processed.forward[c];
+            process_from(var, cur->input, c, sigma[c]);
           }
           PlanOptions so = options_;
           so.seed = Rng::split(Rng::split(options_.seed, 9), round * (eo.alternatives + 1) + v);
@@ -1157,9 +1147,7 @@ class Planner {
           if (!(plain[c] || checked[c]) || !var.conn.finished[c] || !var.conn.reasons[c].empty() || !var.conn.forward[c])
             continue;
           if (eo.joint) {
-            blocks[c].push_back(EntryVariant{0, sigma[c], var.processed.forward[c], std::move(var.configs.a[c]),
-                                             std::move(var.configs.b[c]), std::move(var.conn.forward[c]),
-                                             checked[c] != 0, v == 0});
+            blocks[c].push_back(take_variant(var, c, sigma[c], checked[c] != 0, v == 0));
             continue;
           }
           const auto& f = *var.conn.forward[c];
@@ -1171,15 +1159,9 @@ class Planner {
                                   nb.before[c], nb.after[c]);
               }))
             return false;
-          EntryVariant& w = win[c];
-          if (!(cost < w.cost)) continue;
-          w.cost = cost;
-          w.sigma = sigma[c];
-          w.path = var.processed.forward[c];
-          w.a = std::move(var.configs.a[c]);
-          w.b = std::move(var.configs.b[c]);
-          w.forward = std::move(var.conn.forward[c]);
-          w.checked = checked[c] != 0;
+          if (!(cost < win[c].cost)) continue;
+          win[c] = take_variant(var, c, sigma[c], checked[c] != 0, v == 0);
+          win[c].cost = cost;
         }
       }
       if (search.check() != Interruption::kNone) break;
@@ -1191,10 +1173,7 @@ class Planner {
         // Every variant of every contour tried in one E-GTSP, searched from the tour's order.
         for (std::size_t c = 0; c < m; ++c)
           if (!blocks[c].empty() && !blocks[c].front().present)  // the present sets failed to connect again
-            blocks[c].insert(blocks[c].begin(),
-                             EntryVariant{0, cur->entry_points.sigma[c], cur->processed.forward[c],
-                                          cur->configurations.a[c], cur->configurations.b[c],
-                                          cur->connectivity.forward[c], cur->contours[c].checked_while_processing, true});
+            blocks[c].insert(blocks[c].begin(), present_variant(*cur, c));
         if (!joint_choice(*cur, blocks, order, best.cost, control, search, r, next, sol, moved)) return false;
         summary.candidates = 0;
         for (const auto& bl : blocks) summary.candidates += bl.size();
@@ -1293,6 +1272,31 @@ class Planner {
     bool checked = false;
     bool present = false;
   };
+
+  // The contours `p` planned, by id.
+  static std::map<std::string, std::size_t> planned_index(const PreparedType& p) {
+    std::map<std::string, std::size_t> index;
+    for (const int c : p.planned) index.emplace(p.input[static_cast<std::size_t>(c)].id(), static_cast<std::size_t>(c));
+    return index;
+  }
+
+  // Contour c of `p` as the variant of its present point (its sets and connectivity copied).
+  static EntryVariant present_variant(const PreparedType& p, std::size_t c) {
+    return {0,    p.entry_points.sigma[c],     p.processed.forward[c], p.configurations.a[c], p.configurations.b[c],
+            p.connectivity.forward[c], p.contours[c].checked_while_processing, true};
+  }
+
+  // Contour c of `var`, entered at `sigma`, as a variant: its sets and connectivity moved out of `var`.
+  static EntryVariant take_variant(Variant& var, std::size_t c, double sigma, bool checked, bool present) {
+    return {0,       sigma, var.processed.forward[c], std::move(var.configs.a[c]), std::move(var.configs.b[c]),
+            std::move(var.conn.forward[c]), checked, present};
+  }
+
+  // Contour c of `var` processed from `sigma` (a closed contour: both directions the same path).
+  void process_from(Variant& var, const std::vector<geometry::Contour>& input, std::size_t c, double sigma) const {
+    var.processed.forward[c] = input[c].rotated_start(sigma).resampled(options_.ladder.resolution, 0.0);
+    var.processed.backward[c] = var.processed.forward[c];
+  }
 
   // Contour c of `next` planned from variant `w`; true when that moves its entry point.
   static bool commit_variant(PreparedType& next, std::size_t c, EntryVariant&& w) {
