@@ -456,6 +456,13 @@ Command add_plan_command(CLI::App& app) {
          "greedy (per contour the cheapest between its neighbours in the tour, then the search)")
       ->check(CLI::IsMember({"joint", "greedy"}))
       ->default_str(sequencing::PlanOptions{}.entry_choice.joint ? "joint" : "greedy");
+  sub->add_option_function<std::string>(
+         "--entry-ladders", [&a](const std::string& v) { a.options.entry_choice.share_pieces = v == "shared"; },
+         "Entry choice, joint, 2 or more alternatives: shared (a contour cut at its alternative points into pieces, "
+         "each piece built once, every alternative's reachability the chains round the contour) or own (a ladder "
+         "from each alternative)")
+      ->check(CLI::IsMember({"shared", "own"}))
+      ->default_str(sequencing::PlanOptions{}.entry_choice.share_pieces ? "shared" : "own");
   sub->add_option("--refine", a.options.refinement.rounds,
                   "Rounds of refining the tour's configurations within their redundancy, connecting them and "
                   "searching again (0: none; 0 … 64)")

@@ -308,6 +308,79 @@ TEST(Ladder, OptionsAreValidated) {
 }
 
 // Memory: 1,000 layers (one per waypoint), 100 samples per layer, 100 × 100 entries and exits.
+// A closed contour entered at three points, from the three pieces between them (ContourConnectivity::loops):
+// each result's matrix is the brute-force chain through the pieces' matrices, its trajectories pass the
+// independent checker on the contour processed from its point, it never has a provably impossible pair, and
+// pieces that do not join are refused.
+TEST(Ladder, LoopsOfAClosedContourFromItsPieces) {
+  const auto& sys = reference().sys;
+  const lg::Contour& c = reference().contour("c01");
+  const std::vector<double> at{0.1, 0.45, 0.8};
+  const std::size_t n = at.size(), half = 15;
+  std::vector<std::vector<Config>> w(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    w[k] = sample_at(sys, c, c.frame_at(at[k]), 2 * half, 20 + k);
+    ASSERT_EQ(w[k].size(), 2 * half);
+  }
+  std::vector<lc::LadderBuilder<Sys>::Result> pieces;
+  for (std::size_t k = 0; k < n; ++k) pieces.push_back(build(c.piece(at[k], at[(k + 1) % n]), w[k], w[(k + 1) % n], 30 + k));
+  // At each point the entry set is its first half, the exit set its second half.
+  const std::vector<lc::LoopPoint> points(n, lc::LoopPoint{0, half, half, half});
+  const auto loops = lc::ContourConnectivity<Sys>::loops(pieces, points);
+  ASSERT_EQ(loops.size(), n);
+  for (std::size_t s = 0; s < n; ++s) {
+    const auto& r = loops[s];
+    EXPECT_TRUE(r.is_loop());
+    ASSERT_EQ(r.matrix().entries(), half);
+    ASSERT_EQ(r.matrix().exits(), half);
+    const lg::Contour from = c.rotated_start(at[s]);
+    std::size_t found = 0, checked = 0;
+    for (std::size_t e = 0; e < half; ++e) {
+      for (std::size_t x = 0; x < half; ++x) {
+        // Brute force: the configurations reached from e at each point after s, then whether x is.
+        std::vector<char> reach(2 * half, 0);
+        reach[e] = 1;
+        for (std::size_t j = 0; j < n; ++j) {
+          const auto& m = pieces[(s + j) % n].matrix();
+          std::vector<char> next(2 * half, 0);
+          for (std::size_t u = 0; u < 2 * half; ++u)
+            for (std::size_t v = 0; v < 2 * half; ++v) next[v] = next[v] || (reach[u] && m.reachable(u, v));
+          reach = next;
+        }
+        ASSERT_EQ(r.matrix().reachable(e, x), reach[half + x] != 0) << "loop " << s << " pair " << e << ", " << x;
+        const auto traj = r.trajectory(e, x);
+        ASSERT_EQ(traj.has_value(), r.matrix().reachable(e, x));
+        if (!traj) continue;
+        EXPECT_FALSE(proven_impossible(sys, from, w[s][e], w[s][half + x]));
+        if (found++ % 5 != 0) continue;
+        ++checked;
+        expect_valid_trajectory(sys, from, *traj, w[s][e], w[s][half + x]);
+        if (::testing::Test::HasFatalFailure()) return;
+        EXPECT_EQ(traj->sigma.back(), 1.0);
+        for (std::size_t i = 0; i < traj->size(); ++i)
+          ASSERT_EQ(traj->check[i] + 1 == r.report().check_points, i + 1 == traj->size());
+        const auto calm = r.calm_trajectory(e, x, Eigen::VectorXd::Ones(Sys::kRobotDof));
+        ASSERT_TRUE(calm.has_value());
+        expect_valid_trajectory(sys, from, *calm, w[s][e], w[s][half + x]);
+        if (::testing::Test::HasFatalFailure()) return;
+      }
+    }
+    const auto dedicated = build(from, std::vector<Config>(w[s].begin(), w[s].begin() + half),
+                                 std::vector<Config>(w[s].begin() + half, w[s].end()), 40 + s);
+    std::printf("  loop from σ %.2f: %zu of %zu pairs (%zu checked), a ladder of its own from there %zu; %zu layers\n",
+                at[s], found, half * half, checked, dedicated.matrix().finite_pairs(), r.report().layers);
+    EXPECT_GT(found, 0u) << r.report().reason;
+  }
+  // Pieces that do not join, or points that do not fit them.
+  std::vector<lc::LadderBuilder<Sys>::Result> swapped{pieces[1], pieces[0], pieces[2]};
+  EXPECT_THROW((void)lc::ContourConnectivity<Sys>::loops(swapped, points), laserseq::Error);
+  EXPECT_THROW((void)lc::ContourConnectivity<Sys>::loops(pieces, std::vector<lc::LoopPoint>(2)), laserseq::Error);
+  EXPECT_THROW((void)lc::ContourConnectivity<Sys>::loops(pieces, std::vector<lc::LoopPoint>(n, {20, half, 0, half})),
+               laserseq::Error);
+  EXPECT_THROW((void)lc::ContourConnectivity<Sys>::loops({pieces[0], lc::ContourConnectivity<Sys>(), pieces[2]}, points),
+               laserseq::Error);
+}
+
 TEST(Ladder, MemoryStaysBoundedOnAThousandLayers) {
   const auto& sys = reference().sys;
   const lg::Contour base = reference().contour("c01");

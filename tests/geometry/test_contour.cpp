@@ -245,6 +245,37 @@ TEST(Contour, RotateStartShiftsSigma) {
   EXPECT_THROW((void)wavy(5).rotated_start(0.5), laserseq::Error);
 }
 
+TEST(Contour, PiecesBetweenPointsMakeUpTheContour) {
+  const Contour c = Contour("circle", circle_points(0.05, 31), {Vec3::UnitZ()}, Closure::kClosed).resampled(0.003);
+  laserseq::Rng rng(11);
+  for (int trial = 0; trial < 20; ++trial) {
+    // Three points, one of them on a contour point in the first trial, the pieces passing σ = 0 somewhere.
+    std::vector<double> at{trial == 0 ? c.sigma(4) : rng.uniform(-1.0, 2.0)};
+    at.push_back(at[0] + rng.uniform(0.1, 0.4));
+    at.push_back(at[1] + rng.uniform(0.1, 0.4));
+    double total = 0;
+    for (std::size_t k = 0; k < 3; ++k) {
+      const double from = at[k], to = at[(k + 1) % 3];
+      const Contour p = c.piece(from, to);
+      EXPECT_FALSE(p.closed());
+      EXPECT_EQ(p.id(), c.id());
+      EXPECT_TRUE(p.point(0).isApprox(c.point_at(from), 1e-12));
+      EXPECT_TRUE(p.point(p.size() - 1).isApprox(c.point_at(to), 1e-12));
+      double share = to - from;
+      share -= std::floor(share);
+      EXPECT_NEAR(p.length(), share * c.length(), 1e-12) << trial << " " << k;
+      for (std::size_t i = 0; i < p.size(); ++i)  // every point on the contour, in its sense
+        EXPECT_TRUE(p.point(i).isApprox(c.point_at(from + p.arc_length(i) / c.length()), 1e-9)) << trial << " " << i;
+      total += p.length();
+    }
+    EXPECT_NEAR(total, c.length(), 1e-12);
+  }
+  EXPECT_THROW((void)wavy(5).piece(0.1, 0.5), laserseq::Error);
+  EXPECT_THROW((void)c.piece(0.3, 0.3), laserseq::Error);  // nothing between them
+  EXPECT_THROW((void)c.piece(0.3, 1.3), laserseq::Error);
+  EXPECT_THROW((void)c.piece(0.3, std::nan("")), laserseq::Error);
+}
+
 TEST(Contour, SamplesAreEvenlySpacedAlongThePath) {
   const Contour c = rectangle(0.1, 0.05);
   const auto s = c.sample_sigmas(6);

@@ -312,6 +312,26 @@ TEST(EntryChoice, JointChoiceIsCheckedAtItsEntryPointsAndReproducible) {
   EXPECT_GT(expect_checked_at_its_points_and_reproducible(o, r), 0u);
 }
 
+// The alternatives connected together (share_pieces): a contour planned at an alternative point is processed
+// along the loop of the pieces between the points, and the plan passes the checker and is the same on two
+// threads.
+TEST(EntryChoice, SharedPiecesAreCheckedAtTheirEntryPointsAndReproducible) {
+  const Sheet& s = sheet();
+  auto o = small_options(1);
+  o.entry_choice.share_pieces = true;
+  ASSERT_GE(o.entry_choice.alternatives, 2u);
+  const ls::PlanResult r = CellPlanning(s.cell, s.w.contours, o).plan();
+  ASSERT_TRUE(r.ok()) << r.message;
+  ASSERT_GE(r.entry_choice.kept, 1u);
+  EXPECT_GE(r.entry_choice.moved, 1u);  // a contour planned at an alternative: along its loop
+  EXPECT_LT(r.entry_choice.after, r.entry_choice.before);
+  // The loops' trajectories passed the verification as they were (no pair removed, the run not undone).
+  EXPECT_FALSE(r.entry_choice.undone);
+  EXPECT_EQ(r.verification.rounds, 1u);
+  EXPECT_EQ(r.verification.pairs_removed, 0u);
+  EXPECT_GT(expect_checked_at_its_points_and_reproducible(o, r), 0u);
+}
+
 TEST(EntryChoice, BadOptionsAreNamed) {
   ls::PlanOptions o;
   o.entry_choice.alternatives = 65;

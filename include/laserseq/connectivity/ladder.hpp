@@ -59,6 +59,7 @@
 #include "laserseq/connectivity/concepts.hpp"
 #include "laserseq/connectivity/options.hpp"
 #include "laserseq/connectivity/detail/bitset.hpp"
+#include "laserseq/connectivity/detail/loop_oracle.hpp"
 #include "laserseq/connectivity/detail/motion.hpp"
 #include "laserseq/connectivity/reachability.hpp"
 #include "laserseq/core/error.hpp"
@@ -104,6 +105,16 @@ inline constexpr int kSmoothingRounds = 16;
 /// smoothing spreads a correction over the samples beside it, so that one correction would come back short.
 inline constexpr double kOvershoot = 2.0;
 
+/// One point of a closed contour where ContourConnectivity::loops enters it: the contour's entry set there
+/// is rows [first_entry, first_entry + entries) of the piece starting there, its exit set columns
+/// [first_exit, first_exit + exits) of the piece ending there. A plain value type.
+struct LoopPoint {
+  std::size_t first_entry = 0;  ///< the entry set's first row in the piece that starts here
+  std::size_t entries = 0;      ///< the entry set's size
+  std::size_t first_exit = 0;   ///< the exit set's first column in the piece that ends here
+  std::size_t exits = 0;        ///< the exit set's size
+};
+
 /// The connectivity of one contour: its reachability matrix, its report, and what is needed to extract the
 /// trajectory of a reachable pair (the layers' nodes and bit sets). Movable and copyable; the motion model,
 /// which refers to the system, is shared between copies, so the system must outlive the result.
@@ -136,10 +147,135 @@ class ContourConnectivity {
     return s;
   }
 
+  /// The connectivity of a closed contour entered at each of n points, from the n open pieces between them
+  /// (Contour::piece: piece k from point k to point k + 1, the last back to point 0), built once and shared
+  /// by the n results — the work the candidate entry points of one contour have in common. Piece k's exits
+  /// must be piece k + 1's entries (the same configurations in the same order: the configurations at point
+  /// k + 1); `points[k]` says which of them are the entry and the exit set at point k. In result k an entry
+  /// reaches an exit when a chain of reachable pairs leads from it round the contour through one
+  /// configuration at each other point (the boolean product of the pieces' matrices), and its trajectory is
+  /// the pieces' trajectories along the chain (the lowest-numbered configuration at each point that
+  /// continues it). A result's check points are the pieces' one after another (their path is its path) and
+  /// its report sums the pieces' figures (shared by the n results); with no reachable pair, the reason names
+  /// the piece that has none, or says that the chains do not close. Any piece interrupted: every result is.
+  /// Throws laserseq::Error for pieces that do not join (sizes, configurations, process speed), an empty
+  /// piece, or a point's sets outside its pieces.
+  [[nodiscard]] static std::vector<ContourConnectivity> loops(std::vector<ContourConnectivity> pieces,
+                                                              std::span<const LoopPoint> points) {
+    const std::size_t n = pieces.size();
+    auto fail = [](const std::string& what) { throw Error("ContourConnectivity::loops: " + what); };
+    if (n == 0) fail("no piece");
+    if (points.size() != n) fail(std::to_string(points.size()) + " points for " + std::to_string(n) + " pieces");
+    for (const auto& p : pieces)
+      if (p.report_.interrupted != Interruption::kNone)
+        return std::vector<ContourConnectivity>(n, interrupted_result(p.report_.interrupted));
+    for (std::size_t k = 0; k < n; ++k) {
+      const ContourConnectivity& a = pieces[k];
+      const ContourConnectivity& b = pieces[(k + 1) % n];
+      const std::string name = "piece " + std::to_string(k);
+      if (!a.oracle_ || a.fwd_.empty() || a.bwd_.empty()) fail(name + " is empty (not built)");
+      if (!b.oracle_ || b.fwd_.empty()) fail("piece " + std::to_string((k + 1) % n) + " is empty (not built)");
+      const auto& ends = a.bwd_.front().nodes;
+      const auto& starts = b.fwd_.front().nodes;
+      if (ends.size() != starts.size()) fail(name + " has " + std::to_string(ends.size()) + " exits, the next piece " +
+                                             std::to_string(starts.size()) + " entries");
+      for (std::size_t i = 0; i < ends.size(); ++i)
+        if (!(ends[i] == starts[i])) fail(name + "'s exit " + std::to_string(i) + " is not the next piece's entry");
+      if (a.oracle_->path().speed != b.oracle_->path().speed) fail(name + " and the next are processed at other speeds");
+      const LoopPoint& pt = points[k];
+      const std::size_t before = (k + n - 1) % n;
+      if (pt.first_entry + pt.entries > a.matrix_.entries() || pt.first_exit + pt.exits > pieces[before].matrix_.exits())
+        fail("point " + std::to_string(k) + "'s sets lie outside its pieces");
+    }
+    auto shared = std::make_shared<LoopData>();
+    shared->pieces = std::move(pieces);
+    const auto& ps = shared->pieces;
+    // Each piece's matrix as bit rows.
+    std::vector<std::vector<std::uint64_t>> rows(n);
+    std::vector<std::size_t> words(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      const Reachability& r = ps[k].matrix_;
+      words[k] = detail::words_for(r.exits());
+      rows[k].assign(r.entries() * words[k], 0);
+      for (std::size_t u = 0; u < r.entries(); ++u)
+        for (std::size_t w = 0; w < r.exits(); ++w)
+          if (r.reachable(u, w)) detail::set(&rows[k][u * words[k]], w);
+    }
+    std::vector<ContourConnectivity> out(n);
+    for (std::size_t s = 0; s < n; ++s) {
+      ContourConnectivity& r = out[s];
+      const LoopPoint& pt = points[s];
+      r.loop_ = shared;
+      r.loop_first_entry_ = pt.first_entry;
+      r.loop_first_exit_ = pt.first_exit;
+      std::vector<std::shared_ptr<const detail::EdgeOracle<System>>> oracles;
+      for (std::size_t j = 0; j < n; ++j) {
+        r.loop_order_.push_back((s + j) % n);
+        oracles.push_back(ps[(s + j) % n].oracle_);
+      }
+      r.oracle_ = std::make_shared<const detail::LoopOracle<System>>(std::move(oracles));
+      r.matrix_ = Reachability(pt.entries, pt.exits);
+      std::vector<std::uint64_t> cur, next;
+      for (std::size_t e = 0; e < pt.entries; ++e) {
+        cur.assign(detail::words_for(ps[s].matrix_.entries()), 0);
+        detail::set(cur.data(), pt.first_entry + e);
+        for (const std::size_t k : r.loop_order_) {
+          next.assign(words[k], 0);
+          for (std::size_t u = 0; u < ps[k].matrix_.entries(); ++u) {
+            if (!detail::test(cur.data(), u)) continue;
+            const std::uint64_t* row = &rows[k][u * words[k]];
+            for (std::size_t w = 0; w < words[k]; ++w) next[w] |= row[w];
+          }
+          cur.swap(next);
+        }
+        for (std::size_t x = 0; x < pt.exits; ++x)
+          if (detail::test(cur.data(), pt.first_exit + x)) r.matrix_.set(e, x);
+      }
+      ContourReport& rep = r.report_;
+      rep.layers = 1;
+      rep.check_points = r.oracle_->path().size();
+      rep.finite_pairs = r.matrix_.finite_pairs();
+      std::size_t layer_offset = 0;
+      for (const std::size_t k : r.loop_order_) {
+        const ContourReport& pr = ps[k].report_;
+        rep.nodes += pr.nodes;
+        rep.edges_tested += pr.edges_tested;
+        rep.edges_valid += pr.edges_valid;
+        rep.sampled += pr.sampled;
+        rep.continued += pr.continued;
+        rep.bytes += pr.bytes;
+        rep.seconds += pr.seconds;
+        if (rep.finite_pairs == 0 && rep.reason.empty() && pr.finite_pairs == 0) {
+          rep.reason = "the piece from entry point " + std::to_string(k) + " to the next: " + pr.reason;
+          if (pr.cut_layer != ContourReport::npos) rep.cut_layer = layer_offset + pr.cut_layer;
+        }
+        layer_offset += pr.layers - 1;
+        rep.layers += pr.layers - 1;
+      }
+      if (rep.finite_pairs == 0 && rep.reason.empty())
+        rep.reason = "every piece between the " + std::to_string(n) +
+                     " entry points has reachable pairs, but no chain of them leads round the contour from an entry "
+                     "to an exit";
+      const ContourConnectivity& first = ps[s];
+      const ContourConnectivity& last = ps[(s + n - 1) % n];
+      for (std::size_t e = 0; e < pt.entries; ++e)
+        if (!detail::test(&first.fwd_.front().bits[(pt.first_entry + e) * first.words_f_], pt.first_entry + e))
+          ++rep.invalid_entries;
+      for (std::size_t x = 0; x < pt.exits; ++x)
+        if (!detail::test(&last.bwd_.front().bits[(pt.first_exit + x) * last.words_b_], pt.first_exit + x))
+          ++rep.invalid_exits;
+    }
+    return out;
+  }
+
+  /// True for a result of `loops`.
+  [[nodiscard]] bool is_loop() const noexcept { return loop_ != nullptr; }
+
   /// The trajectory from entry e to exit x, nullopt when the pair is unreachable. Throws laserseq::Error for
   /// an index out of range. Costs a few edge checks per layer.
   [[nodiscard]] std::optional<Trajectory<Config>> trajectory(std::size_t e, std::size_t x) const {
     if (!matrix_.reachable(e, x)) return std::nullopt;
+    if (loop_) return loop_trajectory(e, x, nullptr);
     const auto& path = oracle_->path();
     const std::size_t wf = words_f_, wb = words_b_;
     struct Segment {
@@ -232,6 +368,7 @@ class ContourConnectivity {
                                                                   const Eigen::VectorXd& weight) const {
     constexpr int kRobot = System::kRobotDof;
     if (!matrix_.reachable(e, x) || !oracle_) return std::nullopt;
+    if (loop_) return loop_trajectory(e, x, &weight);
     // The stages: the entry side's layers, the meeting layer, the exit side's layers back to the exits.
     struct Stage {
       const std::vector<Config>* nodes;
@@ -632,6 +769,58 @@ class ContourConnectivity {
   template <class S, class F, class P>
   friend class detail::LadderRun;
 
+  // The pieces a result of `loops` is made of, shared by the contour's n results.
+  struct LoopData {
+    std::vector<ContourConnectivity> pieces;
+  };
+
+  // A result of `loops`: the chain from entry e round the pieces to exit x (at each point the lowest-numbered
+  // configuration reached from e that leads on to x), its pieces' trajectories (the calmest of each with
+  // `weight`, see calm_trajectory) one after another on this result's check points.
+  std::optional<Trajectory<Config>> loop_trajectory(std::size_t e, std::size_t x, const Eigen::VectorXd* weight) const {
+    const auto& ps = loop_->pieces;
+    const std::size_t n = loop_order_.size();
+    std::vector<std::vector<char>> reached(n);  // per point along the loop: the configurations reached from e
+    reached[0].assign(ps[loop_order_[0]].matrix_.entries(), 0);
+    reached[0][loop_first_entry_ + e] = 1;
+    for (std::size_t j = 1; j < n; ++j) {
+      const Reachability& r = ps[loop_order_[j - 1]].matrix_;
+      reached[j].assign(r.exits(), 0);
+      for (std::size_t u = 0; u < r.entries(); ++u)
+        if (reached[j - 1][u])
+          for (std::size_t w = 0; w < r.exits(); ++w)
+            if (r.reachable(u, w)) reached[j][w] = 1;
+    }
+    std::vector<std::size_t> via(n + 1);
+    via[n] = loop_first_exit_ + x;
+    for (std::size_t j = n; j-- > 0;) {
+      const Reachability& r = ps[loop_order_[j]].matrix_;
+      std::size_t u = 0;
+      while (u < r.entries() && !(reached[j][u] && r.reachable(u, via[j + 1]))) ++u;
+      if (u == r.entries()) return std::nullopt;  // cannot happen: the matrix came from these pairs
+      via[j] = u;
+    }
+    const auto& path = oracle_->path();
+    Trajectory<Config> traj;
+    std::size_t offset = 0;
+    for (std::size_t j = 0; j < n; ++j) {
+      const ContourConnectivity& piece = ps[loop_order_[j]];
+      std::optional<Trajectory<Config>> t = weight ? piece.calm_trajectory(via[j], via[j + 1], *weight) : std::nullopt;
+      if (!t) t = piece.trajectory(via[j], via[j + 1]);
+      if (!t) return std::nullopt;  // cannot happen: the pair is reachable
+      const std::size_t count = j + 1 == n ? t->size() : t->size() - 1;  // the last is the next piece's first
+      for (std::size_t i = 0; i < count; ++i) {
+        const std::size_t k = offset + t->check[i];
+        traj.t.push_back(path.time(k));
+        traj.sigma.push_back(path.sigma(k));
+        traj.check.push_back(k);
+        traj.q.push_back(std::move(t->q[i]));
+      }
+      offset += piece.oracle_->path().size() - 1;
+    }
+    return traj;
+  }
+
   // A node of `layer` whose bit `bit` is set and for which `link(node)` holds: the hinted ones first, then
   // every other in order. One exists whenever the bit was propagated, since a bit only travels along an
   // edge that passed the same (deterministic) check.
@@ -660,6 +849,9 @@ class ContourConnectivity {
   detail::LayerData<Config> meet_b_;            // meeting layer m: exit bits, hints into bwd_.back() (no nodes)
   std::vector<std::pair<std::uint32_t, std::uint32_t>> bridges_;  // valid edges fwd_.back() → bwd_.back()
   std::size_t words_f_ = 0, words_b_ = 0;
+  std::shared_ptr<const LoopData> loop_;  // a result of `loops`: its pieces (the members above unused)
+  std::vector<std::size_t> loop_order_;   // the pieces in processing order
+  std::size_t loop_first_entry_ = 0, loop_first_exit_ = 0;
 };
 
 /// Builds the ladder graph of contours for one system, with fixed options, filters and sampling policy.

@@ -256,6 +256,39 @@ class Contour {
     return rebuilt(std::move(p), std::move(nn));
   }
 
+  /// The open contour along this closed one from σ = `from` to σ = `to` in its sense (both wrapped into
+  /// [0, 1); the piece may pass σ = 0), a point inserted at each end unless one is already within the
+  /// tolerance; the same id and process. The pieces between consecutive points of a list, the last back to
+  /// the first, make up the whole contour. Throws laserseq::Error for an open contour, for a σ that is not
+  /// finite, and when the piece would be shorter than the tolerance or the whole contour less than it.
+  [[nodiscard]] Contour piece(double from, double to) const {
+    if (!closed_) throw Error("contour \"" + id_ + "\": only a closed contour has pieces between two points");
+    if (!std::isfinite(from) || !std::isfinite(to)) throw Error("contour \"" + id_ + "\": σ is not finite");
+    double rel = (to - from) - std::floor(to - from);
+    if (rel >= 1.0) rel = 0.0;
+    const Contour r = rotated_start(from);
+    const double a = rel * r.length_;
+    if (a <= tolerance_ || r.length_ - a <= tolerance_)
+      throw Error("contour \"" + id_ + "\": a piece from σ " + std::to_string(from) + " to σ " + std::to_string(to) +
+                  " would be shorter than the tolerance, or all of the contour but that");
+    std::vector<Vec3> p, nn;
+    std::size_t i = 0;
+    for (; i < r.points_.size() && r.arc_[i] < a - tolerance_; ++i) {
+      p.push_back(r.points_[i]);
+      nn.push_back(r.normals_[i]);
+    }
+    if (i < r.points_.size() && std::abs(r.arc_[i] - a) <= tolerance_) {
+      p.push_back(r.points_[i]);
+      nn.push_back(r.normals_[i]);
+    } else {
+      const Location l = r.locate(rel);
+      const std::size_t j = r.next(l.segment);
+      p.push_back((1 - l.t) * r.points_[l.segment] + l.t * r.points_[j]);
+      nn.push_back(((1 - l.t) * r.normals_[l.segment] + l.t * r.normals_[j]).normalized());
+    }
+    return Contour(Trusted{}, id_, std::move(p), std::move(nn), Closure::kOpen, process_, tolerance_);
+  }
+
   /// The contour moved along its normals by `standoff` (m; > 0 away from the material), e.g. where the
   /// scanner head would be for perpendicular incidence.
   [[nodiscard]] Contour projected(double standoff) const {

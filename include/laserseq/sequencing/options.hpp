@@ -231,6 +231,15 @@ struct EntryChoiceOptions {
   /// between its neighbours in the tour, taken greedily by gain (no two neighbours in the tour), then the
   /// search (docs/design.md, "Step 4b", measures the two).
   bool joint = true;
+  /// How the joint choice connects a contour's alternatives (with `joint` and at least 2 alternatives).
+  /// false (the default): a ladder of its own from each alternative. true: together — the contour cut at its
+  /// alternative points into pieces, each piece's connectivity built once between the configurations at its
+  /// two ends (a point's entry set, then its exit set), and each alternative's reachability the chains of
+  /// reachable pairs round the contour through the configurations at the other points
+  /// (connectivity::ContourConnectivity::loops). The pieces share the contour's layers, but a ladder's work
+  /// is mostly at its ends, and every point is the end of two pieces: on the reference parts it takes as
+  /// long and gives the same plans within the seeds' spread (docs/design.md, "Step 4b").
+  bool share_pieces = false;
 
   /// Throws laserseq::Error naming `where` and the field for a value out of range.
   void validate(std::string_view where = "EntryChoiceOptions") const {

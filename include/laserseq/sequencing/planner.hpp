@@ -1093,6 +1093,11 @@ class Planner {
       summary.tried += static_cast<std::size_t>(std::count(tried.begin(), tried.end(), 1));
       std::vector<EntryVariant> win(m);                // greedy: per contour the best variant so far
       std::vector<std::vector<EntryVariant>> blocks(m);  // joint: per contour every variant built
+      // Joint, shared pieces: the alternatives sampled first, then connected together (connect_pieces).
+      const bool pieces = eo.joint && eo.share_pieces && eo.alternatives >= 2;
+      std::vector<Variant> alts(pieces ? eo.alternatives + 1 : 0);
+      std::vector<std::vector<double>> alt_sigma(alts.size());
+      std::vector<std::vector<char>> alt_plain(alts.size()), alt_checked(alts.size());
       for (std::size_t v = 0; v <= eo.alternatives; ++v) {
         auto t0 = Clock::now();
         Variant var{cur->processed, {}, {}};
@@ -1133,6 +1138,13 @@ class Planner {
           var.configs.b[c].insert(var.configs.b[c].end(), held.begin(), held.end());
           (cur->contours[c].checked_while_processing ? checked : plain)[c] = 1;
         }
+        if (pieces && v > 0) {
+          alts[v] = std::move(var);
+          alt_sigma[v] = std::move(sigma);
+          alt_plain[v] = std::move(plain);
+          alt_checked[v] = std::move(checked);
+          continue;
+        }
         const auto counted = [&](std::size_t done, std::size_t total) {
           progress(control, Step::kSolve, done, total,
                    "entry points: connectivity " + std::to_string(done) + "/" + std::to_string(total));
@@ -1165,6 +1177,23 @@ class Planner {
         }
       }
       if (search.check() != Interruption::kNone) break;
+      if (pieces) {
+        const auto t0 = Clock::now();
+        const auto counted = [&](std::size_t done, std::size_t total) {
+          progress(control, Step::kSolve, done, total,
+                   "entry points: pieces " + std::to_string(done) + "/" + std::to_string(total));
+        };
+        if (!guarded(r, Step::kConnectivity,
+                     [&] { connect_pieces(cur->input, alts, alt_sigma, alt_plain, alt_checked, round, search, counted); }))
+          return false;
+        r.times.at(Step::kConnectivity) += seconds_since(t0);
+        if (search.check() != Interruption::kNone) break;
+        for (std::size_t v = 1; v < alts.size(); ++v)
+          for (std::size_t c = 0; c < m; ++c)
+            if ((alt_plain[v][c] || alt_checked[v][c]) && alts[v].conn.finished[c] && alts[v].conn.reasons[c].empty() &&
+                alts[v].conn.forward[c])
+              blocks[c].push_back(take_variant(alts[v], c, alt_sigma[v][c], alt_checked[v][c] != 0, false));
+      }
       PreparedType next = *cur;
       std::size_t moved = 0;
       gtsp::Solution sol;
@@ -1258,6 +1287,132 @@ class Planner {
         if (plain[c]) rest[c] = 0;  // built above already
       if (any(rest)) connect_again(*checked_builder_, input, var.processed, var.configs, var.conn, rest, search);
     }
+  }
+
+  // Step 4b's alternatives v >= 1 of `alts` connected together (EntryChoiceOptions::share_pieces): a contour
+  // marked (plain[v] or checked[v], the builder as in connect_variant) at two or more of them is cut at those
+  // points into pieces in its sense (Contour::piece), each piece built once between the configurations at its
+  // ends (a point's entry set, then its exit set), and each point's connectivity is the loop round the pieces
+  // (ContourConnectivity::loops). As step 3b, a contour whose loops' trajectories fail the plan's checks is
+  // built again with every filter and marked in `checked`. A contour marked at one alternative only gets a
+  // ladder of its own there (connect_variant). Deterministic: a piece's seed is its contour's, the round's
+  // and its first point's.
+  template <class Counted>
+  void connect_pieces(const std::vector<geometry::Contour>& input, std::vector<Variant>& alts,
+                      const std::vector<std::vector<double>>& sigma, std::vector<std::vector<char>>& plain,
+                      std::vector<std::vector<char>>& checked, std::size_t round, const StopCondition& search,
+                      Counted&& counted) const {
+    const std::size_t m = input.size(), nv = alts.size();
+    // Per contour its points (alternatives) in the contour's sense; one alone gets a ladder of its own.
+    std::vector<std::vector<std::size_t>> at(m);
+    std::vector<std::vector<char>> own_plain(nv, std::vector<char>(m, 0)), own_checked = own_plain;
+    for (std::size_t c = 0; c < m; ++c) {
+      std::vector<std::size_t> vs;
+      for (std::size_t v = 1; v < nv; ++v)
+        if (plain[v][c] || checked[v][c]) vs.push_back(v);
+      std::stable_sort(vs.begin(), vs.end(), [&](std::size_t x, std::size_t y) { return sigma[x][c] < sigma[y][c]; });
+      const double close = 10 * input[c].tolerance() / input[c].length();  // Contour::piece needs them apart
+      for (const std::size_t v : vs)
+        if (at[c].empty() || (sigma[v][c] - sigma[at[c].back()][c] > close &&
+                              sigma[at[c].front()][c] + 1 - sigma[v][c] > close))
+          at[c].push_back(v);
+      const bool shared = at[c].size() >= 2;
+      for (const std::size_t v : vs) {  // a point too close to another, or alone: a ladder of its own
+        if (shared && std::find(at[c].begin(), at[c].end(), v) != at[c].end()) continue;
+        own_plain[v][c] = plain[v][c];
+        own_checked[v][c] = checked[v][c];
+        plain[v][c] = checked[v][c] = 0;
+      }
+      if (!shared) at[c].clear();
+    }
+    for (std::size_t v = 1; v < nv; ++v) {  // before the loops: connect_variant starts the set afresh
+      connect_variant(input, alts[v], own_plain[v], own_checked[v], true, search, counted);
+      for (std::size_t c = 0; c < m; ++c) {
+        plain[v][c] = plain[v][c] || own_plain[v][c];
+        checked[v][c] = checked[v][c] || own_checked[v][c];
+      }
+    }
+    // The pieces of the contours in `which`, built with `builder`, then their loops.
+    auto build = [&](const auto& builder, const std::vector<char>& which) {
+      std::vector<geometry::Contour> cut;  // the pieces, by job
+      std::vector<std::vector<Config>> ends;  // per contour and point: its entry set, then its exit set
+      std::vector<std::pair<std::size_t, std::size_t>> first;  // per contour built: (contour, its first job)
+      for (std::size_t c = 0; c < m; ++c) {
+        if (!which[c]) continue;
+        first.emplace_back(c, cut.size());
+        const std::size_t n = at[c].size();
+        for (std::size_t i = 0; i < n; ++i) {
+          const std::size_t v = at[c][i], w = at[c][(i + 1) % n];
+          cut.push_back(input[c].piece(sigma[v][c], sigma[w][c]).resampled(options_.ladder.resolution, 0.0));
+          std::vector<Config> e = alts[v].configs.a[c];
+          e.insert(e.end(), alts[v].configs.b[c].begin(), alts[v].configs.b[c].end());
+          ends.push_back(std::move(e));
+        }
+      }
+      std::vector<connectivity::ConnectivityJob<Config>> jobs;
+      for (const auto& [c, j0] : first) {
+        const std::size_t n = at[c].size();
+        for (std::size_t i = 0; i < n; ++i)
+          jobs.emplace_back(cut[j0 + i], ends[j0 + i], ends[j0 + (i + 1) % n],
+                            Rng::split(Rng::split(ladder_seed(options_.seed, c, false), 11),
+                                       round * nv + at[c][i]));
+      }
+      if (jobs.empty()) return;
+      auto built = connectivity::build_all(builder, std::span<const connectivity::ConnectivityJob<Config>>(jobs),
+                                           options_.threads, counted, search);
+      std::vector<char> mask(m, 0);
+      for (const auto& [c, j0] : first) {
+        const std::size_t n = at[c].size();
+        std::vector<connectivity::ContourConnectivity<System>> parts;
+        std::vector<connectivity::LoopPoint> points;
+        for (std::size_t i = 0; i < n; ++i) {
+          parts.push_back(std::move(built[j0 + i]));
+          const std::size_t v = at[c][i];
+          points.push_back({0, alts[v].configs.a[c].size(), alts[v].configs.a[c].size(), alts[v].configs.b[c].size()});
+        }
+        auto loops = connectivity::ContourConnectivity<System>::loops(std::move(parts), points);
+        for (std::size_t i = 0; i < n; ++i) {
+          ConnectivitySet<System>& conn = alts[at[c][i]].conn;
+          const Interruption why = loops[i].report().interrupted;
+          if (why != Interruption::kNone) {
+            if (conn.interrupted == Interruption::kNone) conn.interrupted = why;
+            conn.forward[c].reset();
+            conn.finished[c] = 0;
+            continue;
+          }
+          conn.finished[c] = 1;
+          conn.reasons[c].clear();
+          if (loops[i].matrix().finite_pairs() == 0)
+            conn.reasons[c] = "no entry configuration reaches an exit configuration while processing: " +
+                              loops[i].report().reason;
+          conn.forward[c] = std::move(loops[i]);
+        }
+        mask[c] = 1;
+      }
+      for (std::size_t v = 1; v < nv; ++v) drop_too_fast(alts[v].conn, alts[v].configs, alts[v].processed, &mask);
+    };
+    std::vector<char> with_plain(m, 0), with_checked(m, 0);
+    for (std::size_t c = 0; c < m; ++c) {
+      if (at[c].empty()) continue;
+      (checked[at[c].front()][c] ? with_checked : with_plain)[c] = 1;
+    }
+    auto any = [](const std::vector<char>& mask) { return std::find(mask.begin(), mask.end(), 1) != mask.end(); };
+    if (any(with_plain)) {
+      build(*builder_, with_plain);
+      std::vector<char> redo(m, 0);
+      if (options_.probe_pairs > 0)
+        for (std::size_t c = 0; c < m; ++c)
+          for (const std::size_t v : at[c])
+            if (with_plain[c] && alts[v].conn.finished[c] &&
+                !probe_trajectories(alts[v].conn, c, filters_, options_.probe_pairs).empty())
+              redo[c] = 1;
+      for (std::size_t c = 0; c < m; ++c)
+        if (redo[c]) {
+          with_checked[c] = 1;
+          for (const std::size_t v : at[c]) checked[v][c] = 1;
+        }
+    }
+    if (any(with_checked)) build(*checked_builder_, with_checked);
   }
 
   // One variant of a closed contour in step 4b: where it is entered, the contour processed from there, its
