@@ -135,6 +135,8 @@ laserseq_add_cli_test(cli_plan_entry_choice_bad 1 "--entry-alternatives: Value 6
   plan --contours ${sheet}/contours.json --cell ${sheet}/cell.json --entry-alternatives 65)
 laserseq_add_cli_test(cli_plan_entry_mode_bad 1 "--entry-mode: both not in \\{joint,greedy\\}"
   plan --contours ${sheet}/contours.json --cell ${sheet}/cell.json --entry-mode both)
+laserseq_add_cli_test(cli_plan_entry_ladders_bad 1 "--entry-ladders: some not in \\{shared,own\\}"
+  plan --contours ${sheet}/contours.json --cell ${sheet}/cell.json --entry-ladders some)
 # The tour of seed 3 imported into a run of seed 4: its NAME carries the other instance's identity.
 laserseq_add_cli_test(cli_plan_import_tour_other_instance 1 "sheet\\.tour: the tour is of another E-GTSP"
   plan --contours ${sheet}/contours.json --cell ${sheet}/cell.json ${small_sizes} --seed 4
