@@ -116,26 +116,35 @@ TEST(PlanControl, AProgressCallbackThatThrowsIsAnErrorNamingIt) {
   }
 }
 
-// A metric that throws after a number of calls (shared over copies and threads).
-struct ThrowingMetric {
+// The tests' one custom metric (one pipeline instantiation for both of its uses): the per-joint time, plus
+// `settle` for every move that moves at all, throwing at call `at` (counted over copies and threads; -1: never).
+struct TestMetric {
   Time time;
+  double settle = 0;
+  long at = -1;
   std::shared_ptr<std::atomic<long>> calls = std::make_shared<std::atomic<long>>(0);
-  long at = 0;
+  static constexpr bool kSymmetric = true;
+  [[nodiscard]] std::string_view name() const noexcept { return "per-joint time + settle"; }
   double operator()(const Config& a, const Config& b) const {
     if (calls->fetch_add(1) == at) throw std::domain_error("metric out of its domain");
-    return time(a, b);
+    return a == b ? 0.0 : time(a, b) + settle;
   }
 };
 
-// A sampling policy that throws at a given draw of a given seed's sequence (so that it throws in exactly one
-// point or layer, on whichever thread runs it).
-struct ThrowingSampler {
-  ls::UniformSampler inner;
+// The tests' one custom sampling policy (one pipeline instantiation for both of its uses), built from a
+// seed as the pipeline builds it, so its mode is the tests' to set: with `throwing`, it throws at the 5th
+// draw of the seeds ≡ 3 (mod 7) (so in exactly some points or layers, on whichever thread runs them); it
+// counts every draw, and draws a Halton sequence.
+struct TestSampler {
+  static inline std::atomic<long> draws{0};
+  static inline std::atomic<bool> throwing{false};
+  ls::HaltonSampler inner;
   std::uint64_t seed;
-  long draws = 0;
-  explicit ThrowingSampler(std::uint64_t s) : inner(s), seed(s) {}
+  long own = 0;
+  explicit TestSampler(std::uint64_t s) : inner(s), seed(s) {}
   ls::RedundancySample next(const ls::RedundancyLimits& l) {
-    if (++draws == 5 && seed % 7 == 3) throw std::runtime_error("sampler exhausted");
+    draws.fetch_add(1, std::memory_order_relaxed);
+    if (++own == 5 && seed % 7 == 3 && throwing.load()) throw std::runtime_error("sampler exhausted");
     return inner.next(l);
   }
 };
@@ -155,14 +164,16 @@ TEST(PlanControl, AMetricSamplerOrFilterThatThrowsInAnyThreadIsAnErrorNamingIt) 
   const Sheet& s = sheet();
   for (const unsigned threads : {1u, 2u, 3u}) {
     for (const long at : {0L, 1000L}) {
-      const sq::Planner planner(s.sys, small(threads), ThrowingMetric{Time(s.sys.limits()), std::make_shared<std::atomic<long>>(0), at});
+      const sq::Planner planner(s.sys, small(threads), TestMetric{Time(s.sys.limits()), 0.0, at});
       const sq::PlanResult r = planner.plan(s.world);
       EXPECT_EQ(r.status, sq::PlanStatus::kError) << threads;
       EXPECT_NE(r.message.find("the cost metric threw: metric out of its domain"), std::string::npos) << r.message;
     }
     {
-      const sq::Planner<Sys, Time, ThrowingSampler> planner(s.sys, small(threads), Time(s.sys.limits()));
+      TestSampler::throwing = true;
+      const sq::Planner<Sys, Time, TestSampler> planner(s.sys, small(threads), Time(s.sys.limits()));
       const sq::PlanResult r = planner.plan(s.world);
+      TestSampler::throwing = false;
       EXPECT_EQ(r.status, sq::PlanStatus::kError) << threads;
       EXPECT_NE(r.message.find("the sampling policy threw: sampler exhausted"), std::string::npos) << r.message;
     }
@@ -176,18 +187,9 @@ TEST(PlanControl, AMetricSamplerOrFilterThatThrowsInAnyThreadIsAnErrorNamingIt) 
   }
 }
 
-// A settle-time metric: the per-joint time plus a fixed settling time for every move that moves at all.
-struct SettleTime {
-  Time time;
-  double settle = 0.05;
-  static constexpr bool kSymmetric = true;
-  [[nodiscard]] std::string_view name() const noexcept { return "per-joint time + settle"; }
-  double operator()(const Config& a, const Config& b) const { return a == b ? 0.0 : time(a, b) + settle; }
-};
-
 TEST(PlanControl, ACustomMetricIsTheObjectiveAndTheTimesStayPhysical) {
   const Sheet& s = sheet();
-  const SettleTime metric{Time(s.sys.limits())};
+  const TestMetric metric{Time(s.sys.limits()), 0.05};
   const sq::Planner planner(s.sys, small(2), metric);
   const sq::PlanResult r = planner.plan(s.world);
   ASSERT_TRUE(r.ok()) << r.message;
@@ -216,26 +218,15 @@ TEST(PlanControl, ACustomMetricIsTheObjectiveAndTheTimesStayPhysical) {
   EXPECT_NEAR(back.metrics.objective, objective, 1e-9);
 }
 
-// A sampling policy that counts its draws, to show that the pipeline draws with it (steps 2 and 3).
-struct CountingHalton {
-  static inline std::atomic<long> draws{0};
-  ls::HaltonSampler inner;
-  explicit CountingHalton(std::uint64_t seed) : inner(seed) {}
-  ls::RedundancySample next(const ls::RedundancyLimits& l) {
-    draws.fetch_add(1, std::memory_order_relaxed);
-    return inner.next(l);
-  }
-};
-
 TEST(PlanControl, ACustomSamplerIsWhatThePipelineDrawsWith) {
   const Sheet& s = sheet();
-  CountingHalton::draws = 0;
-  const sq::Planner<Sys, Time, CountingHalton> planner(s.sys, small(2), Time(s.sys.limits()));
+  TestSampler::draws = 0;
+  const sq::Planner<Sys, Time, TestSampler> planner(s.sys, small(2), Time(s.sys.limits()));
   const sq::PlanResult r = planner.plan(s.world);
   ASSERT_TRUE(r.ok()) << r.message;
   EXPECT_TRUE(sq::check_plan(r.plan, s.world, s.sys).ok());
   // Every draw of step 2 and of the ladders' layers went through it.
-  EXPECT_GE(static_cast<std::uint64_t>(CountingHalton::draws.load()), r.sampling.draws);
+  EXPECT_GE(static_cast<std::uint64_t>(TestSampler::draws.load()), r.sampling.draws);
   EXPECT_GT(r.sampling.draws, 0u);
   // And it changes the plan: the uniform policy gives other configurations.
   const sq::PlanResult u = sq::Planner(s.sys, small(2), Time(s.sys.limits())).plan(s.world);
