@@ -307,7 +307,6 @@ TEST(Ladder, OptionsAreValidated) {
   }
 }
 
-// Memory: 1,000 layers (one per waypoint), 100 samples per layer, 100 × 100 entries and exits.
 // A closed contour entered at three points, from the three pieces between them (ContourConnectivity::loops):
 // each result's matrix is the brute-force chain through the pieces' matrices, its trajectories pass the
 // independent checker on the contour processed from its point, it never has a provably impossible pair, and
@@ -370,7 +369,36 @@ TEST(Ladder, LoopsOfAClosedContourFromItsPieces) {
     std::printf("  loop from σ %.2f: %zu of %zu pairs (%zu checked), a ladder of its own from there %zu; %zu layers\n",
                 at[s], found, half * half, checked, dedicated.matrix().finite_pairs(), r.report().layers);
     EXPECT_GT(found, 0u) << r.report().reason;
+    // Smoothed for acceleration limits across the pieces' junctions (the loop's check points placing the
+    // scanner): where it succeeds, the same times and ends, the spot on the contour at every sample, the beam
+    // within the limits (the speeds are the verification's, as for any smoothed path).
+    std::size_t smoothed = 0;
+    for (std::size_t e = 0; e < half && smoothed < 3; ++e)
+      for (std::size_t x = 0; x < half && smoothed < 3; ++x) {
+        auto traj = r.calm_trajectory(e, x, Eigen::VectorXd::Ones(Sys::kRobotDof));
+        if (!traj) continue;
+        const auto before = *traj;
+        const Eigen::VectorXd amax = Eigen::VectorXd::Constant(Sys::kRobotDof, 20.0);
+        if (!r.smooth(*traj, amax, 0.9).empty()) continue;
+        ++smoothed;
+        ASSERT_EQ(traj->t, before.t);
+        EXPECT_TRUE(traj->q.front() == w[s][e] && traj->q.back() == w[s][half + x]);
+        const auto limits = ls::RedundancyLimits::from(from.process(), sys.scanner().limits());
+        for (std::size_t k = 0; k < traj->size(); ++k) {
+          const double sigma = std::min(1.0, traj->t[k] * from.process().speed / from.length());
+          ASSERT_LE((sys.forward(traj->q[k]).translation() - from.point_at(sigma)).norm(), 1e-5) << "sample " << k;
+          const auto a = sys.incidence(traj->q[k], from.frame_at(sigma));
+          ASSERT_TRUE(limits.admits_incidence(a.travel, a.work, 1e-9)) << "sample " << k;
+        }
+      }
+    EXPECT_GT(smoothed, 0u) << "loop " << s;
+    EXPECT_EQ(r.report().meet_layer, lc::ContourReport::npos);
+    EXPECT_EQ(r.layer_sigmas().size(), r.report().layers);
   }
+  // One piece interrupted: every loop is.
+  const auto cut = lc::ContourConnectivity<Sys>::loops(
+      {pieces[0], lc::ContourConnectivity<Sys>::interrupted_result(laserseq::Interruption::kCancelled), pieces[2]}, points);
+  for (const auto& r : cut) EXPECT_EQ(r.report().interrupted, laserseq::Interruption::kCancelled);
   // Pieces that do not join, or points that do not fit them.
   std::vector<lc::LadderBuilder<Sys>::Result> swapped{pieces[1], pieces[0], pieces[2]};
   EXPECT_THROW((void)lc::ContourConnectivity<Sys>::loops(swapped, points), laserseq::Error);
@@ -381,6 +409,7 @@ TEST(Ladder, LoopsOfAClosedContourFromItsPieces) {
                laserseq::Error);
 }
 
+// Memory: 1,000 layers (one per waypoint), 100 samples per layer, 100 × 100 entries and exits.
 TEST(Ladder, MemoryStaysBoundedOnAThousandLayers) {
   const auto& sys = reference().sys;
   const lg::Contour base = reference().contour("c01");

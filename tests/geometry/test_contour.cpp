@@ -270,6 +270,16 @@ TEST(Contour, PiecesBetweenPointsMakeUpTheContour) {
     }
     EXPECT_NEAR(total, c.length(), 1e-12);
   }
+  // A point within the tolerance of a corner: the piece starts at the corner, as rotated_start does, and the
+  // pieces still meet end to end and make up the contour.
+  const Contour square("square", {Vec3(0, 0, 0), Vec3(0.1, 0, 0), Vec3(0.1, 0.1, 0), Vec3(0, 0.1, 0)}, {Vec3::UnitZ()},
+                       Closure::kClosed, {}, 1e-4);
+  const double near_corner = 0.25 + 5e-5 / square.length();
+  const Contour p0 = square.piece(near_corner, 0.6), p1 = square.piece(0.6, near_corner);
+  EXPECT_TRUE(p0.point(0).isApprox(Vec3(0.1, 0, 0), 1e-12));
+  EXPECT_NEAR((p0.point(p0.size() - 1) - p1.point(0)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((p1.point(p1.size() - 1) - p0.point(0)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR(p0.length() + p1.length(), square.length(), 1e-12);
   EXPECT_THROW((void)wavy(5).piece(0.1, 0.5), laserseq::Error);
   EXPECT_THROW((void)c.piece(0.3, 0.3), laserseq::Error);  // nothing between them
   EXPECT_THROW((void)c.piece(0.3, 1.3), laserseq::Error);

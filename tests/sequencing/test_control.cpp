@@ -171,9 +171,9 @@ TEST(PlanControl, AMetricSamplerOrFilterThatThrowsInAnyThreadIsAnErrorNamingIt) 
     }
     {
       TestSampler::throwing = true;
+      const std::unique_ptr<void, void (*)(void*)> reset(&TestSampler::throwing, [](void*) { TestSampler::throwing = false; });
       const sq::Planner<Sys, Time, TestSampler> planner(s.sys, small(threads), Time(s.sys.limits()));
       const sq::PlanResult r = planner.plan(s.world);
-      TestSampler::throwing = false;
       EXPECT_EQ(r.status, sq::PlanStatus::kError) << threads;
       EXPECT_NE(r.message.find("the sampling policy threw: sampler exhausted"), std::string::npos) << r.message;
     }

@@ -155,9 +155,12 @@ class ContourConnectivity {
   /// reaches an exit when a chain of reachable pairs leads from it round the contour through one
   /// configuration at each other point (the boolean product of the pieces' matrices), and its trajectory is
   /// the pieces' trajectories along the chain (the lowest-numbered configuration at each point that
-  /// continues it). A result's check points are the pieces' one after another (their path is its path) and
-  /// its report sums the pieces' figures (shared by the n results); with no reachable pair, the reason names
-  /// the piece that has none, or says that the chains do not close. Any piece interrupted: every result is.
+  /// continues it). A result's check points are the pieces' one after another (their path is its path, where
+  /// two meet the later one's first point). Its report: layers and cut_layer along the loop, meet_layer npos
+  /// (no meeting layer of its own), nodes, edges, samples, seconds and bytes the pieces' sums — shared by the
+  /// n results, so not to be added up over them — plus its own path in bytes; with no reachable pair, the
+  /// reason names the piece that has none (its own text, in the piece's numbering of layers and σ), or says
+  /// that the chains do not close. Any piece interrupted: every result is.
   /// Throws laserseq::Error for pieces that do not join (sizes, configurations, process speed), an empty
   /// piece, or a point's sets outside its pieces.
   [[nodiscard]] static std::vector<ContourConnectivity> loops(std::vector<ContourConnectivity> pieces,
@@ -182,6 +185,9 @@ class ContourConnectivity {
       for (std::size_t i = 0; i < ends.size(); ++i)
         if (!(ends[i] == starts[i])) fail(name + "'s exit " + std::to_string(i) + " is not the next piece's entry");
       if (a.oracle_->path().speed != b.oracle_->path().speed) fail(name + " and the next are processed at other speeds");
+      constexpr double kJoin = 1e-7;  // m: the pieces of one contour meet at one point (Contour::piece)
+      if ((a.oracle_->path().point(a.oracle_->path().size() - 1) - b.oracle_->path().point(0)).norm() > kJoin)
+        fail(name + " does not end where the next begins");
       const LoopPoint& pt = points[k];
       const std::size_t before = (k + n - 1) % n;
       if (pt.first_entry + pt.entries > a.matrix_.entries() || pt.first_exit + pt.exits > pieces[before].matrix_.exits())
@@ -223,7 +229,7 @@ class ContourConnectivity {
           next.assign(words[k], 0);
           for (std::size_t u = 0; u < ps[k].matrix_.entries(); ++u) {
             if (!detail::test(cur.data(), u)) continue;
-            const std::uint64_t* row = &rows[k][u * words[k]];
+            const std::uint64_t* row = rows[k].data() + u * words[k];
             for (std::size_t w = 0; w < words[k]; ++w) next[w] |= row[w];
           }
           cur.swap(next);
@@ -234,6 +240,7 @@ class ContourConnectivity {
       ContourReport& rep = r.report_;
       rep.layers = 1;
       rep.check_points = r.oracle_->path().size();
+      rep.bytes = r.oracle_->path().bytes();
       rep.finite_pairs = r.matrix_.finite_pairs();
       std::size_t layer_offset = 0;
       for (const std::size_t k : r.loop_order_) {

@@ -258,13 +258,24 @@ class Contour {
 
   /// The open contour along this closed one from σ = `from` to σ = `to` in its sense (both wrapped into
   /// [0, 1); the piece may pass σ = 0), a point inserted at each end unless one is already within the
-  /// tolerance; the same id and process. The pieces between consecutive points of a list, the last back to
+  /// tolerance (then the piece ends there, as rotated_start starts there); the same id and process. The pieces between consecutive points of a list, the last back to
   /// the first, make up the whole contour. Throws laserseq::Error for an open contour, for a σ that is not
   /// finite, and when the piece would be shorter than the tolerance or the whole contour less than it.
   [[nodiscard]] Contour piece(double from, double to) const {
     if (!closed_) throw Error("contour \"" + id_ + "\": only a closed contour has pieces between two points");
     if (!std::isfinite(from) || !std::isfinite(to)) throw Error("contour \"" + id_ + "\": σ is not finite");
-    double rel = (to - from) - std::floor(to - from);
+    // Where rotated_start(from) really starts: a point within the tolerance of σ = from is taken for it.
+    double start = from;
+    {
+      const Location l = locate(from);
+      const std::size_t j = next(l.segment);
+      const Vec3 at = (1 - l.t) * points_[l.segment] + l.t * points_[j];
+      if ((at - points_[l.segment]).norm() <= tolerance_)
+        start = arc_[l.segment] / length_;
+      else if ((at - points_[j]).norm() <= tolerance_)
+        start = seg_end_arc(l.segment) / length_;
+    }
+    double rel = (to - start) - std::floor(to - start);
     if (rel >= 1.0) rel = 0.0;
     const Contour r = rotated_start(from);
     const double a = rel * r.length_;
