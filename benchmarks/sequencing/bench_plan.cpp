@@ -5,12 +5,12 @@
 // seed (steps, end to end, intertask time). Run in Release:
 //   bench_plan [--threads 2] [--seeds 1,2,3] [--stall N] [--entry-stall N] [--population N] [--time-limit S] [--dense] [--dense-samples K] [--baselines] [--accelerations]
 //              [--sequencer contours|memetic] [--sequencers] [--refine N] [--refinements 0,1,2 [--samples 100,200]]
-//              [--entry-rounds N] [--entry-alternatives A] [--entry-greedy] [--entry-own-ladders] [--refine-window W] [--refine-margin M] [--bound-neighbours N] [--runs N] [--pool]
+//              [--entry-rounds N] [--entry-alternatives A] [--entry-greedy] [--entry-shared-ladders] [--refine-window W] [--refine-margin M] [--bound-neighbours N] [--runs N] [--pool]
 // With --baselines: the table of baseline_table (below) on plateaus38, sheet and walls instead. With
 // --accelerations: every cell with the default acceleration limits (io::with_default_accelerations). With
 // --sequencers: the table of sequencer_table (below), step 4's two searches side by side. With --refinements:
 // the table of refinement_table (step 4c's rounds against more samples, per seed). --entry-rounds and
-// --entry-alternatives, --entry-greedy and --entry-own-ladders (EntryChoiceOptions::share_pieces off) set step 4b (PlanOptions::entry_choice) in every run.
+// --entry-alternatives, --entry-greedy and --entry-shared-ladders (EntryChoiceOptions::share_pieces on) set step 4b (PlanOptions::entry_choice) in every run.
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -50,7 +50,7 @@ struct Args {
   long long entry_rounds = -1;       // step 4b's rounds; -1: the default options'
   long long entry_alternatives = -1; // step 4b's alternatives; -1: the default options'
   bool entry_greedy = false;         // EntryChoiceOptions::joint off
-  bool entry_own = false;            // EntryChoiceOptions::share_pieces off
+  bool entry_shared = false;         // EntryChoiceOptions::share_pieces on
   long long refine_window = -1;      // step 4c's window; -1: the default options'
   long long bound_neighbours = -1;   // BoundOptions::neighbours; -1: the default options'
   long long runs = -1;               // PlanOptions::runs; -1: the default options'
@@ -93,7 +93,7 @@ laserseq::sequencing::PlanOptions options_of(const Args& a, std::uint64_t seed, 
   if (a.entry_rounds >= 0) o.entry_choice.rounds = static_cast<std::size_t>(a.entry_rounds);
   if (a.entry_alternatives >= 0) o.entry_choice.alternatives = static_cast<std::size_t>(a.entry_alternatives);
   if (a.entry_greedy) o.entry_choice.joint = false;
-  if (a.entry_own) o.entry_choice.share_pieces = false;
+  if (a.entry_shared) o.entry_choice.share_pieces = true;
   if (a.refine_window >= 0) o.refinement.window = static_cast<std::size_t>(a.refine_window);
   if (a.refine_margin >= 0) o.refinement.margin = a.refine_margin;
   if (a.bound_neighbours >= 0) o.bound.neighbours = static_cast<std::size_t>(a.bound_neighbours);
@@ -405,8 +405,8 @@ int main(int argc, char** argv) {
       a.entry_alternatives = std::atoll(value());
     } else if (s == "--entry-greedy") {
       a.entry_greedy = true;
-    } else if (s == "--entry-own-ladders") {
-      a.entry_own = true;
+    } else if (s == "--entry-shared-ladders") {
+      a.entry_shared = true;
     } else if (s == "--refine-window") {
       a.refine_window = std::atoll(value());
     } else if (s == "--refine-margin") {
@@ -447,7 +447,7 @@ int main(int argc, char** argv) {
                    "usage: bench_plan [--threads N] [--seeds 1,2,…] [--stall N] [--entry-stall N] [--population N] [--time-limit S] "
                    "[--dense | --dense-only] [--dense-samples K] [--baselines] [--accelerations] [--sequencer contours|memetic] "
                    "[--sequencers] [--refine N] [--refinements 0,1,2 [--samples 100,200]] [--entry-rounds N] "
-                   "[--entry-alternatives A] [--entry-greedy] [--entry-own-ladders] [--refine-window W] [--refine-margin M] [--bound-neighbours N] [--runs N] [--pool]\n");
+                   "[--entry-alternatives A] [--entry-greedy] [--entry-shared-ladders] [--refine-window W] [--refine-margin M] [--bound-neighbours N] [--runs N] [--pool]\n");
       return 2;
     }
   }

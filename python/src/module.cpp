@@ -257,7 +257,7 @@ Result plan(const py::object& contours, const py::object& cell, std::uint64_t se
             std::int64_t stall, int population, std::int64_t iterations, double time_limit,
             const std::string& sequencer, std::int64_t search_stall, std::int64_t kicks, std::size_t chains,
             std::size_t refine, std::size_t entry_rounds, std::size_t entry_alternatives,
-            const std::string& entry_mode, std::size_t runs, bool pool,
+            const std::string& entry_mode, const std::string& entry_ladders, std::size_t runs, bool pool,
             const py::object& metric,
             const py::object& sampler, const std::optional<double>& deadline, const Cancel* cancel,
             const py::object& progress) {
@@ -293,6 +293,9 @@ Result plan(const py::object& contours, const py::object& cell, std::uint64_t se
   if (entry_mode != "joint" && entry_mode != "greedy")
     throw py::value_error("plan: entry_mode \"" + entry_mode + "\" is neither joint nor greedy");
   options.entry_choice.joint = entry_mode == "joint";
+  if (entry_ladders != "own" && entry_ladders != "shared")
+    throw py::value_error("plan: entry_ladders \"" + entry_ladders + "\" is neither own nor shared");
+  options.entry_choice.share_pieces = entry_ladders == "shared";
   options.runs = runs;
   options.pool_runs = pool;
   if (deadline && !(*deadline > 0)) throw py::value_error("plan: deadline must be positive (seconds; None for none)");
@@ -775,6 +778,7 @@ void bind(py::module_& m) {
             d["tried"] = f.tried;
             d["moved"] = f.moved;
             d["candidates"] = f.candidates;
+            d["pieces"] = f.pieces;
             d["undone"] = f.undone;
             d["before"] = f.before;
             d["after"] = f.after;
@@ -782,7 +786,8 @@ void bind(py::module_& m) {
             return d;
           },
           "Step 4b (entry_rounds=): rounds run and kept, contours tried, entry points moved, the entry points in "
-          "the last joint E-GTSP (entry_mode=\"joint\"; 0 otherwise), the tour's cost before and after (NaN when "
+          "the last joint E-GTSP (entry_mode=\"joint\"; 0 otherwise), the pieces built (entry_ladders=\"shared\"; 0 "
+          "otherwise), the tour's cost before and after (NaN when "
           "no round ran), seconds")
       .def_property_readonly("draws", [](const Result& r) { return r.result.sampling.draws; }, "Draws of step 2")
       .def_property_readonly("cell", [](const Result& r) { return r.cell; })
@@ -822,7 +827,9 @@ void bind(py::module_& m) {
         py::arg("chains") = d.contour_search.chains,
         py::arg("refine") = d.refinement.rounds, py::arg("entry_rounds") = d.entry_choice.rounds,
         py::arg("entry_alternatives") = d.entry_choice.alternatives,
-        py::arg("entry_mode") = d.entry_choice.joint ? "joint" : "greedy", py::arg("runs") = d.runs, py::arg("pool") = d.pool_runs,
+        py::arg("entry_mode") = d.entry_choice.joint ? "joint" : "greedy",
+        py::arg("entry_ladders") = d.entry_choice.share_pieces ? "shared" : "own", py::arg("runs") = d.runs,
+        py::arg("pool") = d.pool_runs,
         py::arg("metric") = "auto", py::arg("sampler") = py::none(),
         py::arg("deadline") = py::none(), py::arg("cancel") = py::none(), py::arg("progress") = py::none(),
         "Plans contours on a cell (paths, or Contour objects and a Cell; neither: the built-in plateaus38, as "

@@ -181,7 +181,10 @@ void print_summary(const sequencing::PlanResult& r, double wall) {
               gtsp::to_string(r.solver.stop_reason), r.verification.rounds, r.verification.rounds == 1 ? "" : "s");
   if (r.entry_choice.rounds > 0) {
     const std::string joint = r.entry_choice.candidates > 0
-                                  ? ", joint: " + std::to_string(r.entry_choice.candidates) + " entry points in its last E-GTSP"
+                                  ? ", joint: " + std::to_string(r.entry_choice.candidates) + " entry points in its last E-GTSP" +
+                                        (r.entry_choice.pieces > 0
+                                             ? " (" + std::to_string(r.entry_choice.pieces) + " shared pieces)"
+                                             : std::string())
                                   : std::string();
     std::printf("  entry points      %zu round%s (%zu kept), %zu contour trials%s, %zu entry points moved, objective "
                 "%.4f -> %.4f, %.3f s%s\n",

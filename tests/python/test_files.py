@@ -70,6 +70,14 @@ def test_entry_choice_from_files(tmp_path, sheet):
         assert m.check().ok
     with pytest.raises(ValueError, match="entry_mode"):
         laserseq.plan(contours, cell, **dict(options, entry_mode="both"))
+    # The alternatives connected together: the pieces counted, the plan checked.
+    shared = laserseq.plan(tmp_path / "contours.json", tmp_path / "cell.json", **dict(options, entry_ladders="shared"))
+    assert shared.ok, shared.message
+    assert shared.entry_choice["pieces"] > 0
+    assert m.entry_choice["pieces"] == 0
+    assert shared.check().ok
+    with pytest.raises(ValueError, match="entry_ladders"):
+        laserseq.plan(contours, cell, **dict(options, entry_ladders="some"))
 
 
 def test_runs_keep_the_best(sheet):

@@ -323,6 +323,8 @@ TEST(EntryChoice, SharedPiecesAreCheckedAtTheirEntryPointsAndReproducible) {
   const ls::PlanResult r = CellPlanning(s.cell, s.w.contours, o).plan();
   ASSERT_TRUE(r.ok()) << r.message;
   ASSERT_GE(r.entry_choice.kept, 1u);
+  EXPECT_GE(r.entry_choice.pieces, 2u);  // every contour tried cut at its 4 points: the loops were built
+  EXPECT_EQ(r.entry_choice.pieces % o.entry_choice.alternatives, 0u);
   EXPECT_GE(r.entry_choice.moved, 1u);  // a contour planned at an alternative: along its loop
   EXPECT_LT(r.entry_choice.after, r.entry_choice.before);
   // The loops' trajectories passed the verification as they were (no pair removed, the run not undone).

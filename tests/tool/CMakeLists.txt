@@ -123,6 +123,10 @@ laserseq_add_cli_test(cli_plan_entry_choice 0 "entry points +1 round \\(1 kept\\
   plan --contours ${sheet}/contours.json --cell ${sheet}/cell.json ${small_sizes} --seed 3 --refine 0
   --entry-rounds 1 --entry-alternatives 4 --out ${plandir}/sheet-entry-plan.json --svg ${plandir}/sheet-entry-plan.svg)
 set_tests_properties(cli_plan_entry_choice PROPERTIES TIMEOUT 300)
+laserseq_add_cli_test(cli_plan_entry_ladders_shared 0 "joint: [0-9]+ entry points in its last E-GTSP \\([0-9]+ shared pieces\\).*check: plan OK"
+  plan --contours ${sheet}/contours.json --cell ${sheet}/cell.json ${small_sizes} --seed 3 --refine 0
+  --entry-rounds 1 --entry-alternatives 4 --entry-ladders shared --out ${plandir}/sheet-shared-plan.json)
+set_tests_properties(cli_plan_entry_ladders_shared PROPERTIES TIMEOUT 300)
 # Several runs pooled: the summary lists the runs and the pool, and the plan passes the checker; --pool
 # without several runs is refused.
 laserseq_add_cli_test(cli_plan_runs_pooled 0 "runs +2, the plan is .*objective per run: [0-9.]+ [0-9.]+ \\| pool [0-9.]+.*check: plan OK"

@@ -237,8 +237,9 @@ struct EntryChoiceOptions {
   /// two ends (a point's entry set, then its exit set), and each alternative's reachability the chains of
   /// reachable pairs round the contour through the configurations at the other points
   /// (connectivity::ContourConnectivity::loops). The pieces share the contour's layers, but a ladder's work
-  /// is mostly at its ends, and every point is the end of two pieces: on the reference parts it takes as
-  /// long and gives the same plans within the seeds' spread (docs/design.md, "Step 4b").
+  /// is mostly at its ends, and every point is the end of two pieces: with 3 or 4 alternatives it takes as
+  /// long, with 6 a fifth less of their connectivity, for the same plans within the seeds' spread
+  /// (docs/design.md, "Step 4b").
   bool share_pieces = false;
 
   /// Throws laserseq::Error naming `where` and the field for a value out of range.

@@ -1139,6 +1139,7 @@ class Planner {
           (cur->contours[c].checked_while_processing ? checked : plain)[c] = 1;
         }
         if (pieces && v > 0) {
+          r.times.at(Step::kConnectivity) += seconds_since(t0);  // the held poses; the pieces are timed below
           alts[v] = std::move(var);
           alt_sigma[v] = std::move(sigma);
           alt_plain[v] = std::move(plain);
@@ -1183,8 +1184,9 @@ class Planner {
           progress(control, Step::kSolve, done, total,
                    "entry points: pieces " + std::to_string(done) + "/" + std::to_string(total));
         };
-        if (!guarded(r, Step::kConnectivity,
-                     [&] { connect_pieces(cur->input, alts, alt_sigma, alt_plain, alt_checked, round, search, counted); }))
+        if (!guarded(r, Step::kConnectivity, [&] {
+              summary.pieces += connect_pieces(cur->input, alts, alt_sigma, alt_plain, alt_checked, round, search, counted);
+            }))
           return false;
         r.times.at(Step::kConnectivity) += seconds_since(t0);
         if (search.check() != Interruption::kNone) break;
@@ -1296,9 +1298,10 @@ class Planner {
   // (ContourConnectivity::loops). As step 3b, a contour whose loops' trajectories fail the plan's checks is
   // built again with every filter and marked in `checked`. A contour marked at one alternative only gets a
   // ladder of its own there (connect_variant). Deterministic: a piece's seed is its contour's, the round's
-  // and its first point's.
+  // and its first point's. Returns how many pieces were built (those built again with every filter counted
+  // again).
   template <class Counted>
-  void connect_pieces(const std::vector<geometry::Contour>& input, std::vector<Variant>& alts,
+  std::size_t connect_pieces(const std::vector<geometry::Contour>& input, std::vector<Variant>& alts,
                       const std::vector<std::vector<double>>& sigma, std::vector<std::vector<char>>& plain,
                       std::vector<std::vector<char>>& checked, std::size_t round, const StopCondition& search,
                       Counted&& counted) const {
@@ -1333,6 +1336,7 @@ class Planner {
       }
     }
     // The pieces of the contours in `which`, built with `builder`, then their loops.
+    std::size_t count = 0;
     auto build = [&](const auto& builder, const std::vector<char>& which) {
       std::vector<geometry::Contour> cut;  // the pieces, by job
       std::vector<std::vector<Config>> ends;  // per contour and point: its entry set, then its exit set
@@ -1358,6 +1362,7 @@ class Planner {
                                        round * nv + at[c][i]));
       }
       if (jobs.empty()) return;
+      count += jobs.size();
       auto built = connectivity::build_all(builder, std::span<const connectivity::ConnectivityJob<Config>>(jobs),
                                            options_.threads, counted, search);
       std::vector<char> mask(m, 0);
@@ -1413,6 +1418,7 @@ class Planner {
         }
     }
     if (any(with_checked)) build(*checked_builder_, with_checked);
+    return count;
   }
 
   // One variant of a closed contour in step 4b: where it is entered, the contour processed from there, its
@@ -2072,6 +2078,7 @@ class Planner {
     st["entry_choice_rounds_kept"] = static_cast<double>(r.entry_choice.kept);
     st["entry_choice_moved"] = static_cast<double>(r.entry_choice.moved);
     if (r.entry_choice.candidates > 0) st["entry_choice_candidates"] = static_cast<double>(r.entry_choice.candidates);
+    if (r.entry_choice.pieces > 0) st["entry_choice_pieces"] = static_cast<double>(r.entry_choice.pieces);
     st["entry_choice_before"] = r.entry_choice.before;
     st["entry_choice_after"] = r.entry_choice.after;
     if (r.entry_choice.undone) st["entry_choice_undone"] = 1;

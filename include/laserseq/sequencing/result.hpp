@@ -144,6 +144,9 @@ struct EntryChoiceSummary {
   /// EntryChoiceOptions::joint: the variants (entry points with their sets) in the last joint E-GTSP built,
   /// summed over its contours; 0 otherwise.
   std::size_t candidates = 0;
+  /// EntryChoiceOptions::share_pieces: the pieces built (contours cut at their alternative points), summed
+  /// over the rounds; 0 otherwise.
+  std::size_t pieces = 0;
   /// The run's plan left out a contour whose entry point the rounds moved (its trajectories failed the checks
   /// there), and the same run without step 4b planned more contours (or as many at a lower cost): that plan
   /// is the result, at step 1's entry points; the figures above are the rounds' all the same.
