@@ -134,6 +134,8 @@ internal static class Native {
   [DllImport(Lib, CallingConvention = Cdecl)]
   internal static extern Status ls_options_set_entry_joint(IntPtr o, int v, out IntPtr e);
   [DllImport(Lib, CallingConvention = Cdecl)]
+  internal static extern Status ls_options_set_entry_shared(IntPtr o, int v, out IntPtr e);
+  [DllImport(Lib, CallingConvention = Cdecl)]
   internal static extern Status ls_options_set_entry_choice(IntPtr o, long rounds, long alternatives, out IntPtr e);
   [DllImport(Lib, CallingConvention = Cdecl)]
   internal static extern Status ls_options_set_iterations(IntPtr o, long v, out IntPtr e);
@@ -290,6 +292,9 @@ public sealed class Options : IDisposable {
   /// <summary>Step 4b: true, every contour's entry points in one E-GTSP the search chooses from; false, per contour
   /// the cheapest between its neighbours in the tour (--entry-mode joint|greedy).</summary>
   public bool EntryJoint { set { Set<int>(Native.ls_options_set_entry_joint, value ? 1 : 0); } }
+  /// <summary>Step 4b, joint, 2 or more alternatives: true, a contour's alternatives connected together (cut at its
+  /// points into pieces, each built once); false (the default), a ladder from each (--entry-ladders shared|own).</summary>
+  public bool EntryShared { set { Set<int>(Native.ls_options_set_entry_shared, value ? 1 : 0); } }
   /// <summary>Step 4b: rounds of choosing closed contours' entry points again, and the other points tried per
   /// contour and round (--entry-rounds, --entry-alternatives).</summary>
   public void EntryChoice(long rounds, long alternatives) {

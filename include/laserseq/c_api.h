@@ -225,6 +225,12 @@ LS_API ls_status ls_options_set_entry_choice(ls_options* options, int64_t rounds
  */
 LS_API ls_status ls_options_set_entry_joint(ls_options* options, int joint, ls_error** error);
 /**
+ * Step 4b, the joint choice with 2 or more alternatives: non-zero, a contour's alternatives connected together
+ * (cut at its points into pieces, each built once; --entry-ladders shared); 0 (the default), a ladder from
+ * each alternative (--entry-ladders own).
+ */
+LS_API ls_status ls_options_set_entry_shared(ls_options* options, int shared, ls_error** error);
+/**
  * Step 4c: rounds of refining the tour's configurations within their redundancy, connecting them and searching
  * again, 0 … 64; 0 none (--refine; default 2).
  */

@@ -464,6 +464,11 @@ ls_status ls_options_set_entry_joint(ls_options* options, int joint, ls_error** 
                     [&](ls_options& o) { o.plan.entry_choice.joint = joint != 0; });
 }
 
+ls_status ls_options_set_entry_shared(ls_options* options, int shared, ls_error** error) {
+  return set_option("ls_options_set_entry_shared", options, error,
+                    [&](ls_options& o) { o.plan.entry_choice.share_pieces = shared != 0; });
+}
+
 ls_status ls_options_set_refine(ls_options* options, int64_t rounds, ls_error** error) {
   return set_option("ls_options_set_refine", options, error, [&](ls_options& o) {
     o.plan.refinement.rounds = static_cast<std::size_t>(require_range(rounds, 0, 64, "refinement rounds"));

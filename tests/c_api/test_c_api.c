@@ -175,6 +175,7 @@ static void test_options(void) {
   EXPECT_INVALID(ls_options_set_skip_unreachable(NULL, 1, &error));
   EXPECT_INVALID(ls_options_set_pool_runs(NULL, 1, &error));
   EXPECT_INVALID(ls_options_set_entry_joint(NULL, 1, &error));
+  EXPECT_INVALID(ls_options_set_entry_shared(NULL, 1, &error));
   EXPECT_INVALID(ls_options_set_metric(NULL, LS_METRIC_AUTO, &error));
 
   ls_options* o = NULL;
@@ -252,6 +253,8 @@ static void test_options(void) {
   EXPECT_OK(ls_options_set_entry_choice(o, 0, 3, &error));
   EXPECT_OK(ls_options_set_entry_joint(o, 0, &error));
   EXPECT_OK(ls_options_set_entry_joint(o, 1, &error));
+  EXPECT_OK(ls_options_set_entry_shared(o, 1, &error));
+  EXPECT_OK(ls_options_set_entry_shared(o, 0, &error));
   EXPECT(ls_options_set_refine(o, -1, &error), LS_INVALID_ARGUMENT, "refinement rounds");
   EXPECT(ls_options_set_refine(o, 65, &error), LS_INVALID_ARGUMENT, "refinement rounds");
   EXPECT_OK(ls_options_set_refine(o, 1, &error));
