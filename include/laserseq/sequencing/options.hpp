@@ -238,7 +238,8 @@ struct EntryChoiceOptions {
   /// reachable pairs round the contour through the configurations at the other points
   /// (connectivity::ContourConnectivity::loops). The pieces share the contour's layers, but a ladder's work
   /// is mostly at its ends, and every point is the end of two pieces: with 3 or 4 alternatives it takes as
-  /// long, with 6 a fifth less of their connectivity, for the same plans within the seeds' spread
+  /// long, with 6 the run's connectivity takes 15–22 % less (2.0–2.4 s on plateaus38), for the same plans
+  /// within the seeds' spread
   /// (docs/design.md, "Step 4b").
   bool share_pieces = false;
 

@@ -614,10 +614,7 @@ class Planner {
         if (new_entry || new_exit) extended[c] = 1;
       }
     auto t0 = Clock::now();
-    const auto counted = [&](std::size_t done, std::size_t total) {
-      progress(control, Step::kConnectivity, done, total,
-               "pool: connectivity " + std::to_string(done) + "/" + std::to_string(total));
-    };
+    const auto counted = counter(control, Step::kConnectivity, "pool: connectivity");
     // A pool that ends early: its times so far.
     auto ended = [&](Step step, Clock::time_point since) {
       next.times.at(step) += seconds_since(since);
@@ -694,8 +691,7 @@ class Planner {
         next.times.at(Step::kConnectivity) += seconds_since(t0);
         if (stopped_after(Step::kConnectivity)) return r;
         for (std::size_t c = 0; c < m; ++c) {
-          if (!(plain[c] || checked[c]) || !var.conn.finished[c] || !var.conn.reasons[c].empty() || !var.conn.forward[c])
-            continue;
+          if (!connected(var, c, plain[c] || checked[c])) continue;
           if (blocks[c].empty()) blocks[c].push_back(present_variant(next, c));  // the kept run's point first
           blocks[c].push_back(take_variant(var, c, sigma[c], checked[c] != 0, false));
           ++r.pool.points;
@@ -1027,6 +1023,13 @@ class Planner {
   }
 
   // The solver's progress as the run's (nothing without a callback).
+  // A progress callback for a build counted in jobs: "`what` done/total" at `step`.
+  auto counter(const PlanControl& control, Step step, std::string what) const {
+    return [this, &control, step, what = std::move(what)](std::size_t done, std::size_t total) {
+      progress(control, step, done, total, what + " " + std::to_string(done) + "/" + std::to_string(total));
+    };
+  }
+
   std::function<bool(const gtsp::Progress&)> solve_progress(const PlanControl& control) const {
     if (!control.progress) return {};
     return [this, &control](const gtsp::Progress& g) {
@@ -1146,10 +1149,7 @@ class Planner {
           alt_checked[v] = std::move(checked);
           continue;
         }
-        const auto counted = [&](std::size_t done, std::size_t total) {
-          progress(control, Step::kSolve, done, total,
-                   "entry points: connectivity " + std::to_string(done) + "/" + std::to_string(total));
-        };
+        const auto counted = counter(control, Step::kSolve, "entry points: connectivity");
         if (!guarded(r, Step::kConnectivity,
                      [&] { connect_variant(cur->input, var, plain, checked, v > 0, search, counted); }))
           return false;
@@ -1157,8 +1157,7 @@ class Planner {
         if (search.check() != Interruption::kNone) break;
         // The variant's best pair per contour, between its neighbours.
         for (std::size_t c = 0; c < m; ++c) {
-          if (!(plain[c] || checked[c]) || !var.conn.finished[c] || !var.conn.reasons[c].empty() || !var.conn.forward[c])
-            continue;
+          if (!connected(var, c, plain[c] || checked[c])) continue;
           if (eo.joint) {
             blocks[c].push_back(take_variant(var, c, sigma[c], checked[c] != 0, v == 0));
             continue;
@@ -1180,10 +1179,7 @@ class Planner {
       if (search.check() != Interruption::kNone) break;
       if (pieces) {
         const auto t0 = Clock::now();
-        const auto counted = [&](std::size_t done, std::size_t total) {
-          progress(control, Step::kSolve, done, total,
-                   "entry points: pieces " + std::to_string(done) + "/" + std::to_string(total));
-        };
+        const auto counted = counter(control, Step::kSolve, "entry points: pieces");
         if (!guarded(r, Step::kConnectivity, [&] {
               summary.pieces += connect_pieces(cur->input, alts, alt_sigma, alt_plain, alt_checked, round, search, counted);
             }))
@@ -1192,8 +1188,7 @@ class Planner {
         if (search.check() != Interruption::kNone) break;
         for (std::size_t v = 1; v < alts.size(); ++v)
           for (std::size_t c = 0; c < m; ++c)
-            if ((alt_plain[v][c] || alt_checked[v][c]) && alts[v].conn.finished[c] && alts[v].conn.reasons[c].empty() &&
-                alts[v].conn.forward[c])
+            if (connected(alts[v], c, alt_plain[v][c] || alt_checked[v][c]))
               blocks[c].push_back(take_variant(alts[v], c, alt_sigma[v][c], alt_checked[v][c] != 0, false));
       }
       PreparedType next = *cur;
@@ -1259,6 +1254,11 @@ class Planner {
     ConfigurationSets<Config> configs;
     ConnectivitySet<System> conn;
   };
+
+  // Whether contour c, `marked` for a build in `var`, was built to the end with some reachable pair.
+  static bool connected(const Variant& var, std::size_t c, bool marked) {
+    return marked && var.conn.finished[c] && var.conn.reasons[c].empty() && var.conn.forward[c];
+  }
 
   // `var`'s connectivity for the contours marked in `plain` (the ladder's filters; with `probe`, as step 3b,
   // a contour whose trajectories fail the plan's checks is built again with every filter and marked in
@@ -1609,10 +1609,7 @@ class Planner {
         extended[c] = 1;
       }
       // Within step 4 (a callback sees the steps in order): the ladders built again, counted.
-      const auto counted = [&](std::size_t done, std::size_t total) {
-        progress(control, Step::kSolve, done, total,
-                 "refinement: connectivity " + std::to_string(done) + "/" + std::to_string(total));
-      };
+      const auto counted = counter(control, Step::kSolve, "refinement: connectivity");
       if (!guarded(r, Step::kConnectivity, [&] { connect_extended(next, *cur, extended, search, counted); }))
         return false;
       r.times.at(Step::kConnectivity) += seconds_since(t0);
